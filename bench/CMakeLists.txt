@@ -1,0 +1,8 @@
+# Each bench/bench_*.cpp is a program that prints figures; none passes or fails.
+file(GLOB IBL_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${IBL_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ibl::ibl)
+  target_compile_definitions(${name} PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

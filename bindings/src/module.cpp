@@ -1,0 +1,754 @@
+// The Python module ibl._ibl: libibl's public API (include/ibl/*.hpp), bound as thinly as the
+// API allows. Python sees glm vectors as tuples of floats (and accepts any sequence of numbers,
+// numpy arrays included), images and per-pixel data as numpy arrays that share the library's
+// memory, ibl::Error as ibl.Error and library warnings as Python warnings (ibl.IblWarning).
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/operators.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "ibl/color.hpp"
+#include "ibl/ibl.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+// --- glm vectors <-> tuples of floats ----------------------------------------------------------
+
+namespace pybind11::detail {
+
+template <glm::length_t N>
+struct glm_dvec_caster {
+    using Vec = glm::vec<N, double, glm::defaultp>;
+    PYBIND11_TYPE_CASTER(Vec, const_name<N == 2>("tuple[float, float]", "tuple[float, float, float]"));
+
+    // Any sequence of N numbers: a tuple, a list, a 1-D numpy array.
+    bool load(handle src, bool convert) {
+        if (!isinstance<sequence>(src) || isinstance<str>(src) || isinstance<bytes>(src)) return false;
+        if (isinstance<array>(src) && reinterpret_borrow<array>(src).ndim() != 1) return false;
+        auto seq = reinterpret_borrow<sequence>(src);
+        if (seq.size() != N) return false;
+        for (glm::length_t i = 0; i < N; ++i) {
+            make_caster<double> element;
+            if (!element.load(seq[i], convert)) return false;
+            value[i] = cast_op<double>(element);
+        }
+        return true;
+    }
+
+    static handle cast(const Vec& v, return_value_policy, handle) {
+        tuple t(N);
+        for (glm::length_t i = 0; i < N; ++i) t[i] = pybind11::float_(v[i]);
+        return t.release();
+    }
+
+};
+
+template <>
+struct type_caster<glm::dvec2> : glm_dvec_caster<2> {};
+template <>
+struct type_caster<glm::dvec3> : glm_dvec_caster<3> {};
+
+}  // namespace pybind11::detail
+
+namespace {
+
+// --- helpers -----------------------------------------------------------------------------------
+
+/// A read-only numpy view of `count` values owned by `owner` (which the view keeps alive).
+/// Read-only because the owner (a Probe) has checked its data once and relies on it.
+template <typename T>
+py::array_t<T> readonly_view(const T* data, std::vector<py::ssize_t> shape, py::handle owner) {
+    py::array_t<T> a(std::move(shape), data, owner);
+    a.attr("setflags")("write"_a = false);
+    return a;
+}
+
+/// An (h, w, c) float32 view of an image's pixels, keeping `owner` alive.
+py::array_t<float> image_view(const ibl::Image& image, py::handle owner, bool writable) {
+    const auto c = py::ssize_t(image.channels());
+    const auto w = py::ssize_t(image.width());
+    const auto h = py::ssize_t(image.height());
+    if (!writable) return readonly_view(image.data(), {h, w, c}, owner);
+    return py::array_t<float>({h, w, c}, const_cast<float*>(image.data()), owner);
+}
+
+/// A numpy array that takes over a vector's storage (no copy).
+template <typename T>
+py::array_t<T> to_array(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
+    auto* owned = new std::vector<T>(std::move(values));
+    py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+    return py::array_t<T>(std::move(shape), owned->data(), free_when_done);
+}
+
+/// A copy of a (h, w, c) or (h, w) array as an Image.
+ibl::Image image_from_array(const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+    if (a.ndim() != 2 && a.ndim() != 3)
+        throw ibl::Error("an image array needs shape (height, width, channels) or (height, width), got " +
+                         std::to_string(a.ndim()) + " dimensions");
+    const int channels = a.ndim() == 3 ? int(a.shape(2)) : 1;
+    ibl::Image image(int(a.shape(1)), int(a.shape(0)), channels);
+    std::memcpy(image.data(), a.data(), sizeof(float) * image.pixel_count() * std::size_t(channels));
+    return image;
+}
+
+/// A dmat3 as a row-major numpy (3, 3) array M, so that numpy's M @ d is glm's m * d.
+py::array_t<double> matrix_array(const glm::dmat3& m) {
+    py::array_t<double> a({3, 3});
+    auto r = a.mutable_unchecked<2>();
+    for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) r(row, col) = m[col][row];
+    return a;
+}
+
+/// Enum arguments may be given as the enum or as its name ("median-cut", "latlong", ...), which
+/// the library's parse_* functions check, listing the valid names in the ibl.Error they raise.
+template <typename Enum>
+using EnumOrName = std::variant<Enum, std::string>;
+
+template <typename Enum, typename Parse>
+Enum resolve(const EnumOrName<Enum>& value, Parse parse) {
+    if (const auto* e = std::get_if<Enum>(&value)) return *e;
+    return parse(std::get<std::string>(value));
+}
+
+ibl::ProbeLayout to_layout(const EnumOrName<ibl::ProbeLayout>& v) { return resolve(v, ibl::parse_layout); }
+ibl::LightMethod to_method(const EnumOrName<ibl::LightMethod>& v) { return resolve(v, ibl::parse_method); }
+ibl::LightPlacement to_placement(const EnumOrName<ibl::LightPlacement>& v) {
+    return resolve(v, ibl::parse_placement);
+}
+
+std::string vec_repr(const glm::dvec3& v) {
+    return py::repr(py::cast(v)).cast<std::string>();
+}
+
+// --- errors and warnings -----------------------------------------------------------------------
+
+PyObject* g_warning_type = nullptr;
+
+/// Library warnings become Python warnings of class ibl.IblWarning. The library may warn from a
+/// worker thread while the calling thread waits with the GIL released, so the handler takes the
+/// GIL itself. When a warnings filter turns the warning into an exception, the exception
+/// propagates out of the library call (parallel loops rethrow it on the calling thread).
+void python_warning_handler(const std::string& message) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_WarnEx(g_warning_type, message.c_str(), 1) < 0) throw py::error_already_set();
+}
+
+void bind_errors(py::module_& m) {
+    auto error = py::register_exception<ibl::Error>(m, "Error", PyExc_RuntimeError);
+    error.doc() =
+        "Raised for every failure in libibl. The message names the file or parameter and the problem, "
+        "e.g. \"probe.hdr: 12 pixels are NaN (first at x=3, y=7)\".";
+
+    g_warning_type = PyErr_NewExceptionWithDoc(
+        "ibl.IblWarning",
+        "Category of the warnings libibl emits (a clamped parameter, negative pixels set to zero, an LDR "
+        "image linearised from sRGB). Filter them with the warnings module.",
+        PyExc_UserWarning, nullptr);
+    if (!g_warning_type) throw py::error_already_set();
+    m.attr("IblWarning") = py::reinterpret_borrow<py::object>(g_warning_type);  // g_warning_type keeps its own reference
+
+    ibl::set_warning_handler(python_warning_handler);
+    // Restore the default (stderr) handler before the interpreter goes away, so a late warning
+    // never reaches a finalised Python.
+    py::module_::import("atexit").attr("register")(py::cpp_function([] { ibl::set_warning_handler({}); }));
+
+    m.def("set_thread_count", &ibl::set_thread_count, "count"_a,
+          "Sets the number of worker threads the library's loops use: 0 (the default) means all hardware "
+          "threads, 1 runs everything on the calling thread.");
+    m.def("thread_count", &ibl::thread_count, "Number of worker threads the library's loops use now.");
+}
+
+// --- colour, images, files ---------------------------------------------------------------------
+
+void bind_images(py::module_& m) {
+    m.def("luminance", py::overload_cast<const glm::dvec3&>(&ibl::luminance), "rgb"_a,
+          "Luminance of linear Rec.709 RGB: 0.2126 R + 0.7152 G + 0.0722 B.");
+    m.def("srgb_to_linear", &ibl::srgb_to_linear, "value"_a, "The inverse sRGB transfer function, on [0, 1].");
+    m.def("linear_to_srgb", &ibl::linear_to_srgb, "value"_a, "The sRGB transfer function, on [0, 1].");
+
+    py::class_<ibl::Image>(m, "Image", py::buffer_protocol(), R"doc(
+A float image: ``channels`` interleaved values a pixel, row 0 at the top, linear Rec.709 RGB for
+colour data. It exports the buffer protocol, so ``numpy.asarray(image)`` and ``image.array`` are
+writable (height, width, channels) float32 views of its pixels, without a copy; a view keeps the
+image alive.)doc")
+        .def(py::init<int, int, int>(), "width"_a, "height"_a, "channels"_a = 3,
+             "A zero-filled image. Raises ibl.Error when a size is not positive or channels is not 1 to 4.")
+        .def_static("from_array", &image_from_array, "array"_a,
+                    "An image holding a copy of a (height, width, channels) or (height, width) array "
+                    "(converted to float32).")
+        .def_property_readonly("width", &ibl::Image::width, "Width in pixels.")
+        .def_property_readonly("height", &ibl::Image::height, "Height in pixels.")
+        .def_property_readonly("channels", &ibl::Image::channels, "Values per pixel (1 to 4).")
+        .def_property_readonly("pixel_count", &ibl::Image::pixel_count, "width * height.")
+        .def_property_readonly(
+            "array", [](py::object self) { return image_view(self.cast<const ibl::Image&>(), self, true); },
+            "A writable (height, width, channels) float32 numpy view of the pixels (no copy).")
+        .def_buffer([](ibl::Image& image) {
+            const auto c = py::ssize_t(image.channels());
+            const auto w = py::ssize_t(image.width());
+            return py::buffer_info(image.data(), {py::ssize_t(image.height()), w, c},
+                                   {py::ssize_t(sizeof(float)) * w * c, py::ssize_t(sizeof(float)) * c,
+                                    py::ssize_t(sizeof(float))});
+        })
+        .def("__repr__", [](const ibl::Image& image) {
+            return "<ibl.Image " + std::to_string(image.width()) + "x" + std::to_string(image.height()) + "x" +
+                   std::to_string(image.channels()) + ">";
+        });
+
+    py::class_<ibl::ImageFile>(m, "ImageFile", "An image read from a file, with the facts about the file later stages need.")
+        .def_readwrite("image", &ibl::ImageFile::image, "The pixels, linear float.")
+        .def_readwrite("texture_format", &ibl::ImageFile::texture_format,
+                       "OpenImageIO's \"textureformat\" (from OpenEXR's envmap attribute), or empty.")
+        .def_readwrite("linearised_from_srgb", &ibl::ImageFile::linearised_from_srgb,
+                       "True when an integer (LDR) file was decoded from sRGB.");
+
+    m.def("read_image", &ibl::read_image, "path"_a, py::call_guard<py::gil_scoped_release>(),
+          "Reads any image OpenImageIO reads (.hdr, .exr, .pfm, .tif, .png, .jpg, ...) as linear float and "
+          "returns an ImageFile. LDR files are linearised from sRGB with a warning; alpha is dropped. Raises "
+          "ibl.Error naming the file for a missing, unreadable, truncated or zero-sized image.");
+
+    py::enum_<ibl::ImageEncoding>(m, "ImageEncoding", "How write_image encodes pixel values.")
+        .value("Linear", ibl::ImageEncoding::Linear, "Values as they are (.exr, .hdr, .pfm, float .tif).")
+        .value("Srgb", ibl::ImageEncoding::Srgb,
+               "Clamped to [0, 1] and sRGB-encoded (display images: .png, .jpg).");
+
+    constexpr const char* write_doc =
+        "Writes an image, format chosen by the file's extension, atomically (a temporary file renamed over "
+        "the target). Raises ibl.Error naming the file when writing fails.";
+    m.def("write_image", &ibl::write_image, "image"_a, "path"_a, "encoding"_a = ibl::ImageEncoding::Linear,
+          py::call_guard<py::gil_scoped_release>(), write_doc);
+    m.def(
+        "write_image",
+        [](const py::array_t<float, py::array::c_style | py::array::forcecast>& array,
+           const std::filesystem::path& path, ibl::ImageEncoding encoding) {
+            const ibl::Image image = image_from_array(array);
+            py::gil_scoped_release release;
+            ibl::write_image(image, path, encoding);
+        },
+        "array"_a, "path"_a, "encoding"_a = ibl::ImageEncoding::Linear,
+        "Writes a (height, width, channels) or (height, width) array (a probe's radiance, say) as an image.");
+
+    m.def("sha256_file", &ibl::sha256_file, "path"_a, py::call_guard<py::gil_scoped_release>(),
+          "SHA-256 of a file's bytes as 64 lower-case hex digits. Raises ibl.Error naming the file.");
+}
+
+// --- probes ------------------------------------------------------------------------------------
+
+void bind_layouts(py::module_& m) {
+    py::enum_<ibl::ProbeLayout>(m, "ProbeLayout",
+                                "How a light probe image stores the sphere of directions (docs/probes.md).")
+        .value("LatLong", ibl::ProbeLayout::LatLong,
+               "Equirectangular, 2:1; centre -Z, three quarters across +X, row 0 up (+Y).")
+        .value("Angular", ibl::ProbeLayout::Angular,
+               "Debevec's angular map, 1:1; centre +Z, radius linear in angle from +Z.")
+        .value("MirrorBall", ibl::ProbeLayout::MirrorBall,
+               "Photograph of a mirror sphere, 1:1, seen by a camera looking down -Z.")
+        .value("VerticalCross", ibl::ProbeLayout::VerticalCross,
+               "HDRShop cube cross, 3:4; front (-Z) in the middle, back cell rotated 180 degrees.")
+        .value("HorizontalCross", ibl::ProbeLayout::HorizontalCross,
+               "Cube cross, 4:3; -X, -Z, +X, +Z along the middle row.")
+        .value("CubeStrip", ibl::ProbeLayout::CubeStrip,
+               "OpenEXR cube map, 1:6; faces +X, -X, +Y, -Y, +Z, -Z top to bottom.");
+
+    m.def("layout_name", [](ibl::ProbeLayout l) { return std::string(ibl::layout_name(l)); }, "layout"_a,
+          "The layout's name as the command line and JSON files spell it: \"latlong\", \"angular\", "
+          "\"mirror-ball\", \"vertical-cross\", \"horizontal-cross\", \"cube-strip\".");
+    m.def("parse_layout", [](const std::string& name) { return ibl::parse_layout(name); }, "name"_a,
+          "The layout a name (as layout_name spells it) stands for. Raises ibl.Error listing the valid names.");
+    m.def("all_layouts", &ibl::all_layouts, "Every layout, in declaration order.");
+    m.def(
+        "layout_aspect",
+        [](ibl::ProbeLayout l) {
+            const auto a = ibl::layout_aspect(l);
+            return py::make_tuple(a.width, a.height);
+        },
+        "layout"_a, "Width:height the layout needs, as a tuple, e.g. (2, 1) for LatLong.");
+    m.def("detect_layout", &ibl::detect_layout, "width"_a, "height"_a, "texture_format"_a = "",
+          "what"_a = "image",
+          "Picks a layout from an OpenEXR envmap attribute (texture_format) when there is one, otherwise "
+          "from the aspect ratio. Raises ibl.Error naming `what` when no layout fits.");
+    m.def("check_layout_size", &ibl::check_layout_size, "layout"_a, "width"_a, "height"_a, "what"_a = "image",
+          "Raises ibl.Error naming `what` unless a width x height image can hold the layout.");
+
+    py::class_<ibl::ProbeMapping>(m, "ProbeMapping", R"doc(
+The exact maps between pixel positions and directions of one layout at one image size, in the
+layout's own frame (a Probe adds its rotation). Positions are continuous: pixel (i, j) covers
+[i, i+1) x [j, j+1), its centre is (i + 0.5, j + 0.5).)doc")
+        .def(py::init<ibl::ProbeLayout, int, int>(), "layout"_a, "width"_a, "height"_a,
+             "Raises ibl.Error when the size does not fit the layout.")
+        .def_property_readonly("layout", &ibl::ProbeMapping::layout, "The layout.")
+        .def_property_readonly("width", &ibl::ProbeMapping::width, "Image width in pixels.")
+        .def_property_readonly("height", &ibl::ProbeMapping::height, "Image height in pixels.")
+        .def("direction", &ibl::ProbeMapping::direction, "position"_a,
+             "Unit direction seen at a pixel position (x, y), or None where the position holds no direction.")
+        .def(
+            "direction",
+            [](const ibl::ProbeMapping& map, const py::array_t<double, py::array::c_style | py::array::forcecast>& p) {
+                if (p.ndim() != 2 || p.shape(1) != 2)
+                    throw ibl::Error("positions need shape (N, 2), got " + std::to_string(p.ndim()) + " dimensions");
+                const py::ssize_t n = p.shape(0);
+                py::array_t<double> out({n, py::ssize_t(3)});
+                const double* in = p.data();
+                double* dst = out.mutable_data();
+                py::gil_scoped_release release;
+                for (py::ssize_t i = 0; i < n; ++i) {
+                    const auto d = map.direction({in[2 * i], in[2 * i + 1]});
+                    for (int k = 0; k < 3; ++k) dst[3 * i + k] = d ? (*d)[k] : std::numeric_limits<double>::quiet_NaN();
+                }
+                return out;
+            },
+            "positions"_a, "Directions at an (N, 2) array of positions, as an (N, 3) array; NaN rows where a "
+                           "position holds no direction.")
+        .def("position", &ibl::ProbeMapping::position, "direction"_a,
+             "The pixel position (x, y) that sees a direction (any non-zero length).")
+        .def(
+            "position",
+            [](const ibl::ProbeMapping& map, const py::array_t<double, py::array::c_style | py::array::forcecast>& d) {
+                if (d.ndim() != 2 || d.shape(1) != 3)
+                    throw ibl::Error("directions need shape (N, 3), got " + std::to_string(d.ndim()) + " dimensions");
+                const py::ssize_t n = d.shape(0);
+                py::array_t<double> out({n, py::ssize_t(2)});
+                const double* in = d.data();
+                double* dst = out.mutable_data();
+                py::gil_scoped_release release;
+                for (py::ssize_t i = 0; i < n; ++i) {
+                    const auto p = map.position({in[3 * i], in[3 * i + 1], in[3 * i + 2]});
+                    dst[2 * i] = p.x;
+                    dst[2 * i + 1] = p.y;
+                }
+                return out;
+            },
+            "directions"_a, "Positions seeing an (N, 3) array of directions, as an (N, 2) array.")
+        .def(
+            "solid_angles",
+            [](const ibl::ProbeMapping& map) {
+                std::vector<double> sa;
+                {
+                    py::gil_scoped_release release;
+                    sa = map.solid_angles();
+                }
+                return to_array(std::move(sa), {map.height(), map.width()});
+            },
+            "The solid angle (sr) each pixel covers, as a (height, width) array; 0 where a pixel holds no "
+            "direction. Sums to 4 pi.")
+        .def("valid", &ibl::ProbeMapping::valid, "position"_a,
+             "True when a position lies in the pixel grid and holds a direction.");
+}
+
+void bind_probe(py::module_& m) {
+    py::class_<ibl::Probe>(m, "Probe", R"doc(
+A light probe: linear RGB radiance over the sphere of directions, its layout, and where it sits
+in the world (right-handed, +Y up): d_world = R_y(rotation) R_y(file convention) d_layout.
+Every sum over a probe is weighted by the pixels' solid angles.)doc")
+        .def(py::init([](const ibl::Image& radiance, const EnumOrName<ibl::ProbeLayout>& layout,
+                         double rotation, std::string name) {
+                 const auto l = to_layout(layout);
+                 py::gil_scoped_release release;
+                 return ibl::Probe(radiance, l, rotation, std::move(name));
+             }),
+             "radiance"_a, "layout"_a, "rotation"_a = 0.0, "name"_a = "probe",
+             "A probe from a 3-channel linear RGB image. The checks of Probe.load apply; `name` is used in "
+             "messages.")
+        .def_static(
+            "load",
+            [](const std::filesystem::path& path, const std::optional<EnumOrName<ibl::ProbeLayout>>& layout,
+               double rotation) {
+                ibl::ProbeLoadOptions options;
+                if (layout) options.layout = to_layout(*layout);
+                options.rotation_degrees = rotation;
+                py::gil_scoped_release release;
+                return ibl::Probe::load(path, options);
+            },
+            "path"_a, "layout"_a = py::none(), "rotation"_a = 0.0, R"doc(
+Loads a probe file. `layout` (a ProbeLayout or its name) overrides detection from the EXR envmap
+attribute or the aspect ratio; `rotation` turns it about +Y (degrees, counter-clockwise seen from
+above). Raises ibl.Error naming the file for unreadable or truncated files, zero-sized images,
+NaN or infinite pixels, a layout the size cannot hold, or a probe black everywhere. Negative
+pixels are set to zero with a warning.)doc")
+        .def_static(
+            "from_array",
+            [](const py::array_t<float, py::array::c_style | py::array::forcecast>& array,
+               const std::optional<EnumOrName<ibl::ProbeLayout>>& layout, double rotation, std::string name) {
+                ibl::Image image = image_from_array(array);
+                const auto l = layout ? to_layout(*layout) : ibl::detect_layout(image.width(), image.height(), "", name);
+                py::gil_scoped_release release;
+                return ibl::Probe(std::move(image), l, rotation, std::move(name));
+            },
+            "array"_a, "layout"_a = py::none(), "rotation"_a = 0.0, "name"_a = "probe",
+            "A probe holding a copy of a (height, width, 3) array of linear RGB radiance. Without a layout it "
+            "is chosen from the aspect ratio.")
+        .def_property_readonly(
+            "radiance", [](py::object self) { return image_view(self.cast<const ibl::Probe&>().radiance(), self, false); },
+            "The radiance as a read-only (height, width, 3) float32 numpy view (no copy; it keeps the probe "
+            "alive). Read-only because the probe has checked its pixels once; make a new probe to change them.")
+        .def_property_readonly("mapping", &ibl::Probe::mapping, py::return_value_policy::reference_internal,
+                               "The layout's pixel <-> direction maps (in the layout's frame).")
+        .def_property_readonly("layout", &ibl::Probe::layout, "The layout.")
+        .def_property_readonly("width", &ibl::Probe::width, "Width in pixels.")
+        .def_property_readonly("height", &ibl::Probe::height, "Height in pixels.")
+        .def_property_readonly(
+            "path",
+            [](const ibl::Probe& p) -> std::optional<std::filesystem::path> {
+                if (p.path().empty()) return std::nullopt;
+                return p.path();
+            },
+            "The file the probe was loaded from, or None for a probe made in memory.")
+        .def_property_readonly("name", &ibl::Probe::name, "The name used in messages.")
+        .def_property("rotation_degrees", &ibl::Probe::rotation_degrees, &ibl::Probe::set_rotation_degrees,
+                      "Rotation about +Y in degrees, counter-clockwise seen from above.")
+        .def_property_readonly("convention_degrees", &ibl::Probe::convention_degrees,
+                               "The fixed turn about +Y from the file's orientation convention to ours (180 for "
+                               "OpenEXR lat-long envmaps, 0 otherwise).")
+        .def("to_world", [](const ibl::Probe& p) { return matrix_array(p.to_world()); },
+             "Layout frame -> world frame as a (3, 3) numpy matrix M: d_world = M @ d_layout.")
+        .def("from_world", [](const ibl::Probe& p) { return matrix_array(p.from_world()); },
+             "World frame -> layout frame as a (3, 3) numpy matrix.")
+        .def_property_readonly(
+            "solid_angles",
+            [](py::object self) {
+                const auto& p = self.cast<const ibl::Probe&>();
+                return readonly_view(p.solid_angles().data(), {p.height(), p.width()}, self);
+            },
+            "Solid angle (sr) of every pixel as a read-only (height, width) numpy view; 0 outside the "
+            "layout's valid region.")
+        .def("pixel_direction", &ibl::Probe::pixel_direction, "x"_a, "y"_a,
+             "World direction through the centre of pixel (x, y), or None outside the valid region.")
+        .def("pixel_position", &ibl::Probe::pixel_position, "direction"_a,
+             "Continuous pixel position (x, y) that sees a world direction.")
+        .def("radiance_at", &ibl::Probe::radiance_at, "direction"_a,
+             "Radiance (RGB) arriving from a world direction, bilinearly interpolated.")
+        .def(
+            "resampled",
+            [](const ibl::Probe& p, const EnumOrName<ibl::ProbeLayout>& layout, int width, int height,
+               int oversampling) {
+                const auto l = to_layout(layout);
+                py::gil_scoped_release release;
+                return p.resampled(l, width, height, oversampling);
+            },
+            "layout"_a, "width"_a, "height"_a, "oversampling"_a = 2,
+            "The same environment in another layout and size; each target pixel averages oversampling^2 "
+            "bilinear lookups. The world orientation is kept (the rotation carried over, the file convention "
+            "baked in).")
+        .def("total_power", &ibl::Probe::total_power, py::call_guard<py::gil_scoped_release>(),
+             "Sum of L dw over the sphere (RGB); divide by 4 pi for the mean radiance.")
+        .def("__repr__", [](const ibl::Probe& p) {
+            return "<ibl.Probe '" + p.name() + "' " + std::string(ibl::layout_name(p.layout())) + " " +
+                   std::to_string(p.width()) + "x" + std::to_string(p.height()) + ">";
+        });
+
+    py::class_<ibl::ProbeStatistics>(m, "ProbeStatistics", R"doc(
+The figures a user asks of a probe before lighting with it. Every mean and sum is weighted by
+solid angle and taken over the layout's valid pixels; luminance is Rec.709 Y.)doc")
+        .def_readonly("width", &ibl::ProbeStatistics::width, "Width in pixels.")
+        .def_readonly("height", &ibl::ProbeStatistics::height, "Height in pixels.")
+        .def_readonly("layout", &ibl::ProbeStatistics::layout, "The layout.")
+        .def_readonly("valid_pixels", &ibl::ProbeStatistics::valid_pixels, "Pixels that hold a direction.")
+        .def_readonly("min_luminance", &ibl::ProbeStatistics::min_luminance, "Smallest luminance.")
+        .def_readonly("min_positive_luminance", &ibl::ProbeStatistics::min_positive_luminance,
+                      "Smallest luminance above zero.")
+        .def_readonly("max_luminance", &ibl::ProbeStatistics::max_luminance, "Largest luminance.")
+        .def_readonly("mean_luminance", &ibl::ProbeStatistics::mean_luminance,
+                      "Luminance of the solid-angle-weighted mean radiance.")
+        .def_readonly("dynamic_range_stops", &ibl::ProbeStatistics::dynamic_range_stops,
+                      "log2(max / smallest positive luminance).")
+        .def_readonly("robust_dynamic_range_stops", &ibl::ProbeStatistics::robust_dynamic_range_stops,
+                      "log2(P99.9 / P0.1) of the positive luminances.")
+        .def_readonly("total_power", &ibl::ProbeStatistics::total_power, "Sum of L dw, RGB.")
+        .def_readonly("total_luminous_power", &ibl::ProbeStatistics::total_luminous_power, "Sum of Y dw.")
+        .def_readonly("brightest_direction", &ibl::ProbeStatistics::brightest_direction,
+                      "World direction of the brightest region's energy centroid (the sun, a window, a lamp).")
+        .def_readonly("brightest_share", &ibl::ProbeStatistics::brightest_share,
+                      "The brightest region's share of the total luminous power, in [0, 1].")
+        .def_readonly("brightest_solid_angle", &ibl::ProbeStatistics::brightest_solid_angle,
+                      "The brightest region's solid angle (sr).")
+        .def("__repr__", [](const ibl::ProbeStatistics& s) {
+            return "<ibl.ProbeStatistics " + std::to_string(s.width) + "x" + std::to_string(s.height) + " " +
+                   std::string(ibl::layout_name(s.layout)) + ", max luminance " + std::to_string(s.max_luminance) +
+                   ", brightest " + vec_repr(s.brightest_direction) + ">";
+        });
+
+    m.def("compute_statistics", &ibl::compute_statistics, "probe"_a, py::call_guard<py::gil_scoped_release>(),
+          "The ProbeStatistics of a probe.");
+}
+
+// --- lights ------------------------------------------------------------------------------------
+
+void bind_lights(py::module_& m) {
+    py::class_<ibl::SphericalHarmonics9>(m, "SphericalHarmonics9", R"doc(
+Nine real spherical-harmonic coefficients (bands 0-2) of an RGB function on the sphere, in the
+order (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2), with the basis of
+Ramamoorthi & Hanrahan 2001.)doc")
+        .def(py::init<>(), "All coefficients zero.")
+        .def_readwrite("coefficients", &ibl::SphericalHarmonics9::coefficients,
+                       "The nine RGB coefficients, a list of 9 (r, g, b) tuples (a copy; assign a new list to "
+                       "change them).")
+        .def_static("basis", &ibl::SphericalHarmonics9::basis, "n"_a, "The nine basis functions at unit direction n.")
+        .def("add", &ibl::SphericalHarmonics9::add, "direction"_a, "radiance_times_solid_angle"_a,
+             "Adds radiance arriving from a unit direction over a solid angle (their product, RGB).")
+        .def("irradiance", &ibl::SphericalHarmonics9::irradiance, "n"_a,
+             "Irradiance (RGB) at a surface with unit normal n from the radiance the coefficients project.")
+        .def(py::self += py::self)
+        .def(py::self -= py::self);
+
+    py::class_<ibl::LatLongRect>(m, "LatLongRect",
+                                 "A rectangle of the lat-long parameterisation in the world frame: u across, v "
+                                 "down from +Y, both in [0, 1]. Median cut's regions are such.")
+        .def(py::init([](double u0, double v0, double u1, double v1) { return ibl::LatLongRect{u0, v0, u1, v1}; }),
+             "u0"_a = 0.0, "v0"_a = 0.0, "u1"_a = 1.0, "v1"_a = 1.0)
+        .def_readwrite("u0", &ibl::LatLongRect::u0)
+        .def_readwrite("v0", &ibl::LatLongRect::v0)
+        .def_readwrite("u1", &ibl::LatLongRect::u1)
+        .def_readwrite("v1", &ibl::LatLongRect::v1)
+        .def("__repr__", [](const ibl::LatLongRect& r) {
+            return py::str("LatLongRect(u0={}, v0={}, u1={}, v1={})").format(r.u0, r.v0, r.u1, r.v1).cast<std::string>();
+        });
+
+    py::class_<ibl::Light>(m, "Light", "One light found in a probe: a distant source in a world direction.")
+        .def(py::init([](const glm::dvec3& direction, const glm::dvec3& irradiance, double solid_angle,
+                         std::vector<ibl::LatLongRect> region) {
+                 return ibl::Light{direction, irradiance, solid_angle, std::move(region)};
+             }),
+             "direction"_a = glm::dvec3(0.0, 1.0, 0.0), "irradiance"_a = glm::dvec3(0.0), "solid_angle"_a = 0.0,
+             "region"_a = std::vector<ibl::LatLongRect>{})
+        .def_readwrite("direction", &ibl::Light::direction, "Unit world direction towards the light.")
+        .def_readwrite("irradiance", &ibl::Light::irradiance,
+                       "Sum of L dw over the pixels it stands for (RGB): the irradiance it gives a surface facing "
+                       "it, a directional light's colour.")
+        .def_readwrite("solid_angle", &ibl::Light::solid_angle, "Solid angle (sr) of the region it stands for.")
+        .def_readwrite("region", &ibl::Light::region,
+                       "Its region as lat-long rectangles (median cut), or an empty list when the region is the "
+                       "pixels closer to it than to any other light.")
+        .def("__repr__", [](const ibl::Light& l) {
+            return "Light(direction=" + vec_repr(l.direction) + ", irradiance=" + vec_repr(l.irradiance) +
+                   ", solid_angle=" + py::repr(py::float_(l.solid_angle)).cast<std::string>() + ")";
+        });
+
+    py::class_<ibl::LightSet>(m, "LightSet", R"doc(
+Lights found in a probe, the residual ambient they leave (nine SH coefficients) and where they
+came from. Irradiance at normal n is sum(max(0, n.l) E_l) + residual.irradiance(n). Lists and
+dicts read from its fields are copies: assign a new one to change a field.)doc")
+        .def(py::init<>(), "An empty light set.")
+        .def_readwrite("lights", &ibl::LightSet::lights, "The lights (a list of Light).")
+        .def_readwrite("residual", &ibl::LightSet::residual,
+                       "The part of the probe the lights do not carry: SH(probe) - SH(lights).")
+        .def_readwrite("method", &ibl::LightSet::method, "\"brightest\", \"median-cut\" or \"lloyd\".")
+        .def_readwrite("parameters", &ibl::LightSet::parameters, "The method's parameters (a dict of floats).")
+        .def_readwrite("probe_file", &ibl::LightSet::probe_file, "The probe's file (empty for a probe made in memory).")
+        .def_readwrite("probe_sha256", &ibl::LightSet::probe_sha256, "SHA-256 of the probe file's bytes, or empty.")
+        .def_readwrite("probe_layout", &ibl::LightSet::probe_layout, "The probe's layout.")
+        .def_readwrite("probe_width", &ibl::LightSet::probe_width, "The probe's width in pixels.")
+        .def_readwrite("probe_height", &ibl::LightSet::probe_height, "The probe's height in pixels.")
+        .def_readwrite("probe_rotation_degrees", &ibl::LightSet::probe_rotation_degrees,
+                       "The probe's rotation about +Y (degrees).")
+        .def("light_power", &ibl::LightSet::light_power, "Total irradiance the lights carry (sum of E_l, RGB).")
+        .def("irradiance", &ibl::LightSet::irradiance, "n"_a,
+             "Irradiance (RGB) at unit normal n: the lights (clamped cosine) plus the residual.")
+        .def("to_json", &ibl::light_set_to_json, "The set as JSON text (schema in docs/light-set.md).")
+        .def_static("from_json", &ibl::light_set_from_json, "text"_a, "what"_a = "JSON",
+                    "A set from JSON text written by to_json. Raises ibl.Error naming `what` and the field.")
+        .def("save", &ibl::save_light_set, "path"_a, py::call_guard<py::gil_scoped_release>(),
+             "Writes the set as JSON, atomically. Raises ibl.Error naming the file.")
+        .def_static("load", &ibl::load_light_set, "path"_a, py::call_guard<py::gil_scoped_release>(),
+                    "Reads a set written by save. Raises ibl.Error naming the file and the field.")
+        .def("__len__", [](const ibl::LightSet& s) { return s.lights.size(); })
+        .def("__repr__", [](const ibl::LightSet& s) {
+            return "<ibl.LightSet " + std::to_string(s.lights.size()) + " lights (" + s.method + ")>";
+        });
+
+    py::enum_<ibl::LightMethod>(m, "LightMethod", "How lights are chosen from a probe.")
+        .value("Brightest", ibl::LightMethod::Brightest,
+               "The first paper's method: the N pixels of largest luminance, optionally no two closer than a "
+               "separation angle.")
+        .value("MedianCut", ibl::LightMethod::MedianCut,
+               "Debevec 2005: 2^k regions of equal energy, a light at each region's energy centroid.")
+        .value("Lloyd", ibl::LightMethod::Lloyd,
+               "Kollig & Keller 2003: importance-placed sites relaxed by Lloyd's algorithm on the sphere.");
+    m.def("method_name", [](ibl::LightMethod method) { return std::string(ibl::method_name(method)); }, "method"_a,
+          "\"brightest\", \"median-cut\" or \"lloyd\".");
+    m.def("parse_method", [](const std::string& name) { return ibl::parse_method(name); }, "name"_a,
+          "The method a name stands for. Raises ibl.Error listing the valid names.");
+    m.def("default_light_count", &ibl::default_light_count, "method"_a,
+          "The count a method uses when asked for 0 lights (49 brightest, 64 median cut and Lloyd).");
+
+    py::class_<ibl::ExtractionOptions>(m, "ExtractionOptions", "Options of extract_lights.")
+        .def(py::init<>())
+        .def_property(
+            "method", [](const ibl::ExtractionOptions& o) { return o.method; },
+            [](ibl::ExtractionOptions& o, const EnumOrName<ibl::LightMethod>& m) { o.method = to_method(m); },
+            "The method (a LightMethod, or its name when set).")
+        .def_readwrite("count", &ibl::ExtractionOptions::count,
+                       "Number of lights; 0 picks the method's default. Median cut needs a power of two.")
+        .def_readwrite("separation_degrees", &ibl::ExtractionOptions::separation_degrees,
+                       "Brightest only: minimum angle between two lights; 0 keeps raw brightest pixels.")
+        .def_readwrite("iterations", &ibl::ExtractionOptions::iterations, "Lloyd only: relaxation iterations.")
+        .def_readwrite("working_width", &ibl::ExtractionOptions::working_width,
+                       "Width of the lat-long image median cut and Lloyd work on (0: the probe's own, at least "
+                       "256).");
+
+    m.def("extract_lights", &ibl::extract_lights, "probe"_a, "options"_a, py::call_guard<py::gil_scoped_release>(),
+          "Finds lights in a probe and the residual ambient they leave.");
+    m.def(
+        "extract_lights",
+        [](const ibl::Probe& probe, const EnumOrName<ibl::LightMethod>& method, int count, double separation_degrees,
+           int iterations, int working_width) {
+            ibl::ExtractionOptions options;
+            options.method = to_method(method);
+            options.count = count;
+            options.separation_degrees = separation_degrees;
+            options.iterations = iterations;
+            options.working_width = working_width;
+            py::gil_scoped_release release;
+            return ibl::extract_lights(probe, options);
+        },
+        "probe"_a, "method"_a = "median-cut", "count"_a = 0, "separation_degrees"_a = 0.0, "iterations"_a = 20,
+        "working_width"_a = 0, R"doc(
+Finds lights in a probe and the residual ambient they leave, returning a LightSet. `method` is a
+LightMethod or its name ("brightest", "median-cut", "lloyd"); see ExtractionOptions for the rest.
+Raises ibl.Error for invalid options (a count below 1, a median cut count that is not a power of
+two); a count above the pixels that can hold a light is clamped with a warning.)doc");
+
+    m.def("probe_irradiance", &ibl::probe_irradiance, "probe"_a, "n"_a, py::call_guard<py::gil_scoped_release>(),
+          "Irradiance (RGB) at unit normal n by direct integration of the probe: sum of L max(0, n.d) dw.");
+    m.def("project_probe", &ibl::project_probe, "probe"_a, py::call_guard<py::gil_scoped_release>(),
+          "Projection of the probe's radiance onto nine spherical harmonics.");
+    m.def(
+        "sphere_normals",
+        [](int count) {
+            const auto normals = ibl::sphere_normals(count);
+            py::array_t<double> a({py::ssize_t(normals.size()), py::ssize_t(3)});
+            std::memcpy(a.mutable_data(), normals.data(), normals.size() * sizeof(glm::dvec3));
+            return a;
+        },
+        "count"_a, "`count` unit normals spread evenly over the sphere (a Fibonacci lattice), as a (count, 3) array.");
+
+    py::class_<ibl::IrradianceError>(m, "IrradianceError",
+                                     "How well a light set reproduces a probe's irradiance over a set of normals "
+                                     "(luminance; relative to the probe's, floored at 1% of its largest).")
+        .def_readonly("mean_relative", &ibl::IrradianceError::mean_relative, "Mean relative error.")
+        .def_readonly("rms_relative", &ibl::IrradianceError::rms_relative, "Root-mean-square relative error.")
+        .def_readonly("max_relative", &ibl::IrradianceError::max_relative, "Largest relative error.")
+        .def_readonly("normals", &ibl::IrradianceError::normals, "Number of normals compared.")
+        .def("__repr__", [](const ibl::IrradianceError& e) {
+            return py::str("<ibl.IrradianceError mean {:.4f}, rms {:.4f}, max {:.4f} over {} normals>")
+                .format(e.mean_relative, e.rms_relative, e.max_relative, e.normals)
+                .cast<std::string>();
+        });
+    m.def(
+        "irradiance_error",
+        [](const ibl::Probe& probe, const ibl::LightSet& lights,
+           const py::array_t<double, py::array::c_style | py::array::forcecast>& normals) {
+            if (normals.ndim() != 2 || normals.shape(1) != 3)
+                throw ibl::Error("normals need shape (N, 3), got " + std::to_string(normals.ndim()) + " dimensions");
+            std::vector<glm::dvec3> n(std::size_t(normals.shape(0)));
+            std::memcpy(n.data(), normals.data(), n.size() * sizeof(glm::dvec3));
+            py::gil_scoped_release release;
+            return ibl::irradiance_error(probe, lights, n);
+        },
+        "probe"_a, "lights"_a, "normals"_a,
+        "Compares a light set's irradiance with the probe's (direct integration) over an (N, 3) array of unit "
+        "normals, such as sphere_normals(256).");
+}
+
+// --- light rigs and previews -------------------------------------------------------------------
+
+void bind_rig(py::module_& m) {
+    py::enum_<ibl::LightPlacement>(m, "LightPlacement", "Where the first paper puts a probe's lights around a model.")
+        .value("Directional", ibl::LightPlacement::Directional, "Infinitely far: directional lights.")
+        .value("Sphere", ibl::LightPlacement::Sphere, "Point lights on a sphere around the scene.")
+        .value("Hemisphere", ibl::LightPlacement::Hemisphere,
+               "Point lights on the upper hemisphere; lights below the horizon fold into the ambient.")
+        .value("Box", ibl::LightPlacement::Box, "Point lights where their directions leave a box around the scene.");
+    m.def("placement_name", [](ibl::LightPlacement p) { return std::string(ibl::placement_name(p)); }, "placement"_a,
+          "\"directional\", \"sphere\", \"hemisphere\" or \"box\".");
+    m.def("parse_placement", [](const std::string& name) { return ibl::parse_placement(name); }, "name"_a,
+          "The placement a name stands for. Raises ibl.Error listing the valid names.");
+
+    py::class_<ibl::Bounds>(m, "Bounds", "Axis-aligned bounds of a scene, in metres.")
+        .def(py::init([](const glm::dvec3& min, const glm::dvec3& max) { return ibl::Bounds{min, max}; }),
+             "min"_a = glm::dvec3(-1.0), "max"_a = glm::dvec3(1.0))
+        .def_readwrite("min", &ibl::Bounds::min, "Smallest corner.")
+        .def_readwrite("max", &ibl::Bounds::max, "Largest corner.")
+        .def("center", &ibl::Bounds::center, "The centre of the box.")
+        .def("__repr__", [](const ibl::Bounds& b) {
+            return "Bounds(min=" + vec_repr(b.min) + ", max=" + vec_repr(b.max) + ")";
+        });
+
+    py::class_<ibl::PlacedLight>(m, "PlacedLight", "A light placed in the world, ready for a renderer.")
+        .def(py::init<>())
+        .def_readwrite("directional", &ibl::PlacedLight::directional, "True for a directional light.")
+        .def_readwrite("direction", &ibl::PlacedLight::direction, "Unit direction towards the light.")
+        .def_readwrite("position", &ibl::PlacedLight::position, "Position (point lights only).")
+        .def_readwrite("intensity", &ibl::PlacedLight::intensity,
+                       "Directional: irradiance at normal incidence (RGB). Point: radiant intensity I = E r^2, so "
+                       "the irradiance at the rig's centre equals the source light's.")
+        .def("__repr__", [](const ibl::PlacedLight& l) {
+            return std::string(l.directional ? "<ibl.PlacedLight directional " + vec_repr(l.direction)
+                                             : "<ibl.PlacedLight point at " + vec_repr(l.position)) +
+                   ", intensity " + vec_repr(l.intensity) + ">";
+        });
+
+    py::class_<ibl::LightRig>(m, "LightRig", "Placed lights plus the ambient a renderer adds once.")
+        .def(py::init<>())
+        .def_readwrite("placement", &ibl::LightRig::placement, "How the lights were placed.")
+        .def_readwrite("center", &ibl::LightRig::center, "The centre the lights surround.")
+        .def_readwrite("radius", &ibl::LightRig::radius, "Distance of the lights from the centre.")
+        .def_readwrite("lights", &ibl::LightRig::lights, "The placed lights (a list; a copy).")
+        .def_readwrite("ambient", &ibl::LightRig::ambient, "The ambient, as nine SH coefficients.")
+        .def("__len__", [](const ibl::LightRig& r) { return r.lights.size(); })
+        .def("__repr__", [](const ibl::LightRig& r) {
+            return "<ibl.LightRig " + std::to_string(r.lights.size()) + " lights, " +
+                   std::string(ibl::placement_name(r.placement)) + ">";
+        });
+
+    py::class_<ibl::RigOptions>(m, "RigOptions", "Options of place_lights.")
+        .def(py::init<>())
+        .def_property(
+            "placement", [](const ibl::RigOptions& o) { return o.placement; },
+            [](ibl::RigOptions& o, const EnumOrName<ibl::LightPlacement>& p) { o.placement = to_placement(p); },
+            "Where the lights go (a LightPlacement, or its name when set).")
+        .def_readwrite("radius_factor", &ibl::RigOptions::radius_factor,
+                       "Distance of the lights from the bounds' centre, as a multiple of the half-diagonal.");
+
+    m.def("place_lights", &ibl::place_lights, "lights"_a, "bounds"_a, "options"_a,
+          "Places a light set around bounds, returning a LightRig.");
+    m.def(
+        "place_lights",
+        [](const ibl::LightSet& set, const ibl::Bounds& bounds, const EnumOrName<ibl::LightPlacement>& placement,
+           double radius_factor) {
+            return ibl::place_lights(set, bounds, ibl::RigOptions{to_placement(placement), radius_factor});
+        },
+        "lights"_a, "bounds"_a, "placement"_a = "directional", "radius_factor"_a = 2.0,
+        "Places a light set around bounds (placement a LightPlacement or its name), returning a LightRig. Raises "
+        "ibl.Error for a radius factor below 1 or empty bounds.");
+
+    m.def("draw_light_preview", &ibl::draw_light_preview, "probe"_a, "lights"_a, "width"_a = 1024,
+          py::call_guard<py::gil_scoped_release>(),
+          "The probe as a tone-mapped lat-long image in world orientation, each light's region outlined and each "
+          "light marked by a cross sized by its share of the energy. Returns an sRGB-encoded Image in [0, 1].");
+    m.def("write_light_preview", &ibl::write_light_preview, "probe"_a, "lights"_a, "path"_a, "width"_a = 1024,
+          py::call_guard<py::gil_scoped_release>(),
+          "draw_light_preview written to a PNG (or any display format), atomically.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_ibl, m) {
+    m.doc() = "libibl's C++ API: light probes, light extraction, light rigs (use it through the package ibl).";
+    m.attr("__version__") = IBL_VERSION;
+    bind_errors(m);
+    bind_images(m);
+    bind_layouts(m);
+    bind_probe(m);
+    bind_lights(m);
+    bind_rig(m);
+}

@@ -1,0 +1,18 @@
+#pragma once
+// The whole public API of libibl.
+#include "ibl/error.hpp"
+#include "ibl/file_hash.hpp"
+#include "ibl/image.hpp"
+#include "ibl/image_io.hpp"
+#include "ibl/irradiance.hpp"
+#include "ibl/light_extraction.hpp"
+#include "ibl/light_preview.hpp"
+#include "ibl/light_rig.hpp"
+#include "ibl/light_set.hpp"
+#include "ibl/log.hpp"
+#include "ibl/parallel.hpp"
+#include "ibl/probe.hpp"
+#include "ibl/probe_layout.hpp"
+#include "ibl/probe_mapping.hpp"
+#include "ibl/probe_stats.hpp"
+#include "ibl/spherical_harmonics.hpp"

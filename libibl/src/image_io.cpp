@@ -1,0 +1,121 @@
+#include "ibl/image_io.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+#include <OpenImageIO/imageio.h>
+
+#include "ibl/color.hpp"
+#include "ibl/error.hpp"
+#include "ibl/log.hpp"
+
+namespace ibl {
+
+namespace {
+
+std::string quoted(const std::filesystem::path& path) { return path.string(); }
+
+std::string oiio_message(const std::string& message) {
+    std::string m = message.empty() ? std::string("unknown OpenImageIO error") : message;
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+    return m;
+}
+
+bool is_integer_format(OIIO::TypeDesc type) {
+    return type.basetype != OIIO::TypeDesc::FLOAT && type.basetype != OIIO::TypeDesc::HALF &&
+           type.basetype != OIIO::TypeDesc::DOUBLE;
+}
+
+// Formats that store 8-bit display values; everything else receives floats.
+bool is_display_format(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp" ||
+           ext == ".gif" || ext == ".webp";
+}
+
+}  // namespace
+
+ImageFile read_image(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw Error(quoted(path) + ": no such file");
+    if (std::filesystem::is_directory(path, ec)) throw Error(quoted(path) + ": is a directory, not an image");
+
+    auto input = OIIO::ImageInput::open(path.string());
+    if (!input) throw Error(quoted(path) + ": cannot read image: " + oiio_message(OIIO::geterror()));
+    const OIIO::ImageSpec spec = input->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw Error(quoted(path) + ": image has no pixels (" + std::to_string(spec.width) + "x" +
+                    std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) + " channels)");
+    if (spec.depth > 1) throw Error(quoted(path) + ": volume images are not supported");
+
+    // Colour is RGB; grey stays one channel; alpha is dropped (a probe's alpha carries no light).
+    const int channels = spec.nchannels >= 3 ? 3 : 1;
+    ImageFile file;
+    file.image = Image(spec.width, spec.height, channels);
+    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()))
+        throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
+                    oiio_message(input->geterror()));
+    if (input->has_error())
+        throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
+                    oiio_message(input->geterror()));
+    file.texture_format = spec.get_string_attribute("textureformat");
+
+    const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
+    if (is_integer_format(spec.format) && colorspace != "Linear" && colorspace != "linear") {
+        float* p = file.image.data();
+        const std::size_t n = file.image.pixel_count() * std::size_t(channels);
+        for (std::size_t i = 0; i < n; ++i) p[i] = float(srgb_to_linear(std::clamp(double(p[i]), 0.0, 1.0)));
+        file.linearised_from_srgb = true;
+        warn(quoted(path) + ": " + std::to_string(spec.format.size() * 8) +
+             "-bit image read as sRGB and linearised; an HDR file (.hdr, .exr) carries the real light levels");
+    }
+    return file;
+}
+
+void write_image(const Image& image, const std::filesystem::path& path, ImageEncoding encoding) {
+    if (image.empty()) throw Error(quoted(path) + ": cannot write an empty image");
+    auto output = OIIO::ImageOutput::create(path.string());
+    if (!output)
+        throw Error(quoted(path) + ": no image writer for this file type: " + oiio_message(OIIO::geterror()));
+
+    const bool display = is_display_format(path);
+    OIIO::ImageSpec spec(image.width(), image.height(), image.channels(),
+                         display ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+    spec.attribute("oiio:ColorSpace", encoding == ImageEncoding::Srgb || display ? "sRGB" : "Linear");
+
+    const float* pixels = image.data();
+    std::vector<float> encoded;
+    if (encoding == ImageEncoding::Srgb) {
+        const std::size_t n = image.pixel_count() * std::size_t(image.channels());
+        encoded.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double v = std::isfinite(pixels[i]) ? std::clamp(double(pixels[i]), 0.0, 1.0) : 0.0;
+            encoded[i] = float(linear_to_srgb(v));
+        }
+        pixels = encoded.data();
+    }
+
+    // Write beside the target and rename over it: readers never see a partial file.
+    std::filesystem::path temp = path;
+    temp += ".tmp-" + std::to_string(::getpid());
+    bool ok = output->open(temp.string(), spec) &&
+              output->write_image(OIIO::TypeDesc::FLOAT, pixels) && output->close();
+    if (!ok) {
+        const std::string why = oiio_message(output->geterror());
+        std::error_code ec;
+        std::filesystem::remove(temp, ec);
+        throw Error(quoted(path) + ": cannot write image: " + why);
+    }
+    std::error_code ec;
+    std::filesystem::rename(temp, path, ec);
+    if (ec) {
+        std::filesystem::remove(temp, ec);
+        throw Error(quoted(path) + ": cannot write image: " + ec.message());
+    }
+}
+
+}  // namespace ibl

@@ -1,0 +1,32 @@
+#!/bin/sh
+# Installs every Debian 12 package libibl needs to build, test and run, then builds it.
+# Idempotent; run as root. Usage: scripts/setup.sh [build-dir]   (default: build)
+set -eu
+cd "$(dirname "$0")/.."
+
+PACKAGES="
+  cmake ninja-build g++ pkg-config
+  libopenimageio-dev openimageio-tools libopenexr-dev
+  libglm-dev nlohmann-json3-dev libssl-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  libgtest-dev
+  blender-data pfstools
+"
+
+missing=""
+for p in $PACKAGES; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "libibl setup: installing$missing"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  # shellcheck disable=SC2086
+  apt-get install -y -qq --no-install-recommends $missing
+fi
+
+BUILD_DIR="${1:-build}"
+BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}"
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
+      -DPython3_EXECUTABLE=/usr/bin/python3 ${IBL_CMAKE_ARGS:-}
+cmake --build "$BUILD_DIR" --parallel "$(nproc)"

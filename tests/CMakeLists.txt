@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+
+# Every tests/cpp/test_*.cpp is one GoogleTest file of the single test binary.
+file(GLOB IBL_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
+add_executable(ibl_tests ${IBL_CPP_TESTS} cpp/test_data.cpp)
+target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main)
+target_include_directories(ibl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_compile_definitions(ibl_tests PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+include(GoogleTest)
+gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(IBL_BUILD_PYTHON)
+  # The Python suite runs against the freshly built package in the build tree.
+  add_test(NAME pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${IBL_PYTHON_BUILD_DIR};IBL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 1200)
+endif()

@@ -1,0 +1,28 @@
+#pragma once
+// Where tests find real data nobody here made: ../shared/data (or $IBL_DATA_DIR) and the probes of
+// Debian's blender-data package.
+#include <filesystem>
+#include <string>
+
+namespace ibl::test {
+
+/// $IBL_DATA_DIR, or ../shared/data beside the source tree.
+std::filesystem::path data_dir();
+
+/// A file under data_dir(). When it is missing the calling test is skipped, unless $CI is "true",
+/// where a missing file fails the test: CI must never pass by testing nothing.
+std::filesystem::path data_file(const std::string& relative);
+
+/// The eight CC0 lat-long probes of blender-data (city, courtyard, forest, interior, night,
+/// studio, sunrise, sunset), same skip/fail rule.
+std::filesystem::path blender_probe(const std::string& name);
+
+/// A fresh empty directory for a test's outputs.
+std::filesystem::path scratch_dir(const std::string& test_name);
+
+}  // namespace ibl::test
+
+/// Resolves a data path or returns from the test (skipped or failed, as above).
+#define IBL_REQUIRE_FILE(var, expr)                     \
+    const std::filesystem::path var = (expr);           \
+    if (var.empty()) return
