@@ -1,4 +1,7 @@
-find_package(OpenImageIO REQUIRED CONFIG)
+# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4 even without OpenCV installed, which
+# CMake refuses; its pkg-config file has no such defect.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(glm REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
@@ -39,7 +42,7 @@ target_compile_options(ibl PRIVATE -Wall -Wextra -Wpedantic)
 # glm is part of the public API (directions and colours are glm vectors).
 target_link_libraries(ibl
   PUBLIC glm::glm
-  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
+  PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
 
 install(TARGETS ibl EXPORT iblTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

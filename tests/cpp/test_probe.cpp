@@ -317,3 +317,23 @@ TEST(Probe, AgreesWithPfspanoramicOnARealProbe) {
     // A quarter turn apart the same measure is large: agreement above is not an accident.
     EXPECT_GT(block_difference(128), 5 * difference);
 }
+
+TEST(Probe, MirrorBallAgreesWithPfspanoramic) {
+    IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/rnl_probe.hdr"));
+    if (std::system("command -v pfspanoramic >/dev/null 2>&1") != 0) {
+        if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "pfstools missing in CI";
+        GTEST_SKIP() << "pfspanoramic not installed";
+    }
+    const auto dir = ibl::test::scratch_dir("pfspanoramic_ball");
+    const auto ball_path = dir / "rnl_ball.pfm";
+    const std::string cmd = "pfsin '" + path.string() + "' | pfspanoramic angular+mirrorball -w 600 -o 2 -i | pfsout '" +
+                            ball_path.string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Probe angular = Probe::load(path);
+    const Probe ball = Probe::load(ball_path, {ProbeLayout::MirrorBall, 0.0, false});
+    EXPECT_GT(log_luminance_correlation(angular, ball), 0.95);
+    EXPECT_LT(mean_relative_difference(angular, ball), 0.15);  // the ball's rim blurs the back
+    Probe turned = ball;
+    turned.set_rotation_degrees(180.0);
+    EXPECT_LT(log_luminance_correlation(angular, turned), 0.6);
+}
