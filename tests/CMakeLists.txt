@@ -17,3 +17,9 @@ if(IBL_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${IBL_PYTHON_BUILD_DIR};IBL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 1200)
 endif()
+
+# find_package(ibl) from an installed copy, in a project of its own.
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 300)
