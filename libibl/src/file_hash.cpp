@@ -22,6 +22,8 @@ struct DigestContextDeleter {
 }  // namespace
 
 std::string sha256_file(const std::filesystem::path& path) {
+    if (std::error_code ignored; std::filesystem::is_directory(path, ignored))
+        throw Error(path.string() + ": is a directory, not a file to hash");
     std::ifstream file(path, std::ios::binary);
     if (!file)
         throw Error(path.string() + ": cannot open for hashing: " + std::strerror(errno));

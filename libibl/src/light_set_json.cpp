@@ -1,5 +1,6 @@
 // Light sets as JSON files; the schema is docs/light-set.md. Numbers are written by nlohmann's
 // shortest round-trip formatting, so a saved set loads back bit for bit.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -224,16 +225,51 @@ LightSet from_json(const Json& doc, const JsonReader& in) {
     return set;
 }
 
+// Indented like dump(2), except that an array of plain values (a direction, a colour, a region
+// rectangle) stays on one line: a file of 64 lights then reads one light in a few lines.
+void write_readable(const Json& value, int indent, std::string& out) {
+    const auto is_plain = [](const Json& v) { return v.is_primitive(); };
+    const std::string inner(std::size_t(indent + 2), ' ');
+    if (value.is_array() && std::all_of(value.begin(), value.end(), is_plain)) {
+        out += '[';
+        for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + value[i].dump();
+        out += ']';
+    } else if (value.is_array()) {
+        out += "[\n";
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            out += inner;
+            write_readable(value[i], indent + 2, out);
+            out += i + 1 < value.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + ']';
+    } else if (value.is_object() && !value.empty()) {
+        out += "{\n";
+        std::size_t i = 0;
+        for (const auto& [key, member] : value.items()) {
+            out += inner + Json(key).dump() + ": ";
+            write_readable(member, indent + 2, out);
+            out += ++i < value.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + '}';
+    } else {
+        out += value.dump();
+    }
+}
+
 }  // namespace
 
-std::string light_set_to_json(const LightSet& set) { return to_json(set).dump(2) + "\n"; }
+std::string light_set_to_json(const LightSet& set) {
+    std::string text;
+    write_readable(to_json(set), 0, text);
+    return text + "\n";
+}
 
 LightSet light_set_from_json(const std::string& text, const std::string& what) {
     const JsonReader in(what);
     Json doc;
     try {
         doc = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse errors, and numbers beyond a double's range
         in.fail("", std::string("not valid JSON: ") + e.what());
     }
     return from_json(doc, in);

@@ -90,8 +90,6 @@ double face_rect_solid_angle(double s0, double t0, double s1, double t1) {
     return F(s1, t1) - F(s0, t1) - F(s1, t0) + F(s0, t0);
 }
 
-bool is_disc(ProbeLayout layout) { return layout == ProbeLayout::Angular || layout == ProbeLayout::MirrorBall; }
-
 // Angle from -Z at disc radius r, and the solid angle per unit disc area dω/dA there.
 double disc_theta(ProbeLayout layout, double r) {
     return layout == ProbeLayout::Angular ? pi * r : 2.0 * std::asin(std::min(r, 1.0));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -84,7 +85,7 @@ BrightestRegion find_brightest_region(const Probe& latlong) {
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) lum[std::size_t(y) * width + x] = pixel_luminance(latlong.radiance(), x, y);
 
-    // About a degree and a half at any resolution.
+    // A box about two degrees wide, three pixels at the least.
     const int radius = std::max(1, width / 512);
     const std::vector<double> blurred = box_blur(lum, width, height, radius);
     const auto peak_index = std::size_t(std::max_element(blurred.begin(), blurred.end()) - blurred.begin());
@@ -157,7 +158,8 @@ ProbeStatistics compute_statistics(const Probe& probe) {
     std::vector<float> positive;
     positive.reserve(radiance.pixel_count());
     double covered_solid_angle = 0.0;
-    double min_luminance = INFINITY, min_positive = INFINITY, max_luminance = 0.0;
+    constexpr double infinity = std::numeric_limits<double>::infinity();
+    double min_luminance = infinity, min_positive = infinity, max_luminance = 0.0;
     for (int y = 0; y < probe.height(); ++y)
         for (int x = 0; x < probe.width(); ++x) {
             const double d_omega = solid_angles[std::size_t(y) * probe.width() + x];

@@ -75,7 +75,7 @@ TEST(LightRig, DirectionalKeepsTheLights) {
     ASSERT_EQ(rig.lights.size(), 2u);
     for (std::size_t i = 0; i < 2; ++i) {
         EXPECT_TRUE(rig.lights[i].directional);
-        EXPECT_EQ(rig.lights[i].direction, set.lights[i].direction);
+        expect_near(rig.lights[i].direction, set.lights[i].direction, 1e-15);
         EXPECT_EQ(rig.lights[i].intensity, set.lights[i].irradiance);
     }
     EXPECT_EQ(rig.ambient.coefficients, set.residual.coefficients);

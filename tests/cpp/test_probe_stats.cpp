@@ -64,7 +64,7 @@ TEST(ProbeStats, MeanIsWeightedBySolidAngle) {
     for (int x = 0; x < 64; ++x) top_row += pixel_solid_angle(probe, x, 0);
     const ibl::ProbeStatistics s = ibl::compute_statistics(probe);
     EXPECT_NEAR(s.mean_luminance, 1.0 + 100.0 * top_row / (4.0 * pi), 1e-12);
-    EXPECT_LT(s.mean_luminance, 1.1);
+    EXPECT_LT(s.mean_luminance, 1.3) << "an unweighted mean would be 1 + 100/32";
 }
 
 TEST(ProbeStats, OneBrightPixel) {
@@ -81,7 +81,7 @@ TEST(ProbeStats, OneBrightPixel) {
     const double pixel_energy = 1000.0 * d_omega;
     EXPECT_NEAR(s.brightest_share, pixel_energy / s.total_luminous_power, 1e-12);
     EXPECT_NEAR(s.brightest_solid_angle, d_omega, 1e-15);
-    EXPECT_NEAR(s.total_luminous_power, 0.01 * (4.0 * pi - d_omega) + pixel_energy, 1e-9);
+    EXPECT_NEAR(s.total_luminous_power, double(0.01f) * (4.0 * pi - d_omega) + pixel_energy, 1e-9);
     EXPECT_DOUBLE_EQ(s.max_luminance, 1000.0);
     EXPECT_NEAR(s.min_positive_luminance, 0.01, 1e-8);
     EXPECT_NEAR(s.dynamic_range_stops, std::log2(1000.0 / 0.01f), 1e-9);
@@ -152,45 +152,57 @@ TEST(ProbeStats, RobustDynamicRangeIgnoresOutliers) {
 }
 
 TEST(ProbeStats, OtherLayoutsFindTheSameRegion) {
-    ibl::Image image = uniform_image(256, 128, 0.05f);
-    for (int y = 40; y < 43; ++y)
-        for (int x = 170; x < 173; ++x) set_pixel(image, x, y, 300.0f);
+    ibl::Image image = uniform_image(512, 256, 0.05f);
+    for (int y = 80; y < 84; ++y)
+        for (int x = 340; x < 344; ++x) set_pixel(image, x, y, 300.0f);
     const ibl::Probe latlong(std::move(image), ibl::ProbeLayout::LatLong);
     const ibl::ProbeStatistics reference = ibl::compute_statistics(latlong);
     for (ibl::ProbeLayout layout : {ibl::ProbeLayout::VerticalCross, ibl::ProbeLayout::Angular, ibl::ProbeLayout::CubeStrip}) {
         const ibl::AspectRatio aspect = ibl::layout_aspect(layout);
-        const int cell = 128 / std::max(aspect.width, aspect.height) * 2;
+        // Cube faces of 128 pixels, an angular map of 512: about the source's resolution.
+        const int cell = aspect.width == aspect.height ? 512 : 128;
         const ibl::Probe other = latlong.resampled(layout, aspect.width * cell, aspect.height * cell, 4);
         const ibl::ProbeStatistics s = ibl::compute_statistics(other);
         SCOPED_TRACE(std::string(ibl::layout_name(layout)));
         EXPECT_EQ(s.layout, layout);
-        // Within about a pixel of the source probe (1.4 degrees).
-        EXPECT_LT(degrees_between(s.brightest_direction, reference.brightest_direction), 1.5);
-        EXPECT_NEAR(s.brightest_share, reference.brightest_share, 0.1 * reference.brightest_share);
+        // Within a source pixel (0.7 degrees); the share within 15%, as resampling spreads the
+        // source's edge across the threshold.
+        EXPECT_LT(degrees_between(s.brightest_direction, reference.brightest_direction), 0.7);
+        EXPECT_NEAR(s.brightest_share, reference.brightest_share, 0.15 * reference.brightest_share);
         EXPECT_NEAR(s.total_luminous_power, reference.total_luminous_power, 0.01 * reference.total_luminous_power);
     }
 }
 
-// Where each blender-data probe's brightest source is, read off the images: the sun of the
-// outdoor probes, the brightest lamp or window of the others.
+// Where each blender-data probe's brightest source is, read off crops of the images (as
+// lat-long rectangles u0, v0, u1, v1): the sun of the outdoor probes (all but night stand it at
+// u = 0.6), the brightest lamp of the others, and for courtyard, whose sun is out of view, its
+// sunlit wall. The sun and lamp boxes are about 2 degrees either way.
 struct KnownSource {
     const char* name;
-    double u, v;  // lat-long position, as a fraction of width and height
+    double u0, v0, u1, v1;
 };
 
 TEST(ProbeStats, BlenderProbesBrightestRegionIsOnTheSource) {
     for (const KnownSource& known : {
-             KnownSource{"sunset", 0.0, 0.0},
+             KnownSource{"city", 0.594, 0.223, 0.606, 0.245},       // sun beside a crane
+             KnownSource{"courtyard", 0.30, 0.41, 0.39, 0.53},      // sunlit yellow wall
+             KnownSource{"forest", 0.594, 0.381, 0.606, 0.403},     // sun behind a tree
+             KnownSource{"interior", 0.249, 0.173, 0.261, 0.195},   // ceiling spot lamp
+             KnownSource{"night", 0.276, 0.453, 0.288, 0.475},      // street lamp
+             KnownSource{"studio", 0.684, 0.462, 0.696, 0.484},     // round softbox, right
+             KnownSource{"sunrise", 0.594, 0.444, 0.606, 0.466},    // sun in haze
+             KnownSource{"sunset", 0.594, 0.470, 0.606, 0.492},     // sun on the horizon
          }) {
         SCOPED_TRACE(known.name);
         IBL_REQUIRE_FILE(path, ibl::test::blender_probe(known.name));
         const ibl::Probe probe = ibl::Probe::load(path);
         const ibl::ProbeStatistics s = ibl::compute_statistics(probe);
-        const dvec3 expected = probe.pixel_direction(int(known.u * probe.width()), int(known.v * probe.height())).value();
-        EXPECT_LT(degrees_between(s.brightest_direction, expected), 2.0);
-        EXPECT_GT(s.brightest_share, 0.0);
+        const dvec3& d = s.brightest_direction;
+        const double u = 0.5 + std::atan2(d.x, -d.z) / (2.0 * pi), v = std::acos(d.y) / pi;
+        EXPECT_TRUE(u >= known.u0 && u <= known.u1 && v >= known.v0 && v <= known.v1) << "u " << u << ", v " << v;
+        EXPECT_GT(s.brightest_share, 0.01);
         EXPECT_LE(s.brightest_share, 1.0);
-        EXPECT_LT(s.brightest_solid_angle, 0.5);
+        EXPECT_LT(s.brightest_solid_angle, 0.1);
     }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // The whole public API of libibl.
+#include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/file_hash.hpp"
 #include "ibl/image.hpp"
