@@ -155,7 +155,8 @@ void bind_errors(py::module_& m) {
         "image linearised from sRGB). Filter them with the warnings module.",
         PyExc_UserWarning, nullptr);
     if (!g_warning_type) throw py::error_already_set();
-    m.attr("IblWarning") = py::reinterpret_borrow<py::object>(g_warning_type);  // g_warning_type keeps its own reference
+    // The module borrows the class; g_warning_type keeps its own reference for the handler.
+    m.attr("IblWarning") = py::reinterpret_borrow<py::object>(g_warning_type);
 
     ibl::set_warning_handler(python_warning_handler);
     // Restore the default (stderr) handler before the interpreter goes away, so a late warning
@@ -205,7 +206,8 @@ image alive.)doc")
                    std::to_string(image.channels()) + ">";
         });
 
-    py::class_<ibl::ImageFile>(m, "ImageFile", "An image read from a file, with the facts about the file later stages need.")
+    py::class_<ibl::ImageFile>(m, "ImageFile",
+                               "An image read from a file, with the facts about the file later stages need.")
         .def_readwrite("image", &ibl::ImageFile::image, "The pixels, linear float.")
         .def_readwrite("texture_format", &ibl::ImageFile::texture_format,
                        "OpenImageIO's \"textureformat\" (from OpenEXR's envmap attribute), or empty.")
@@ -362,17 +364,18 @@ Every sum over a probe is weighted by the pixels' solid angles.)doc")
         .def_static(
             "load",
             [](const std::filesystem::path& path, const std::optional<EnumOrName<ibl::ProbeLayout>>& layout,
-               double rotation) {
+               double rotation, bool flip_vertical) {
                 ibl::ProbeLoadOptions options;
                 if (layout) options.layout = to_layout(*layout);
                 options.rotation_degrees = rotation;
+                options.flip_vertical = flip_vertical;
                 py::gil_scoped_release release;
                 return ibl::Probe::load(path, options);
             },
-            "path"_a, "layout"_a = py::none(), "rotation"_a = 0.0, R"doc(
+            "path"_a, "layout"_a = py::none(), "rotation"_a = 0.0, "flip_vertical"_a = false, R"doc(
 Loads a probe file. `layout` (a ProbeLayout or its name) overrides detection from the EXR envmap
 attribute or the aspect ratio; `rotation` turns it about +Y (degrees, counter-clockwise seen from
-above). Raises ibl.Error naming the file for unreadable or truncated files, zero-sized images,
+above); `flip_vertical` reads a file stored bottom row first (pbrt-v2's grace_latlong.exr). Raises ibl.Error naming the file for unreadable or truncated files, zero-sized images,
 NaN or infinite pixels, a layout the size cannot hold, or a probe black everywhere. Negative
 pixels are set to zero with a warning.)doc")
         .def_static(
@@ -380,7 +383,8 @@ pixels are set to zero with a warning.)doc")
             [](const py::array_t<float, py::array::c_style | py::array::forcecast>& array,
                const std::optional<EnumOrName<ibl::ProbeLayout>>& layout, double rotation, std::string name) {
                 ibl::Image image = image_from_array(array);
-                const auto l = layout ? to_layout(*layout) : ibl::detect_layout(image.width(), image.height(), "", name);
+                const auto l =
+                    layout ? to_layout(*layout) : ibl::detect_layout(image.width(), image.height(), "", name);
                 py::gil_scoped_release release;
                 return ibl::Probe(std::move(image), l, rotation, std::move(name));
             },
@@ -388,7 +392,8 @@ pixels are set to zero with a warning.)doc")
             "A probe holding a copy of a (height, width, 3) array of linear RGB radiance. Without a layout it "
             "is chosen from the aspect ratio.")
         .def_property_readonly(
-            "radiance", [](py::object self) { return image_view(self.cast<const ibl::Probe&>().radiance(), self, false); },
+            "radiance",
+            [](py::object self) { return image_view(self.cast<const ibl::Probe&>().radiance(), self, false); },
             "The radiance as a read-only (height, width, 3) float32 numpy view (no copy; it keeps the probe "
             "alive). Read-only because the probe has checked its pixels once; make a new probe to change them.")
         .def_property_readonly("mapping", &ibl::Probe::mapping, py::return_value_policy::reference_internal,
@@ -510,7 +515,9 @@ Ramamoorthi & Hanrahan 2001.)doc")
         .def_readwrite("u1", &ibl::LatLongRect::u1)
         .def_readwrite("v1", &ibl::LatLongRect::v1)
         .def("__repr__", [](const ibl::LatLongRect& r) {
-            return py::str("LatLongRect(u0={}, v0={}, u1={}, v1={})").format(r.u0, r.v0, r.u1, r.v1).cast<std::string>();
+            return py::str("LatLongRect(u0={}, v0={}, u1={}, v1={})")
+                .format(r.u0, r.v0, r.u1, r.v1)
+                .cast<std::string>();
         });
 
     py::class_<ibl::Light>(m, "Light", "One light found in a probe: a distant source in a world direction.")

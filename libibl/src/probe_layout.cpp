@@ -65,7 +65,7 @@ AspectRatio layout_aspect(ProbeLayout layout) noexcept {
 void check_layout_size(ProbeLayout layout, int width, int height, const std::string& what) {
     if (fits(layout, width, height)) return;
     const AspectRatio a = layout_aspect(layout);
-    throw Error(what + ": a " + std::string(layout_name(layout)) + " probe must be " +
+    throw Error(what + ": " + std::string(layout_name(layout)) + " probes must be " +
                 std::to_string(a.width) + ":" + std::to_string(a.height) + " (whole pixels a cell), but the image is " +
                 size_text(width, height));
 }

@@ -46,7 +46,8 @@ def test_lights_writes_json_and_preview(run_cli, blender_probe, tmp_path):
     assert "extracting 64 lights (median-cut)" in result.stderr
     lights = ibl.LightSet.load(json_path)
     assert len(lights) == 64 and lights.method == "median-cut"
-    preview = ibl.read_image(preview_path).image
+    with pytest.warns(ibl.IblWarning, match="sRGB"):  # a PNG is a display image
+        preview = ibl.read_image(preview_path).image
     assert preview.width > 0 and preview.height > 0
 
 
@@ -66,10 +67,12 @@ def test_resample(run_cli, blender_probe, tmp_path):
 
 
 def test_demo(run_cli, blender_probe, tmp_path):
-    blender_probe("sunset")
+    blender_probe("sunrise")  # the demo's probe
     result = run_cli("demo", "--out", tmp_path / "demo")
     assert result.returncode == 0, result.stderr
-    assert len(ibl.LightSet.load(tmp_path / "demo" / "lights.json")) == 64
+    lights = ibl.LightSet.load(tmp_path / "demo" / "lights.json")
+    # Asked for 64; the sunrise sun is a few pixels, where median cut stops early (with a warning).
+    assert lights.method == "median-cut" and 0 < len(lights) <= 64
     assert (tmp_path / "demo" / "lights.png").stat().st_size > 0
     assert str(tmp_path / "demo" / "lights.png") in result.stdout
 
@@ -108,3 +111,20 @@ def test_warnings_print_as_one_line(run_cli, tmp_path):
     result = run_cli("info", path)
     assert result.returncode == 0, result.stderr
     assert "ibl: warning:" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_flip_vertical_reads_a_bottom_up_probe(run_cli, data_file, tmp_path):
+    # pbrt-v2's grace_latlong.exr stores its bottom row first; flipped, its strongest light is the
+    # one Debevec's vertical cross of the same cathedral has.
+    def strongest(*args):
+        out = tmp_path / "lights.json"
+        result = run_cli("lights", *args, "--method", "brightest", "--count", "1", "--json", out)
+        assert result.returncode == 0, result.stderr
+        return np.array(json.loads(out.read_text())["lights"][0]["direction"])
+
+    cross = strongest(data_file("probes/grace_cross.hdr"))
+    flipped = strongest(data_file("probes/grace_latlong.exr"), "--flip-vertical")
+    unflipped = strongest(data_file("probes/grace_latlong.exr"))
+    degrees = lambda a, b: np.degrees(np.arccos(np.clip(np.dot(a, b), -1, 1)))
+    assert degrees(cross, flipped) < 1.5
+    assert degrees(cross, unflipped) > 20

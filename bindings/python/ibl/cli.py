@@ -24,9 +24,9 @@ from typing import Sequence
 
 import ibl
 
-# Blender's sunset probe (Debian's blender-data, which scripts/setup.sh installs): of the eight
-# it has the most concentrated sun (`python3 -m ibl info` on each), a clear job for median cut.
-DEMO_PROBE = "/usr/share/blender/datafiles/studiolights/world/sunset.exr"
+# Blender's sunrise probe (Debian's blender-data, which scripts/setup.sh installs): of the eight
+# it has the clearest sun (`python3 -m ibl info`: 53% of the energy from 0.001% of the sphere).
+DEMO_PROBE = "/usr/share/blender/datafiles/studiolights/world/sunrise.exr"
 
 LAYOUT_NAMES = [ibl.layout_name(layout) for layout in ibl.all_layouts()]
 METHOD_NAMES = [ibl.method_name(method) for method in ibl.LightMethod.__members__.values()]
@@ -53,9 +53,10 @@ def format_rgb(v: Sequence[float]) -> str:
     return "(" + ", ".join(f"{c:.4g}" for c in v) + ")"
 
 
-def load_probe(path: str, layout: str | None = None, rotation: float = 0.0) -> ibl.Probe:
-    stage(f"loading {path}...")
-    return ibl.Probe.load(path, layout=layout, rotation=rotation)
+def load_probe(args: argparse.Namespace) -> ibl.Probe:
+    stage(f"loading {args.probe}...")
+    return ibl.Probe.load(args.probe, layout=args.layout, rotation=args.rotation,
+                          flip_vertical=args.flip_vertical)
 
 
 # --- info ------------------------------------------------------------------------------------------
@@ -118,7 +119,7 @@ def print_facts(facts: dict) -> None:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    probe = load_probe(args.probe, args.layout, args.rotation)
+    probe = load_probe(args)
     facts = probe_facts(probe, ibl.compute_statistics(probe))
     if args.json:
         print(json.dumps(facts, indent=2))
@@ -145,8 +146,9 @@ def extract(probe: ibl.Probe, method: str, options: dict) -> tuple[ibl.LightSet,
     return lights, time.perf_counter() - start
 
 
-def print_lights(probe: ibl.Probe, lights: ibl.LightSet) -> None:
-    """One line per light, strongest first (the strongest few when there are many)."""
+def print_lights(probe: ibl.Probe, lights: ibl.LightSet, normals) -> None:
+    """One line per light, strongest first (the strongest few when there are many), the residual and
+    the irradiance error over `normals`."""
     probe_y = ibl.luminance(probe.total_power())
     ranked = sorted(lights.lights, key=lambda light: ibl.luminance(light.irradiance), reverse=True)
     carried = sum(ibl.luminance(light.irradiance) for light in ranked)
@@ -154,7 +156,7 @@ def print_lights(probe: ibl.Probe, lights: ibl.LightSet) -> None:
           f" luminous power")
     print(f"{'#':>4} {'azim':>7} {'elev':>6}  {'direction':<24}  {'irradiance (RGB)':<30} {'share':>6}"
           f"  solid angle")
-    shown = ranked if len(ranked) <= SHOWN_LIGHTS else ranked[:SHOWN_LIGHTS]
+    shown = ranked[:SHOWN_LIGHTS]
     for i, light in enumerate(shown, 1):
         azimuth, elevation = azimuth_elevation(light.direction)
         share = ibl.luminance(light.irradiance) / probe_y
@@ -164,6 +166,7 @@ def print_lights(probe: ibl.Probe, lights: ibl.LightSet) -> None:
         rest = sum(ibl.luminance(light.irradiance) for light in ranked[len(shown):])
         print(f"     ... and {len(ranked) - len(shown)} weaker lights ({100 * rest / probe_y:.1f}% of the power)")
     print(f"residual ambient  irradiance facing up {format_rgb(lights.residual.irradiance((0.0, 1.0, 0.0)))}")
+    print(f"irradiance error over {len(normals)} normals: {format_error(ibl.irradiance_error(probe, lights, normals))}")
 
 
 def format_error(error: ibl.IrradianceError) -> str:
@@ -207,12 +210,11 @@ def write_outputs(probe: ibl.Probe, lights: ibl.LightSet, json_path: str | None,
 def cmd_lights(args: argparse.Namespace) -> int:
     if args.threads is not None:
         ibl.set_thread_count(args.threads)
-    probe = load_probe(args.probe, args.layout, args.rotation)
+    probe = load_probe(args)
     options = extraction_options(args)
     lights, seconds = extract(probe, args.method, options)
-    print_lights(probe, lights)
     normals = ibl.sphere_normals(ERROR_NORMALS)
-    print(f"irradiance error over {ERROR_NORMALS} normals: {format_error(ibl.irradiance_error(probe, lights, normals))}")
+    print_lights(probe, lights, normals)
     write_outputs(probe, lights, args.json, args.preview)
     if args.report:
         print_report(probe, options, lights, seconds, normals)
@@ -227,14 +229,14 @@ def cmd_demo(args: argparse.Namespace) -> int:
         raise ibl.Error(f"{DEMO_PROBE}: not found; the demo probe comes with Debian's blender-data "
                         f"(scripts/setup.sh installs it)")
     os.makedirs(args.out, exist_ok=True)
-    print("ibl demo: analysing Blender's sunset probe and extracting 64 lights by median cut")
-    probe = load_probe(DEMO_PROBE)
+    print("ibl demo: analysing Blender's sunrise probe and extracting 64 lights by median cut")
+    stage(f"loading {DEMO_PROBE}...")
+    probe = ibl.Probe.load(DEMO_PROBE)
     print_facts(probe_facts(probe, ibl.compute_statistics(probe)))
     print()
     lights, _ = extract(probe, "median-cut", {"count": 64})
-    print_lights(probe, lights)
     normals = ibl.sphere_normals(ERROR_NORMALS)
-    print(f"irradiance error over {ERROR_NORMALS} normals: {format_error(ibl.irradiance_error(probe, lights, normals))}")
+    print_lights(probe, lights, normals)
     print()
     write_outputs(probe, lights, os.path.join(args.out, "lights.json"), os.path.join(args.out, "lights.png"))
     return 0
@@ -244,7 +246,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_resample(args: argparse.Namespace) -> int:
-    probe = load_probe(args.probe, args.layout, args.rotation)
+    probe = load_probe(args)
     aspect_w, aspect_h = ibl.layout_aspect(ibl.parse_layout(args.to))
     height = args.height or args.width * aspect_h // aspect_w
     stage(f"resampling to {args.to} {args.width}x{height}...")
@@ -257,12 +259,21 @@ def cmd_resample(args: argparse.Namespace) -> int:
 # --- parser and entry point ------------------------------------------------------------------------
 
 
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive whole number, got {text}")
+    return value
+
+
 def add_probe_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("probe", metavar="PROBE", help="probe file (.hdr, .exr, .pfm, .tif, .png, ...)")
     parser.add_argument("--layout", choices=LAYOUT_NAMES,
                         help="the probe's layout (default: from the EXR envmap attribute or the aspect ratio)")
     parser.add_argument("--rotation", type=float, default=0.0, metavar="DEG",
                         help="turn the probe about +Y, counter-clockwise seen from above (degrees)")
+    parser.add_argument("--flip-vertical", action="store_true",
+                        help="the file stores its bottom row first (e.g. pbrt-v2's grace_latlong.exr)")
 
 
 def add_extraction_arguments(parser: argparse.ArgumentParser) -> None:
@@ -314,8 +325,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_probe_arguments(resample)
     resample.add_argument("output", metavar="OUT", help="output file")
     resample.add_argument("--to", required=True, choices=LAYOUT_NAMES, help="target layout")
-    resample.add_argument("--width", type=int, required=True, metavar="W", help="target width")
-    resample.add_argument("--height", type=int, metavar="H",
+    resample.add_argument("--width", type=positive_int, required=True, metavar="W", help="target width")
+    resample.add_argument("--height", type=positive_int, metavar="H",
                           help="target height (default: from the layout's aspect ratio)")
     resample.add_argument("--oversample", type=int, default=2, metavar="N",
                           help="N x N lookups per target pixel (default 2)")
