@@ -17,9 +17,11 @@ using glm::dvec3;
 
 namespace {
 
-Image to_rgb(Image image) {
+Image to_rgb(Image image, const std::string& name) {
+    if (image.empty()) throw Error(name + ": image has no pixels");
     if (image.channels() == 3) return image;
-    if (image.channels() != 1) throw Error("probe images must have 1 or 3 channels");
+    if (image.channels() != 1)
+        throw Error(name + ": probe images need 1 or 3 channels, not " + std::to_string(image.channels()));
     Image rgb(image.width(), image.height(), 3);
     for (std::size_t i = 0; i < image.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c) rgb.data()[3 * i + c] = image.data()[i];
@@ -67,7 +69,7 @@ Probe::Probe(Image radiance, ProbeLayout layout, double rotation_degrees, std::s
 
 Probe::Probe(Image radiance, ProbeLayout layout, double rotation_degrees, double convention_degrees,
              std::string name, std::filesystem::path path)
-    : radiance_(to_rgb(std::move(radiance))),
+    : radiance_(to_rgb(std::move(radiance), name)),
       mapping_((check_layout_size(layout, radiance_.width(), radiance_.height(), name), layout),
                radiance_.width(), radiance_.height()),
       convention_degrees_(convention_degrees),

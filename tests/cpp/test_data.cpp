@@ -13,17 +13,17 @@ bool in_ci() {
     return ci && std::string(ci) == "true";
 }
 
-void report_missing(const std::filesystem::path& p) {
+void report_missing(const std::string& what) {
     if (in_ci()) {
-        ADD_FAILURE() << "test data missing in CI: " << p;
+        ADD_FAILURE() << what << " missing in CI";
         return;
     }
-    GTEST_SKIP() << "test data missing: " << p;
+    GTEST_SKIP() << what << " missing";
 }
 
 std::filesystem::path require(const std::filesystem::path& p) {
     if (std::filesystem::exists(p)) return p;
-    report_missing(p);
+    report_missing("test data " + p.string());
     return {};
 }
 
@@ -38,6 +38,12 @@ std::filesystem::path data_file(const std::string& relative) { return require(da
 
 std::filesystem::path blender_probe(const std::string& name) {
     return require(std::filesystem::path("/usr/share/blender/datafiles/studiolights/world") / (name + ".exr"));
+}
+
+bool require_program(const std::string& program) {
+    if (std::system(("command -v '" + program + "' >/dev/null 2>&1").c_str()) == 0) return true;
+    report_missing("program " + program);
+    return false;
 }
 
 std::filesystem::path scratch_dir(const std::string& test_name) {

@@ -17,6 +17,10 @@ std::filesystem::path data_file(const std::string& relative);
 /// studio, sunrise, sunset), same skip/fail rule.
 std::filesystem::path blender_probe(const std::string& name);
 
+/// True when `program` is on PATH. When it is not, the calling test is skipped, or failed when
+/// $CI is "true" (CI installs every peer tool the tests compare against).
+bool require_program(const std::string& program);
+
 /// A fresh empty directory for a test's outputs.
 std::filesystem::path scratch_dir(const std::string& test_name);
 

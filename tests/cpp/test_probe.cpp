@@ -150,6 +150,13 @@ TEST(Probe, NaNInfiniteAndBlackProbesAreRefusedNegativesClamped) {
               std::string::npos);
 }
 
+TEST(Probe, EmptyImagesAreRefused) {
+    EXPECT_NE(error_of([] { Probe(Image(), ProbeLayout::LatLong, 0.0, "empty.exr"); }).find("empty.exr"),
+              std::string::npos);
+    EXPECT_THROW(Image(0, 10, 3), ibl::Error);
+    EXPECT_THROW(Image(10, 10, 5), ibl::Error);
+}
+
 TEST(Probe, BadFilesGiveErrorsNamingTheFile) {
     const auto dir = ibl::test::scratch_dir("bad_probe_files");
     EXPECT_NE(error_of([&] { Probe::load(dir / "missing.hdr"); }).find("missing.hdr: no such file"), std::string::npos);
@@ -279,10 +286,7 @@ TEST(Probe, AgreesWithPfspanoramicOnARealProbe) {
     // pfstools' pfspanoramic is a peer implementation of the same projections: converting the RNL
     // angular map to lat-long with it and with us must give the same image.
     IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/rnl_probe.hdr"));
-    if (std::system("command -v pfspanoramic >/dev/null 2>&1") != 0) {
-        if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "pfstools missing in CI";
-        GTEST_SKIP() << "pfspanoramic not installed";
-    }
+    if (!ibl::test::require_program("pfspanoramic")) return;
     const auto dir = ibl::test::scratch_dir("pfspanoramic");
     const auto theirs_path = dir / "rnl_pfs_latlong.pfm";
     const std::string cmd = "pfsin '" + path.string() + "' | pfspanoramic angular+polar -w 512 -h 256 -o 3 -i | pfsout '" +
@@ -320,10 +324,7 @@ TEST(Probe, AgreesWithPfspanoramicOnARealProbe) {
 
 TEST(Probe, MirrorBallAgreesWithPfspanoramic) {
     IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/rnl_probe.hdr"));
-    if (std::system("command -v pfspanoramic >/dev/null 2>&1") != 0) {
-        if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "pfstools missing in CI";
-        GTEST_SKIP() << "pfspanoramic not installed";
-    }
+    if (!ibl::test::require_program("pfspanoramic")) return;
     const auto dir = ibl::test::scratch_dir("pfspanoramic_ball");
     const auto ball_path = dir / "rnl_ball.pfm";
     const std::string cmd = "pfsin '" + path.string() + "' | pfspanoramic angular+mirrorball -w 600 -o 2 -i | pfsout '" +
