@@ -13,7 +13,6 @@
 #include <glm/geometric.hpp>
 
 #include "ibl/color.hpp"
-#include "ibl/log.hpp"
 #include "latlong_grid.hpp"
 #include "light_methods.hpp"
 #include "parallel_for.hpp"
@@ -193,8 +192,7 @@ MethodLights median_cut_lights(const Probe& probe, int count, int working_width)
 
     const EnergyTable energy(work.radiance(), grid);
     std::vector<Region> regions{{0, 0, work.width(), work.height()}};
-    bool unsplittable = false;
-    while (int(regions.size()) < count && !unsplittable) {
+    for (int level = std::countr_zero(unsigned(count)); level > 0; --level) {
         std::vector<Region> next;
         next.reserve(2 * regions.size());
         for (const Region& r : regions) {
@@ -202,15 +200,27 @@ MethodLights median_cut_lights(const Probe& probe, int count, int working_width)
                 next.push_back(halves->first);
                 next.push_back(halves->second);
             } else {
-                next.push_back(r);
-                unsplittable = true;
+                next.push_back(r);  // a single pixel (a sun can shrink to one): it stays whole
             }
         }
         regions = std::move(next);
     }
-    if (int(regions.size()) < count)
-        warn("median-cut: single-pixel regions stopped the cut at " + std::to_string(regions.size()) + " of " +
-             std::to_string(count) + " lights in probe '" + probe.name() + "'");
+    // Regions that could not split leave the count short; the most energetic regions that can
+    // split again make it up, so the set still has 2^k lights.
+    while (int(regions.size()) < count) {
+        std::size_t best = 0;
+        double best_energy = -1.0;
+        for (std::size_t k = 0; k < regions.size(); ++k) {
+            const Region& r = regions[k];
+            const double e = energy.sum(r.x0, r.y0, r.x1, r.y1);
+            if (e <= best_energy || (r.x1 - r.x0 < 2 && r.y1 - r.y0 < 2)) continue;
+            best = k, best_energy = e;
+        }
+        if (best_energy < 0.0) break;  // every region is one pixel: count was clamped to the pixels
+        const auto [first, second] = *split(regions[best], energy, work.width(), work.height());
+        regions[best] = first;
+        regions.insert(regions.begin() + std::ptrdiff_t(best) + 1, second);
+    }
 
     const std::vector<RadianceMoments> moments = region_moments(work.radiance(), grid, regions);
     MethodLights result;

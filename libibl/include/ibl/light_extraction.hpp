@@ -37,6 +37,8 @@ struct ExtractionOptions {
     int iterations = 20;
     /// Median cut and Lloyd work on a lat-long image; probes in other layouts, or larger than
     /// this width, are resampled to one this wide (0: the probe's own resolution, at least 256).
+    /// Lloyd relaxes its sites on a grid at most 512 wide whatever this says; its cells keep the
+    /// exact energy of the pixels they gather, so the lights' total is the probe's.
     int working_width = 0;
 };
 
