@@ -7,7 +7,9 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 
-add_library(ibl SHARED
+add_library(ibl SHARED)
+# Probes, statistics, light extraction and light rigs (issue 2).
+target_sources(ibl PRIVATE
   src/error.cpp
   src/log.cpp
   src/parallel.cpp
@@ -29,6 +31,19 @@ add_library(ibl SHARED
   src/light_rig.cpp
   src/light_preview.cpp
   src/file_hash.cpp
+)
+# Tone mapping (issue 4).
+target_sources(ibl PRIVATE
+)
+# Scene import (issue 3).
+target_sources(ibl PRIVATE
+  src/camera.cpp
+)
+# The built-in demo: procedural sky probe and cloister scene (issue 3).
+target_sources(ibl PRIVATE
+)
+# OpenGL: headless context, renderer, shaders (issue 3).
+target_sources(ibl PRIVATE
 )
 add_library(ibl::ibl ALIAS ibl)
 set_target_properties(ibl PROPERTIES

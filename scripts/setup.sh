@@ -10,7 +10,10 @@ PACKAGES="
   libglm-dev nlohmann-json3-dev libssl-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   libgtest-dev
-  blender-data pfstools
+  libassimp-dev assimp-testmodels
+  libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
+  blender-data pfstools pfstmo
+  xvfb
 "
 
 missing=""
