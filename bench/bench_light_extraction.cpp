@@ -1,6 +1,7 @@
 // Light extraction time per method: the eight 1024x512 probes of Debian's blender-data and a
 // synthesised 8192x4096 sky with a sun, on one thread and on all cores. Median of several runs.
-// Prints figures; passes or fails nothing.
+// Prints figures; passes or fails nothing. Arguments, if any, pick the rows to run: each is
+// matched as a substring of "probe method" (e.g. `sky median-cut`, `1024x512 lloyd`).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -60,9 +61,24 @@ double median_ms(const ibl::Probe& probe, const ibl::ExtractionOptions& options,
     return ms[ms.size() / 2];
 }
 
-void bench_probe(const ibl::Probe& probe, const std::string& label, int runs) {
+/// Whether the row "label method" is one the command line asked for (all rows when it names none).
+bool wanted(const std::vector<std::string>& filters, const std::string& row) {
+    if (filters.empty()) return true;
+    return std::any_of(filters.begin(), filters.end(), [&](const std::string& f) {
+        return row.find(f) != std::string::npos;
+    });
+}
+
+bool any_wanted(const std::vector<std::string>& filters, const std::string& label) {
+    for (ibl::LightMethod method : {ibl::LightMethod::Brightest, ibl::LightMethod::MedianCut, ibl::LightMethod::Lloyd})
+        if (wanted(filters, label + " " + std::string(ibl::method_name(method)))) return true;
+    return false;
+}
+
+void bench_probe(const ibl::Probe& probe, const std::string& label, int runs, const std::vector<std::string>& filters) {
     const double mpixels = double(probe.width()) * probe.height() * 1e-6;
     for (ibl::LightMethod method : {ibl::LightMethod::Brightest, ibl::LightMethod::MedianCut, ibl::LightMethod::Lloyd}) {
+        if (!wanted(filters, label + " " + std::string(ibl::method_name(method)))) continue;
         ibl::ExtractionOptions options;
         options.method = method;
         std::printf("%-22s %-11s", label.c_str(), std::string(ibl::method_name(method)).c_str());
@@ -78,18 +94,21 @@ void bench_probe(const ibl::Probe& probe, const std::string& label, int runs) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+    const std::vector<std::string> filters(argv + 1, argv + argc);
     ibl::set_warning_handler([](const std::string&) {});  // negative-pixel notes of real probes
     std::printf("light extraction, default counts (brightest 49, median-cut 64, lloyd 64), median of runs\n");
     const std::filesystem::path dir = "/usr/share/blender/datafiles/studiolights/world";
     for (const char* name : {"city", "courtyard", "forest", "interior", "night", "studio", "sunrise", "sunset"}) {
+        const std::string label = std::string(name) + " 1024x512";
+        if (!any_wanted(filters, label)) continue;
         const std::filesystem::path path = dir / (std::string(name) + ".exr");
         if (!std::filesystem::exists(path)) {
             std::printf("%-22s missing (install blender-data)\n", name);
             continue;
         }
-        bench_probe(ibl::Probe::load(path), std::string(name) + " 1024x512", 7);
+        bench_probe(ibl::Probe::load(path), label, 7, filters);
     }
-    bench_probe(synthetic_sky(8192), "sky 8192x4096", 5);
+    if (any_wanted(filters, "sky 8192x4096")) bench_probe(synthetic_sky(8192), "sky 8192x4096", 5, filters);
     return 0;
 }

@@ -2,6 +2,7 @@
 # CMake refuses; its pkg-config file has no such defect.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(assimp REQUIRED IMPORTED_TARGET assimp)
 find_package(glm REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
@@ -34,17 +35,70 @@ target_sources(ibl PRIVATE
 )
 # Tone mapping (issue 4).
 target_sources(ibl PRIVATE
+  src/tone_mapping.cpp
+  src/tonemap_local.cpp
 )
 # Scene import (issue 3).
 target_sources(ibl PRIVATE
   src/camera.cpp
+  src/scene.cpp
+  src/scene_import.cpp
+  src/texture_loading.cpp
+  src/three_ds_cameras.cpp
 )
+# VRML 2.0 comes through VTK's importer when the build finds VTK (DESIGN.md: VTK enters the core
+# only here). IBL_WITH_VTK=OFF leaves it out even where VTK is installed.
+option(IBL_WITH_VTK "Read VRML 2.0 through VTK when VTK is found" ON)
+if(IBL_WITH_VTK)
+  find_package(VTK 9 QUIET COMPONENTS IOImport RenderingCore FiltersCore CommonCore)
+endif()
+if(VTK_FOUND)
+  target_sources(ibl PRIVATE src/vrml_import.cpp)
+  target_compile_definitions(ibl PRIVATE IBL_HAVE_VTK)
+  target_link_libraries(ibl PRIVATE VTK::IOImport VTK::RenderingCore VTK::FiltersCore VTK::CommonCore)
+  message(STATUS "libibl: VRML import through VTK ${VTK_VERSION}")
+else()
+  message(STATUS "libibl: VTK not found, VRML import left out")
+endif()
 # The built-in demo: procedural sky probe and cloister scene (issue 3).
 target_sources(ibl PRIVATE
+  src/solar_position.cpp
+  src/sky_model.cpp
+  src/demo_geometry.cpp
+  src/procedural_textures.cpp
+  src/demo_scene.cpp
 )
 # OpenGL: headless context, renderer, shaders (issue 3).
+pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(egl REQUIRED IMPORTED_TARGET egl)
+# The GLSL files are embedded into the library, so every front end draws with the same text.
+set(IBL_SHADERS
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/blinn_phong.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/blinn_phong.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/background.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/background.frag)
+set(IBL_SHADER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_source.cpp)
+add_custom_command(OUTPUT ${IBL_SHADER_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${IBL_SHADER_SOURCE} "-DSHADERS=${IBL_SHADERS}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${IBL_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding GLSL shaders"
+  VERBATIM)
 target_sources(ibl PRIVATE
+  src/gl_context.cpp
+  src/gl_name.cpp
+  src/gl_program.cpp
+  src/gl_texture.cpp
+  src/gl_framebuffer.cpp
+  src/gl_mesh.cpp
+  src/mesh_tangents.cpp
+  src/shadow_plan.cpp
+  src/renderer.cpp
+  ${IBL_SHADER_SOURCE}
 )
+set_source_files_properties(${IBL_SHADER_SOURCE} PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(ibl::ibl ALIAS ibl)
 set_target_properties(ibl PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -57,7 +111,7 @@ target_compile_options(ibl PRIVATE -Wall -Wextra -Wpedantic)
 # glm is part of the public API (directions and colours are glm vectors).
 target_link_libraries(ibl
   PUBLIC glm::glm
-  PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
+  PRIVATE PkgConfig::OpenImageIO PkgConfig::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads PkgConfig::epoxy PkgConfig::egl)
 
 install(TARGETS ibl EXPORT iblTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -12,6 +12,14 @@
 #include "ibl/probe.hpp"
 #include "radiance_moments.hpp"
 
+// Hot loops are compiled twice, for AVX2 and for baseline x86-64, and the loader picks one
+// (GCC function multiversioning); the library itself is built for any x86-64.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define IBL_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define IBL_VECTOR_CLONES
+#endif
+
 namespace ibl::detail {
 
 /// A lat-long pixel's direction in the layout frame factors into a column part and a row part,
@@ -26,11 +34,13 @@ public:
         : width_(probe.width()), height_(probe.height()), to_world_(probe.to_world()) {
         const ProbeMapping& m = probe.mapping();
         column_x_.resize(width_), column_z_.resize(width_);
-        x_.resize(width_), z_.resize(width_), xx_.resize(width_), xz_.resize(width_);
+        x3_.resize(3 * std::size_t(width_)), z3_.resize(x3_.size());
+        xx3_.resize(x3_.size()), xz3_.resize(x3_.size());
         for (int i = 0; i < width_; ++i) {
             const glm::dvec3 d = *m.direction({i + 0.5, 0.5 * height_});
             column_x_[i] = d.x, column_z_[i] = d.z;
-            x_[i] = float(d.x), z_[i] = float(d.z), xx_[i] = float(d.x * d.x), xz_[i] = float(d.x * d.z);
+            for (std::size_t k = 3 * std::size_t(i); k < 3 * std::size_t(i) + 3; ++k)
+                x3_[k] = float(d.x), z3_[k] = float(d.z), xx3_[k] = float(d.x * d.x), xz3_[k] = float(d.x * d.z);
         }
         sin_theta_.resize(height_), cos_theta_.resize(height_), solid_angle_.resize(height_);
         for (int j = 0; j < height_; ++j) {
@@ -58,41 +68,43 @@ public:
     }
     /// Adds the radiance moments of pixels [x0, x1) of row j (RGB floats, 3 a pixel) to `sum`,
     /// in the layout frame. Five column sums a channel give every moment of the row segment.
-    /// They run in independent float lanes, which the compiler vectorises (a single running sum
-    /// would be a serial chain it may not reorder), flushed to double every `block` pixels so
-    /// that rounding stays near 1e-6 relative however long the row.
-    void add_row_moments(const float* row, int j, int x0, int x1, RadianceMoments& sum) const noexcept {
-        constexpr int lanes = 8, block = 256;
+    /// The row is read as a flat run of floats R G B R G B …: 8 pixels are 24 floats whose
+    /// channels repeat in the same order every 8 pixels, so 24 independent float lanes (three
+    /// 8-wide vectors) sum each of the five without pulling the channels apart, and the column
+    /// factors are stored once per float for the same reason. A single running sum would be a
+    /// serial chain the compiler may not reorder; the lanes are flushed to double every `block`
+    /// pixels so that rounding stays near 1e-6 relative however long the row. Built for AVX2 as
+    /// well as baseline x86-64 and picked at load time; without FMA contraction (ISO C++ mode)
+    /// both give the same sums.
+    IBL_VECTOR_CLONES void add_row_moments(const float* row, int j, int x0, int x1, RadianceMoments& sum) const noexcept {
+        constexpr int group = 24, block = 256;  // floats per 8 pixels; pixels per flush
         double s[5][3] = {};  // Σ L, Σ L x, Σ L z, Σ L x², Σ L x z
         for (int b0 = x0; b0 < x1; b0 += block) {
-            const int b1 = std::min(x1, b0 + block);
-            float acc[5][3][lanes] = {};
-            int i = b0;
-            for (; i + lanes <= b1; i += lanes)
-                for (int l = 0; l < lanes; ++l) {
-                    const float* p = row + 3 * std::size_t(i + l);
-                    const float x = x_[i + l], z = z_[i + l], xx = xx_[i + l], xz = xz_[i + l];
-                    for (int c = 0; c < 3; ++c) {
-                        acc[0][c][l] += p[c];
-                        acc[1][c][l] += x * p[c];
-                        acc[2][c][l] += z * p[c];
-                        acc[3][c][l] += xx * p[c];
-                        acc[4][c][l] += xz * p[c];
-                    }
+            const int n = 3 * (std::min(x1, b0 + block) - b0);
+            const float* v = row + 3 * std::size_t(b0);
+            const float *x = x3_.data() + 3 * std::size_t(b0), *z = z3_.data() + 3 * std::size_t(b0);
+            const float *xx = xx3_.data() + 3 * std::size_t(b0), *xz = xz3_.data() + 3 * std::size_t(b0);
+            float acc[5][group] = {};  // lane l sums channel l % 3
+            int k = 0;
+            for (; k + group <= n; k += group)
+                for (int l = 0; l < group; ++l) {
+                    const float L = v[k + l];
+                    acc[0][l] += L;
+                    acc[1][l] += L * x[k + l];
+                    acc[2][l] += L * z[k + l];
+                    acc[3][l] += L * xx[k + l];
+                    acc[4][l] += L * xz[k + l];
                 }
-            for (; i < b1; ++i) {
-                const float* p = row + 3 * std::size_t(i);
-                for (int c = 0; c < 3; ++c) {
-                    acc[0][c][0] += p[c];
-                    acc[1][c][0] += x_[i] * p[c];
-                    acc[2][c][0] += z_[i] * p[c];
-                    acc[3][c][0] += xx_[i] * p[c];
-                    acc[4][c][0] += xz_[i] * p[c];
-                }
+            for (; k < n; ++k) {
+                const float L = v[k];
+                acc[0][k % 3] += L;
+                acc[1][k % 3] += L * x[k];
+                acc[2][k % 3] += L * z[k];
+                acc[3][k % 3] += L * xx[k];
+                acc[4][k % 3] += L * xz[k];
             }
-            for (int k = 0; k < 5; ++k)
-                for (int c = 0; c < 3; ++c)
-                    for (int l = 0; l < lanes; ++l) s[k][c] += acc[k][c][l];
+            for (int m = 0; m < 5; ++m)
+                for (int l = 0; l < group; ++l) s[m][l % 3] += acc[m][l];
         }
         const double st = sin_theta_[j], ct = cos_theta_[j], dw = solid_angle_[j];
         for (int c = 0; c < 3; ++c) {
@@ -116,7 +128,7 @@ private:
     glm::dmat3 to_world_;
     double u_shift_ = 0.0;
     std::vector<double> column_x_, column_z_;
-    std::vector<float> x_, z_, xx_, xz_;  // the same, for the vectorised sums
+    std::vector<float> x3_, z3_, xx3_, xz3_;  // the same (and x², x z), once per channel: 3 a column
     std::vector<double> sin_theta_, cos_theta_, solid_angle_;
 };
 

@@ -4,17 +4,20 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
-#include <memory>
+#include <cstdint>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "ibl/color.hpp"
 #include "latlong_grid.hpp"
 #include "light_methods.hpp"
+#include "radiance_moments.hpp"
 #include "parallel_for.hpp"
 
 namespace ibl::detail {
@@ -24,132 +27,277 @@ namespace {
 using glm::dvec3;
 constexpr double pi = std::numbers::pi;
 
-/// Summed-area table of luminance × solid angle: sum(x0, y0, x1, y1) is the energy of pixels
-/// [x0, x1) x [y0, y1) in four lookups. Built in strips of columns, each strip's table summed
-/// on its own (so strips build in parallel) and joined by a per-row offset at lookup instead of
-/// a second pass over the table. The strip width is fixed, so the sums do not depend on the
-/// thread count.
-class EnergyTable {
-public:
-    EnergyTable(const Image& radiance, const LatLongGrid& grid)
-        : width_(radiance.width()), height_(radiance.height()), stride_(std::size_t(width_) + 1),
-          strips_((width_ + strip_width - 1) / strip_width),
-          table_(new double[stride_ * (std::size_t(height_) + 1)]),
-          strip_offset_(std::size_t(strips_) * (height_ + 1), 0.0) {
-        parallel_for(
-            strips_,
-            [&](std::int64_t s0, std::int64_t s1) {
-                for (std::int64_t s = s0; s < s1; ++s) build_strip(radiance, grid, int(s));
-            },
-            1);
-        for (int s = 1; s < strips_; ++s) {
-            const std::size_t last = std::size_t(s) * strip_width;  // last column of strip s-1
-            for (int y = 0; y <= height_; ++y)
-                offset(s, y) = offset(s - 1, y) + table_[std::size_t(y) * stride_ + last];
-        }
-    }
-
-    double sum(int x0, int y0, int x1, int y1) const noexcept {
-        return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
-    }
-
-private:
-    static constexpr int strip_width = 1024;
-
-    void build_strip(const Image& radiance, const LatLongGrid& grid, int s) {
-        const int c0 = s * strip_width, c1 = std::min(width_, c0 + strip_width);
-        std::fill(table_.get() + c0 + 1, table_.get() + c1 + 1, 0.0);
-        for (int y = 0; y < height_; ++y) {
-            const float* p = radiance.pixel(0, y);
-            const double dw = grid.solid_angle(y);
-            const double* above = table_.get() + std::size_t(y) * stride_;
-            double* row = table_.get() + std::size_t(y + 1) * stride_;
-            double run = 0.0;
-            for (int x = c0; x < c1; ++x) {
-                run += luminance(p[3 * x], p[3 * x + 1], p[3 * x + 2]) * dw;
-                row[x + 1] = above[x + 1] + run;
-            }
-        }
-    }
-
-    double& offset(int s, int y) noexcept { return strip_offset_[std::size_t(s) * (height_ + 1) + y]; }
-
-    double at(int x, int y) const noexcept {
-        if (x == 0) return 0.0;
-        const int s = (x - 1) / strip_width;
-        return table_[std::size_t(y) * stride_ + x] + strip_offset_[std::size_t(s) * (height_ + 1) + y];
-    }
-
-    int width_, height_;
-    std::size_t stride_;
-    int strips_;
-    std::unique_ptr<double[]> table_;  // uninitialised: every entry read is written first
-    std::vector<double> strip_offset_;
-};
-
 struct Region {
     int x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1)
 };
 
-/// The boundary b in (lo, hi) whose prefix energy is nearest half of the whole; energy(b) must be
-/// non-decreasing. Binary search for the first boundary reaching half, then the nearer of it and
-/// its predecessor.
-template <class Energy>
-int halving_boundary(int lo, int hi, double half, Energy energy) {
-    int first = lo + 1, last = hi - 1;
-    while (first < last) {
-        const int mid = first + (last - first) / 2;
-        if (energy(mid) >= half) last = mid;
-        else first = mid + 1;
+/// How a run of pixels [lo, hi) of one side of the image meets the grid of `tile` pixels: the
+/// grid lines k0..k1 that fall inside it (whole cells between them) and the ragged ends outside
+/// them, [lo, line(k0)) and [line(k1), hi); when no line falls inside, the whole run is one end.
+struct Span {
+    static constexpr int tile = 32;
+    int k0, k1;
+    int ends[2][2];
+
+    Span(int lo, int hi, int n) noexcept {
+        const int lines = (n + tile - 1) / tile;
+        k0 = (lo + tile - 1) / tile, k1 = hi == n ? lines : hi / tile;
+        if (k0 <= k1) ends[0][0] = lo, ends[0][1] = line(k0, n), ends[1][0] = line(k1, n), ends[1][1] = hi;
+        else k0 = k1 = 0, ends[0][0] = lo, ends[0][1] = hi, ends[1][0] = ends[1][1] = hi;
     }
-    if (first > lo + 1 && half - energy(first - 1) < energy(first) - half) return first - 1;
-    return first;
+    /// Grid line k along a side of n pixels (the last cell may be short).
+    static int line(int k, int n) noexcept { return std::min(k * tile, n); }
+};
+
+/// Energies (Σ Y dω) of a region's columns and rows: all a split asks. Debevec's summed-area
+/// table would give any rectangle in four lookups, but at 8 bytes a pixel its first writing cost
+/// more than the rest of the cut on large probes. Here one pass over the image fills two small
+/// tables on a grid of Span::tile pixels: each column's energy over all bands (of `tile` rows)
+/// above each band line, and each row's energy over all tiles (of `tile` columns) left of each
+/// tile line. A region's column then sums its whole bands from the first table and reads only
+/// its ragged ends (rows off the band lines) from the image; a whole tile of columns takes those
+/// ends from the second table. Rows likewise, the other way round. Sums are in double in an
+/// order fixed by the region, so cuts do not depend on the thread count.
+///
+/// The same pass sums the radiance moments of every cell of `moment_tile` columns by one band,
+/// so that the lights' moments need read again only the cells a region boundary crosses, not
+/// the whole image (which costs as much to read as everything else together).
+class EnergyIndex {
+public:
+    EnergyIndex(const Image& radiance, const LatLongGrid& grid)
+        : radiance_(radiance), grid_(grid), width_(radiance.width()), height_(radiance.height()),
+          bands_((height_ + Span::tile - 1) / Span::tile), tiles_((width_ + Span::tile - 1) / Span::tile),
+          moment_tiles_((width_ + moment_tile - 1) / moment_tile), band_prefix_(std::size_t(bands_ + 1) * width_, 0.0),
+          tile_prefix_(std::size_t(height_) * (tiles_ + 1), 0.0), moments_(std::size_t(bands_) * moment_tiles_) {
+        parallel_for(
+            bands_,
+            [&](std::int64_t b0, std::int64_t b1) {
+                std::vector<double> energy(width_);
+                for (std::int64_t b = b0; b < b1; ++b) fill_band(int(b), energy.data());
+            },
+            1);
+        // Each band left its own column sums in the row after it; accumulate them down.
+        for (int b = 1; b < bands_; ++b) {
+            const double* above = band_prefix_.data() + std::size_t(b) * width_;
+            double* row = band_prefix_.data() + std::size_t(b + 1) * width_;
+            for (int x = 0; x < width_; ++x) row[x] += above[x];
+        }
+    }
+
+    static constexpr int moment_tile = 256;
+
+    int width() const noexcept { return width_; }
+    int height() const noexcept { return height_; }
+    int bands() const noexcept { return bands_; }
+    /// Radiance moments of the pixels of band b and columns [t·moment_tile, (t+1)·moment_tile).
+    const RadianceMoments& moments(int b, int t) const noexcept { return moments_[std::size_t(b) * moment_tiles_ + t]; }
+
+    /// Energy of column x of region r.
+    double column(const Region& r, int x) const noexcept {
+        const Span rows(r.y0, r.y1, height_);
+        double e = bands(x, rows.k0, rows.k1);
+        for (const auto& end : rows.ends)
+            for (int y = end[0]; y < end[1]; ++y) e += pixel(x, y);
+        return e;
+    }
+    /// Energy of the columns of tile t (wholly inside region r's columns) of region r.
+    double column_tile(const Region& r, int t) const noexcept {
+        const Span rows(r.y0, r.y1, height_);
+        double e = 0.0;
+        for (int x = t * Span::tile; x < Span::line(t + 1, width_); ++x) e += bands(x, rows.k0, rows.k1);
+        for (const auto& end : rows.ends)
+            for (int y = end[0]; y < end[1]; ++y) e += tiles(y, t, t + 1);
+        return e;
+    }
+    /// Energy of row y of region r.
+    double row(const Region& r, int y) const noexcept {
+        const Span columns(r.x0, r.x1, width_);
+        double e = tiles(y, columns.k0, columns.k1);
+        for (const auto& end : columns.ends)
+            for (int x = end[0]; x < end[1]; ++x) e += pixel(x, y);
+        return e;
+    }
+    /// Energy of the rows of band b (wholly inside region r's rows) of region r.
+    double row_band(const Region& r, int b) const noexcept {
+        const Span columns(r.x0, r.x1, width_);
+        double e = 0.0;
+        for (int y = b * Span::tile; y < Span::line(b + 1, height_); ++y) e += tiles(y, columns.k0, columns.k1);
+        for (const auto& end : columns.ends)
+            for (int x = end[0]; x < end[1]; ++x) e += bands(x, b, b + 1);
+        return e;
+    }
+
+private:
+    double pixel(int x, int y) const noexcept { return energy(radiance_.pixel(x, y), grid_.solid_angle(y)); }
+    static double energy(const float* rgb, double solid_angle) noexcept {
+        return luminance(rgb[0], rgb[1], rgb[2]) * solid_angle;
+    }
+    /// Column x's energy between band lines k0 and k1.
+    double bands(int x, int k0, int k1) const noexcept {
+        return band_prefix_[std::size_t(k1) * width_ + x] - band_prefix_[std::size_t(k0) * width_ + x];
+    }
+    /// Row y's energy between tile lines k0 and k1.
+    double tiles(int y, int k0, int k1) const noexcept {
+        const double* prefix = tile_prefix_.data() + std::size_t(y) * (tiles_ + 1);
+        return prefix[k1] - prefix[k0];
+    }
+
+    /// Band b's column sums into band_prefix_'s row b + 1, its rows' tile prefixes and its
+    /// cells' moments.
+    IBL_VECTOR_CLONES void fill_band(int b, double* energy_row) {
+        double* columns = band_prefix_.data() + std::size_t(b + 1) * width_;
+        for (int y = b * Span::tile; y < Span::line(b + 1, height_); ++y) {
+            const float* p = radiance_.pixel(0, y);
+            const double dw = grid_.solid_angle(y);
+            for (int x = 0; x < width_; ++x) energy_row[x] = energy(p + 3 * x, dw);
+            for (int x = 0; x < width_; ++x) columns[x] += energy_row[x];
+            // Each tile's sum in four lanes: a single running sum would be a serial chain.
+            double* prefix = tile_prefix_.data() + std::size_t(y) * (tiles_ + 1);
+            for (int t = 0; t < tiles_; ++t) {
+                const int x1 = Span::line(t + 1, width_);
+                double lane[4] = {};
+                int x = t * Span::tile;
+                for (; x + 4 <= x1; x += 4)
+                    for (int l = 0; l < 4; ++l) lane[l] += energy_row[x + l];
+                for (; x < x1; ++x) lane[0] += energy_row[x];
+                prefix[t + 1] = prefix[t] + ((lane[0] + lane[1]) + (lane[2] + lane[3]));
+            }
+            // The row is still in cache.
+            for (int t = 0; t < moment_tiles_; ++t)
+                grid_.add_row_moments(p, y, t * moment_tile, std::min(width_, (t + 1) * moment_tile),
+                                      moments_[std::size_t(b) * moment_tiles_ + t]);
+        }
+    }
+
+    const Image& radiance_;
+    const LatLongGrid& grid_;
+    int width_, height_, bands_, tiles_, moment_tiles_;
+    std::vector<double> band_prefix_;  // (bands + 1) rows of width: column energy above each band line
+    std::vector<double> tile_prefix_;  // height rows of tiles + 1: row energy left of each tile line
+    std::vector<RadianceMoments> moments_;  // bands rows of moment_tiles
+};
+
+/// The energy profile of a region along one side, [lo, hi) of a side of n pixels: the energy
+/// of each position (a column or a row of the region) and, faster, of each whole grid cell.
+/// Cells first locate the half; positions then resolve it inside one cell.
+class Profile {
+public:
+    using Energy = std::function<double(int)>;
+
+    Profile(int lo, int hi, int n, Energy position, const Energy& cell) : position_(std::move(position)) {
+        const Span span(lo, hi, n);
+        auto add_positions = [&](int a, int b) {
+            double e = 0.0;
+            for (int i = a; i < b; ++i) e += position_(i);
+            push(b, e);
+        };
+        start_.push_back(lo), prefix_.push_back(0.0);
+        add_positions(lo, span.ends[0][1]);
+        for (int k = span.k0; k < span.k1; ++k) push(Span::line(k + 1, n), cell(k));
+        add_positions(span.ends[1][0], hi);
+    }
+
+    double total() const noexcept { return prefix_.back(); }
+
+    /// The boundary b in (lo, hi) whose prefix energy is nearest half the total: the first
+    /// reaching half, or the one before it when that is nearer. total() must be positive.
+    int halving_boundary() {
+        const double half = 0.5 * total();
+        const int lo = start_.front(), hi = start_.back();
+        const std::size_t k = std::size_t(std::lower_bound(prefix_.begin() + 1, prefix_.end(), half) - prefix_.begin()) - 1;
+        resolve(k);
+        int first = start_[k + 1];
+        for (int b = start_[k] + 1; b < start_[k + 1]; ++b)
+            if (fine_[b - start_[k]] >= half) {
+                first = b;
+                break;
+            }
+        first = std::clamp(first, lo + 1, hi - 1);
+        if (first > lo + 1 && half - at(first - 1) < at(first) - half) return first - 1;
+        return first;
+    }
+
+private:
+    void push(int end, double e) {
+        if (end == start_.back()) return;  // an empty end
+        start_.push_back(end), prefix_.push_back(prefix_.back() + e);
+    }
+
+    /// Prefix energies at every boundary of segment k, position by position.
+    void resolve(std::size_t k) {
+        fine_k_ = k;
+        fine_.assign(1, prefix_[k]);
+        for (int i = start_[k]; i < start_[k + 1]; ++i) fine_.push_back(fine_.back() + position_(i));
+    }
+
+    /// Prefix energy at boundary b.
+    double at(int b) {
+        std::size_t k = std::size_t(std::upper_bound(start_.begin(), start_.end(), b) - start_.begin()) - 1;
+        if (k + 1 == start_.size()) --k;  // b == hi: the end of the last segment
+        if (k != fine_k_) resolve(k);
+        return fine_[b - start_[k]];
+    }
+
+    Energy position_;
+    std::vector<int> start_;       // segment boundaries, lo first, hi last
+    std::vector<double> prefix_;   // energy before each boundary
+    std::size_t fine_k_ = 0;       // the segment fine_ resolves
+    std::vector<double> fine_;     // prefix energy at each boundary of that segment
+};
+
+/// The profile of region r across its columns (across = true) or down its rows.
+Profile profile(const Region& r, const EnergyIndex& energy, bool across) {
+    const EnergyIndex* e = &energy;
+    if (across)
+        return Profile(r.x0, r.x1, e->width(), [e, r](int x) { return e->column(r, x); },
+                       [e, r](int t) { return e->column_tile(r, t); });
+    return Profile(r.y0, r.y1, e->height(), [e, r](int y) { return e->row(r, y); },
+                   [e, r](int b) { return e->row_band(r, b); });
 }
 
 /// Splits a region in two along its longer side measured on the sphere (its width shrinks with
 /// sin θ towards the poles), at the pixel boundary that best halves its energy; regions without
 /// energy are halved geometrically. Empty when the region is a single pixel.
-std::optional<std::pair<Region, Region>> split(const Region& r, const EnergyTable& energy, int width, int height) {
+std::optional<std::pair<Region, Region>> split(const Region& r, const EnergyIndex& energy) {
     const int w = r.x1 - r.x0, h = r.y1 - r.y0;
     if (w < 2 && h < 2) return std::nullopt;
-    const double theta = pi * (r.y0 + r.y1) / (2.0 * height);
-    const double arc_width = w * (2.0 * pi / width) * std::sin(theta);
-    const double arc_height = h * (pi / height);
+    const double theta = pi * (r.y0 + r.y1) / (2.0 * energy.height());
+    const double arc_width = w * (2.0 * pi / energy.width()) * std::sin(theta);
+    const double arc_height = h * (pi / energy.height());
     const bool across = h < 2 || (w >= 2 && arc_width > arc_height);
 
-    const double total = energy.sum(r.x0, r.y0, r.x1, r.y1);
-    int cut;
-    if (across) {
-        cut = total > 0.0 ? halving_boundary(r.x0, r.x1, 0.5 * total,
-                                             [&](int b) { return energy.sum(r.x0, r.y0, b, r.y1); })
-                          : r.x0 + w / 2;
-        return std::pair{Region{r.x0, r.y0, cut, r.y1}, Region{cut, r.y0, r.x1, r.y1}};
-    }
-    cut = total > 0.0 ? halving_boundary(r.y0, r.y1, 0.5 * total,
-                                         [&](int b) { return energy.sum(r.x0, r.y0, r.x1, b); })
-                      : r.y0 + h / 2;
+    auto side = profile(r, energy, across);
+    const int cut = side.total() > 0.0 ? side.halving_boundary() : across ? r.x0 + w / 2 : r.y0 + h / 2;
+    if (across) return std::pair{Region{r.x0, r.y0, cut, r.y1}, Region{cut, r.y0, r.x1, r.y1}};
     return std::pair{Region{r.x0, r.y0, r.x1, cut}, Region{r.x0, cut, r.x1, r.y1}};
 }
 
-/// Radiance moments of every region, in one pass over the image by bands of rows. Each band
-/// keeps its own sums, merged in band order, so the result does not depend on the thread count.
-std::vector<RadianceMoments> region_moments(const Image& radiance, const LatLongGrid& grid,
+/// Radiance moments of every region: the sums of the index's cells that lie wholly inside it,
+/// and row by row the cells a boundary crosses. Each band keeps its own sums, merged in band
+/// order, so the result does not depend on the thread count.
+std::vector<RadianceMoments> region_moments(const Image& radiance, const LatLongGrid& grid, const EnergyIndex& index,
                                             const std::vector<Region>& regions) {
-    constexpr int band_rows = 32;
-    const int bands = (grid.height() + band_rows - 1) / band_rows;
-    std::vector<std::vector<std::pair<int, RadianceMoments>>> band_sums(bands);
+    std::vector<std::vector<std::pair<int, RadianceMoments>>> band_sums(index.bands());
     parallel_for(
-        bands,
+        index.bands(),
         [&](std::int64_t b0, std::int64_t b1) {
             for (std::int64_t b = b0; b < b1; ++b) {
-                const int y0 = int(b) * band_rows, y1 = std::min(grid.height(), y0 + band_rows);
+                const int y0 = int(b) * Span::tile, y1 = Span::line(int(b) + 1, grid.height());
                 auto& sums = band_sums[b];
                 for (int r = 0; r < int(regions.size()); ++r) {
                     const Region& g = regions[r];
                     if (g.y1 <= y0 || g.y0 >= y1) continue;
+                    const bool whole_rows = g.y0 <= y0 && g.y1 >= y1;
                     RadianceMoments m;
-                    for (int y = std::max(y0, g.y0); y < std::min(y1, g.y1); ++y)
-                        grid.add_row_moments(radiance.pixel(0, y), y, g.x0, g.x1, m);
+                    for (int t = g.x0 / EnergyIndex::moment_tile; t * EnergyIndex::moment_tile < g.x1; ++t) {
+                        const int x0 = t * EnergyIndex::moment_tile, x1 = std::min(grid.width(), x0 + EnergyIndex::moment_tile);
+                        if (whole_rows && g.x0 <= x0 && g.x1 >= x1) {
+                            m += index.moments(int(b), t);
+                            continue;
+                        }
+                        for (int y = std::max(y0, g.y0); y < std::min(y1, g.y1); ++y)
+                            grid.add_row_moments(radiance.pixel(0, y), y, std::max(x0, g.x0), std::min(x1, g.x1), m);
+                    }
                     sums.emplace_back(r, m);
                 }
             }
@@ -190,13 +338,13 @@ MethodLights median_cut_lights(const Probe& probe, int count, int working_width)
     const long long pixels = (long long)work.width() * work.height();
     count = clamp_light_count(count, (long long)std::bit_floor((unsigned long long)pixels), "median-cut", probe);
 
-    const EnergyTable energy(work.radiance(), grid);
+    const EnergyIndex energy(work.radiance(), grid);
     std::vector<Region> regions{{0, 0, work.width(), work.height()}};
     for (int level = std::countr_zero(unsigned(count)); level > 0; --level) {
         std::vector<Region> next;
         next.reserve(2 * regions.size());
         for (const Region& r : regions) {
-            if (auto halves = split(r, energy, work.width(), work.height())) {
+            if (auto halves = split(r, energy)) {
                 next.push_back(halves->first);
                 next.push_back(halves->second);
             } else {
@@ -212,17 +360,18 @@ MethodLights median_cut_lights(const Probe& probe, int count, int working_width)
         double best_energy = -1.0;
         for (std::size_t k = 0; k < regions.size(); ++k) {
             const Region& r = regions[k];
-            const double e = energy.sum(r.x0, r.y0, r.x1, r.y1);
-            if (e <= best_energy || (r.x1 - r.x0 < 2 && r.y1 - r.y0 < 2)) continue;
+            if (r.x1 - r.x0 < 2 && r.y1 - r.y0 < 2) continue;
+            const double e = profile(r, energy, true).total();
+            if (e <= best_energy) continue;
             best = k, best_energy = e;
         }
         if (best_energy < 0.0) break;  // every region is one pixel: count was clamped to the pixels
-        const auto [first, second] = *split(regions[best], energy, work.width(), work.height());
+        const auto [first, second] = *split(regions[best], energy);
         regions[best] = first;
         regions.insert(regions.begin() + std::ptrdiff_t(best) + 1, second);
     }
 
-    const std::vector<RadianceMoments> moments = region_moments(work.radiance(), grid, regions);
+    const std::vector<RadianceMoments> moments = region_moments(work.radiance(), grid, energy, regions);
     MethodLights result;
     RadianceMoments whole;
     for (std::size_t k = 0; k < regions.size(); ++k) {

@@ -296,3 +296,36 @@ def place_lights(lights: LightSet, bounds: Bounds, placement: PlacementLike = "d
                  radius_factor: float = 2.0) -> LightRig: ...
 def draw_light_preview(probe: Probe, lights: LightSet, width: int = 1024) -> Image: ...
 def write_light_preview(probe: Probe, lights: LightSet, path: PathLike, width: int = 1024) -> None: ...
+
+# --- tone mapping (issue 4) ---
+
+class ToneOperator(enum.Enum):
+    Gamma = 0
+    Exposure = 1
+    Reinhard = 2
+    ReinhardLocal = 3
+    Drago = 4
+    Aces = 5
+    Neutral = 6
+
+ToneOperatorLike = ToneOperator | str
+
+def tone_operator_name(op: ToneOperator) -> str: ...
+def parse_tone_operator(name: str) -> ToneOperator: ...
+def all_tone_operators() -> list[ToneOperator]: ...
+
+class LuminanceStatistics:
+    log_average: float
+    minimum: float
+    maximum: float
+    low: float
+    high: float
+    black_pixels: int
+    def __init__(self) -> None: ...
+
+def luminance_statistics(image: Image | ArrayLike) -> LuminanceStatistics: ...
+def estimate_key(stats: LuminanceStatistics) -> float: ...
+def tonemap(image: Image | ArrayLike, op: ToneOperatorLike = "reinhard", *, exposure: float = 0.0,
+            auto_exposure: bool = False, key: float = 0.18, auto_key: bool = False,
+            white: float | None = None, phi: float = 8.0, epsilon: float = 0.05, scales: int = 8,
+            bias: float = 0.85, gamma: float = 1.8, saturation: float = 1.0) -> FloatArray: ...

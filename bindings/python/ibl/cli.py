@@ -5,6 +5,7 @@ Commands:
   lights    extract lights from a probe, write them as JSON and draw a preview
   demo      the built-in default job: analyse a probe the set-up installs and draw its lights
   resample  convert a probe to another layout and size
+  tonemap   tone map an HDR image to a display image (PNG, JPEG, TIFF)
 
 Directions are world vectors (right-handed, +Y up). Azimuth is measured about +Y from -Z (the
 centre of a lat-long probe) towards +X, elevation from the horizon towards +Y, both in degrees.
@@ -21,6 +22,8 @@ import sys
 import time
 import warnings
 from typing import Sequence
+
+import numpy as np
 
 import ibl
 
@@ -256,6 +259,58 @@ def cmd_resample(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- tonemap ---------------------------------------------------------------------------------------
+
+TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
+DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
+
+
+def key_value(text: str) -> float | str:
+    """--key: a number, or "auto" for Reinhard's estimate."""
+    if text == "auto":
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number or 'auto', got {text}") from None
+
+
+def display_light(encoded, gamma: float | None):
+    """Linear display light from display values: v^gamma, or the inverse sRGB transfer function."""
+    if gamma is not None:
+        return np.power(encoded, gamma, dtype=np.float32)
+    return np.where(encoded <= 0.04045, encoded / 12.92, ((encoded + 0.055) / 1.055) ** 2.4).astype(np.float32)
+
+
+def cmd_tonemap(args: argparse.Namespace) -> int:
+    if args.threads is not None:
+        ibl.set_thread_count(args.threads)
+    if os.path.splitext(args.output)[1].lower() not in DISPLAY_EXTENSIONS:
+        raise ibl.Error(f"{args.output}: the output must be a display image ({', '.join(DISPLAY_EXTENSIONS)})")
+    stage(f"loading {args.input}...")
+    hdr = ibl.read_image(args.input).image
+    params = {name: getattr(args, name) for name in
+              ("exposure", "white", "gamma", "phi", "epsilon", "scales", "bias", "saturation")
+              if getattr(args, name) is not None}
+    if args.key == "auto":
+        params["auto_key"] = True
+    elif args.key is not None:
+        params["key"] = args.key
+    params["auto_exposure"] = args.auto_exposure
+    stage(f"tone mapping ({args.op})...")
+    start = time.perf_counter()
+    display = ibl.tonemap(hdr, args.op, **params)
+    seconds = time.perf_counter() - start
+    if os.path.splitext(args.output)[1].lower() in (".tif", ".tiff"):
+        # ibl.write_image stores TIFF as linear float: give it the display's light, decoded from
+        # the encoding the operator applied, so the file's "Linear" tag tells the truth.
+        display = display_light(display, args.gamma or 1.8 if args.op == "gamma" else None)
+    # PNG and JPEG: the values are display-encoded already, written as they are (8-bit, sRGB-tagged).
+    ibl.write_image(display, args.output)
+    print(f"wrote {args.output} ({args.op}, {hdr.width} x {hdr.height}, {1000 * seconds:.0f} ms)")
+    return 0
+
+
 # --- parser and entry point ------------------------------------------------------------------------
 
 
@@ -331,6 +386,33 @@ def build_parser() -> argparse.ArgumentParser:
     resample.add_argument("--oversample", type=int, default=2, metavar="N",
                           help="N x N lookups per target pixel (default 2)")
     resample.set_defaults(run=cmd_resample)
+
+    tonemap = commands.add_parser(
+        "tonemap", help="tone map an HDR image for a screen",
+        description="Tone maps a linear HDR image (.exr, .hdr, .pfm, ...) and writes a display image (format "
+                    "from OUT's extension). Each option is read by the operators named beside it; "
+                    "docs/tone-mapping.md gives the formulas.")
+    tonemap.add_argument("input", metavar="IN", help="HDR image")
+    tonemap.add_argument("output", metavar="OUT", help="display image: .png, .jpg, .tif")
+    tonemap.add_argument("--op", choices=TONE_OPERATORS, default="reinhard", help="operator (default reinhard)")
+    tonemap.add_argument("--key", type=key_value, metavar="A|auto",
+                         help="reinhard, reinhard-local: key value (default 0.18) or 'auto' (Reinhard's estimate); "
+                              "also the target of --auto-exposure")
+    tonemap.add_argument("--white", type=float, metavar="L",
+                         help="reinhard: key-scaled luminance that maps to white (default: the image's largest)")
+    tonemap.add_argument("--exposure", type=float, metavar="STOPS",
+                         help="gamma, exposure, aces, neutral, drago: exposure in stops (default 0)")
+    tonemap.add_argument("--auto-exposure", action="store_true",
+                         help="gamma, exposure, aces, neutral: first scale the log-average luminance to the key")
+    tonemap.add_argument("--gamma", type=float, metavar="G", help="gamma: display gamma (default 1.8)")
+    tonemap.add_argument("--phi", type=float, help="reinhard-local: sharpening (default 8)")
+    tonemap.add_argument("--epsilon", type=float, help="reinhard-local: activity threshold (default 0.05)")
+    tonemap.add_argument("--scales", type=int, metavar="N", help="reinhard-local: number of scales (default 8)")
+    tonemap.add_argument("--bias", type=float, help="drago: bias (default 0.85)")
+    tonemap.add_argument("--saturation", type=float, metavar="S",
+                         help="reinhard, reinhard-local, drago: colour saturation (default 1)")
+    tonemap.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    tonemap.set_defaults(run=cmd_tonemap)
     return parser
 
 

@@ -17,3 +17,4 @@
 #include "ibl/probe_mapping.hpp"
 #include "ibl/probe_stats.hpp"
 #include "ibl/spherical_harmonics.hpp"
+#include "ibl/tone_mapping.hpp"

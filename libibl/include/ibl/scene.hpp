@@ -28,10 +28,14 @@ enum class TextureKind {
 struct IBL_API Texture {
     std::filesystem::path path;  ///< Where it came from (empty for textures made in code).
     TextureKind kind = TextureKind::Color;
-    Image image;                 ///< Linear values, row 0 at the top, 1 to 4 channels.
+    /// Row 0 at the top. Color: linear RGB or RGBA (alpha as stored); Height: one channel, the
+    /// file's raw values in [0,1]; Normal: RGB as stored.
+    Image image;
 };
 
-/// Blinn-Phong material (the first paper's shading model). Colours are linear Rec.709.
+/// Blinn-Phong material (the first paper's shading model). Colours are linear Rec.709, taken from
+/// the file as they are. Where a texture is set, the colour multiplies it (importers set the
+/// colour so that the product is what the file means).
 struct IBL_API Material {
     std::string name;
     glm::vec3 diffuse{0.8f};
@@ -52,7 +56,11 @@ struct IBL_API Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;   ///< One a vertex, unit length.
-    std::vector<glm::vec2> uvs;       ///< Empty, or one a vertex.
+    /// Empty, or one a vertex. OpenGL/OBJ convention: v = 0 is the BOTTOM row of the texture
+    /// image and v = 1 its top row (row 0, since images store row 0 at the top), so the texel
+    /// of (u, v) is at column u * width, row (1 - v) * height. glTF's top-down v is flipped on
+    /// import to match.
+    std::vector<glm::vec2> uvs;
     std::vector<glm::vec4> tangents;  ///< Empty, or one a vertex (xyz tangent, w handedness).
     std::vector<std::uint32_t> indices;  ///< Three a triangle.
     int material = 0;
@@ -94,8 +102,9 @@ struct SceneLoadOptions {
 
 /// Imports a model: 3DS, OBJ/MTL, glTF 2.0, PLY, STL through Assimp; VRML 2.0 through VTK when
 /// the build has it. Throws ibl::Error naming the file for unreadable or truncated files and
-/// models with no faces. A missing texture warns with its path and falls back to the material's
-/// colour; degenerate faces are dropped and counted in a warning.
+/// models with no faces, and for a texture file that is there but does not decode. A missing
+/// texture warns with its path and falls back to the material's colour; degenerate faces are
+/// dropped and counted in a warning.
 IBL_API Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
 }  // namespace ibl

@@ -1,0 +1,59 @@
+#include "gl_program.hpp"
+
+#include <vector>
+
+#include "ibl/error.hpp"
+#include "shader_source.hpp"
+
+namespace ibl::detail {
+namespace {
+
+std::string shader_log(GLuint shader) {
+    GLint length = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(length > 0 ? length : 1), '\0');
+    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    return log.data();
+}
+
+std::string program_log(GLuint program) {
+    GLint length = 0;
+    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(length > 0 ? length : 1), '\0');
+    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    return log.data();
+}
+
+GLName compile(GLenum stage, std::string_view file) {
+    const std::string_view text = shader_source(file);
+    GLName shader(GLKind::Shader, glCreateShader(stage));
+    const GLchar* source = text.data();
+    const GLint length = static_cast<GLint>(text.size());
+    glShaderSource(shader.id(), 1, &source, &length);
+    glCompileShader(shader.id());
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) throw Error("shaders/" + std::string(file) + " does not compile: " + shader_log(shader.id()));
+    return shader;
+}
+
+}  // namespace
+
+GLProgram::GLProgram(std::string_view vertex_file, std::string_view fragment_file)
+    : program_(GLKind::Program, glCreateProgram()) {
+    const GLName vertex = compile(GL_VERTEX_SHADER, vertex_file);
+    const GLName fragment = compile(GL_FRAGMENT_SHADER, fragment_file);
+    glAttachShader(program_.id(), vertex.id());
+    glAttachShader(program_.id(), fragment.id());
+    glLinkProgram(program_.id());
+    // Detached so the shader objects die with `vertex` and `fragment` and only the program stays.
+    glDetachShader(program_.id(), vertex.id());
+    glDetachShader(program_.id(), fragment.id());
+    GLint ok = GL_FALSE;
+    glGetProgramiv(program_.id(), GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE)
+        throw Error("shaders/" + std::string(vertex_file) + " + shaders/" + std::string(fragment_file) +
+                    " do not link: " + program_log(program_.id()));
+}
+
+}  // namespace ibl::detail

@@ -1,0 +1,25 @@
+#pragma once
+#include <string>
+#include <string_view>
+
+#include <epoxy/gl.h>
+
+#include "gl_name.hpp"
+
+namespace ibl::detail {
+
+/// A linked GLSL program made from shader files embedded from libibl/shaders/.
+class GLProgram {
+public:
+    /// Compiles and links; throws ibl::Error naming the shader file and quoting the driver's log.
+    GLProgram(std::string_view vertex_file, std::string_view fragment_file);
+
+    GLuint id() const noexcept { return program_.id(); }
+    /// Location of a uniform, -1 when the linker dropped it (unused), which glUniform ignores.
+    GLint uniform(const char* name) const { return glGetUniformLocation(program_.id(), name); }
+
+private:
+    GLName program_;
+};
+
+}  // namespace ibl::detail

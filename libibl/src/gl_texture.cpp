@@ -1,0 +1,87 @@
+#include "gl_texture.hpp"
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ibl/error.hpp"
+
+namespace ibl::detail {
+namespace {
+
+GLint max_texture_size() {
+    GLint size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &size);
+    return size;
+}
+
+void check_size(const Image& image, const std::string& what) {
+    if (image.empty()) throw Error(what + ": the image is empty");
+    const GLint limit = max_texture_size();
+    if (image.width() > limit || image.height() > limit)
+        throw Error(what + ": " + std::to_string(image.width()) + "x" + std::to_string(image.height()) +
+                    " is larger than this GPU's GL_MAX_TEXTURE_SIZE of " + std::to_string(limit));
+}
+
+GLenum pixel_format(int channels) {
+    constexpr GLenum formats[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
+    return formats[channels - 1];
+}
+
+}  // namespace
+
+GLName upload_texture(const Texture& texture) {
+    const Image& image = texture.image;
+    check_size(image, "texture '" + texture.path.string() + "'");
+    const int w = image.width(), h = image.height(), c = image.channels();
+    // Bottom row first: GL's first row is t = 0.
+    std::vector<float> flipped(image.pixel_count() * std::size_t(c));
+    const std::size_t row = std::size_t(w) * std::size_t(c);
+    for (int y = 0; y < h; ++y)
+        std::memcpy(flipped.data() + std::size_t(h - 1 - y) * row, image.pixel(0, y), row * sizeof(float));
+
+    constexpr GLenum internal_formats[] = {GL_R16F, GL_RG16F, GL_RGB16F, GL_RGBA16F};
+    GLName name = make_texture();
+    glBindTexture(GL_TEXTURE_2D, name.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_formats[c - 1]), w, h, 0, pixel_format(c), GL_FLOAT,
+                 flipped.data());
+    if (c == 1) {
+        const GLint grey[] = {GL_RED, GL_RED, GL_RED, GL_ONE};
+        glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, grey);
+    } else if (c == 2) {
+        const GLint grey_alpha[] = {GL_RED, GL_RED, GL_RED, GL_GREEN};
+        glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, grey_alpha);
+    }
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    // Floors and walls are mostly seen at grazing angles, where isotropic mipmaps blur.
+    if (epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") ||
+        epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic"))
+        glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY, 8.0f);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return name;
+}
+
+GLName upload_environment(const Image& latlong) {
+    check_size(latlong, "background probe");
+    GLName name = make_texture();
+    glBindTexture(GL_TEXTURE_2D, name.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, latlong.width(), latlong.height(), 0, pixel_format(latlong.channels()),
+                 GL_FLOAT, latlong.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return name;
+}
+
+}  // namespace ibl::detail

@@ -1,0 +1,386 @@
+#include "ibl/renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "gl_framebuffer.hpp"
+#include "gl_mesh.hpp"
+#include "gl_name.hpp"
+#include "gl_program.hpp"
+#include "gl_state_guard.hpp"
+#include "gl_texture.hpp"
+#include "ibl/error.hpp"
+#include "ibl/log.hpp"
+#include "shadow_plan.hpp"
+
+namespace ibl {
+namespace {
+
+using detail::GLName;
+
+// Renders and shadow maps larger than this are refused even where the GPU allows more: a
+// 16384² RGBA32F target with 4 samples already needs 16 GiB.
+constexpr int max_size = 16384;
+// Shadow maps may use at most this much memory; beyond it their size is halved.
+constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
+
+// Texture units, one per sampler: GL refuses to draw when samplers of different types share one.
+constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5;
+
+// SSBO bindings, as blinn_phong.frag declares them.
+constexpr GLuint binding_lights = 0, binding_shadow_views = 1;
+
+/// blinn_phong.frag's Light (std430).
+struct GpuLight {
+    glm::vec4 position;
+    glm::vec4 intensity;
+    glm::ivec4 shadow;
+};
+
+GLint gl_integer(GLenum name) {
+    GLint value = 0;
+    glGetIntegerv(name, &value);
+    return value;
+}
+
+void check_context() {
+    // With no context current, glGetString returns null (GLVND's no-op dispatch).
+    if (glGetString(GL_VERSION) == nullptr)
+        throw Error("Renderer: no OpenGL context is current (create one with HeadlessGLContext::create())");
+    const GLint major = gl_integer(GL_MAJOR_VERSION), minor = gl_integer(GL_MINOR_VERSION);
+    if (major < 4 || (major == 4 && minor < 3))
+        throw Error("Renderer: needs OpenGL 4.3 (shader storage buffers); the current context is " +
+                    std::string(reinterpret_cast<const char*>(glGetString(GL_VERSION))));
+}
+
+void check_options(const RenderOptions& o) {
+    const int limit = std::min({max_size, gl_integer(GL_MAX_RENDERBUFFER_SIZE), gl_integer(GL_MAX_TEXTURE_SIZE)});
+    if (o.width < 1 || o.height < 1 || o.width > limit || o.height > limit)
+        throw Error("render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                    " is out of range: width and height must be 1 to " + std::to_string(limit));
+    if (o.msaa_samples < 1) throw Error("msaa_samples must be at least 1 (1 turns antialiasing off), not " + std::to_string(o.msaa_samples));
+    if (o.shadowed_lights < -1) throw Error("shadowed_lights must be -1 (all), 0 (none) or a count, not " + std::to_string(o.shadowed_lights));
+    if (o.shadow_map_size < 16 || o.shadow_map_size > limit)
+        throw Error("shadow_map_size " + std::to_string(o.shadow_map_size) + " is out of range: it must be 16 to " + std::to_string(limit));
+}
+
+double bounding_radius(const Bounds& b) { return std::max(glm::length(b.max - b.min) * 0.5, 1e-6); }
+
+/// Clip planes: the camera's own, or fitted to the bounding sphere (a little larger), the near
+/// plane kept within a factor of 10⁴ of the far one so depth precision holds when the camera is
+/// inside the model.
+std::pair<double, double> clip_planes(const Camera& camera, const Bounds& bounds) {
+    if (camera.near_plane > 0.0 && camera.far_plane > 0.0) return {camera.near_plane, camera.far_plane};
+    const double r = bounding_radius(bounds) * 1.01;
+    const double d = glm::length(camera.position - bounds.center());
+    const double far_plane = d + r;
+    return {std::max(d - r, far_plane * 1e-4), far_plane};
+}
+
+void bind_texture(GLint unit, GLenum target, GLuint texture) {
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    glBindTexture(target, texture);
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+    RenderOptions options;
+    detail::GLProgram shading{"blinn_phong.vert", "blinn_phong.frag"};
+    detail::GLProgram depth{"shadow_depth.vert", "shadow_depth.frag"};
+    detail::GLProgram background{"background.vert", "background.frag"};
+    GLName empty_vertex_array = detail::make_vertex_array();  // the background triangle has no attributes
+
+    // The scene.
+    std::vector<detail::GLMesh> meshes;
+    std::vector<Material> materials;
+    std::vector<GLName> textures;
+    std::optional<Bounds> bounds;
+
+    // The lights.
+    LightRig rig;
+    GLName light_buffer = detail::make_buffer();
+    GLName shadow_view_buffer = detail::make_buffer();
+
+    // Light buffer and shadow maps depend on scene, lights and options, not on the camera: kept
+    // until one of those changes.
+    bool lights_dirty = true;
+    GLName shadow_maps;
+    GLName shadow_framebuffer;
+    int shadow_layers = 0;
+    int shadow_size = 0;
+
+    GLName environment;
+    glm::mat3 world_to_probe{1.0f};
+
+    std::optional<detail::HdrTarget> target;
+
+    /// Uploads the lights and draws the shadow maps of the strongest ones.
+    void update_lights();
+    void draw_scene(const Camera& camera, const glm::mat4& world_to_clip) const;
+    void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
+};
+
+void Renderer::Impl::update_lights() {
+    const int max_layers = gl_integer(GL_MAX_ARRAY_TEXTURE_LAYERS);
+    int count = options.shadowed_lights;
+    int size = options.shadow_map_size;
+    detail::ShadowPlan plan = detail::plan_shadows(rig, *bounds, count, size);
+    while (int(plan.views.size()) > max_layers) {
+        count = std::max(0, std::min(count < 0 ? int(rig.lights.size()) : count, int(rig.lights.size())) - 1);
+        plan = detail::plan_shadows(rig, *bounds, count, size);
+    }
+    if (count != options.shadowed_lights)
+        warn("shadow maps for only the " + std::to_string(count) + " strongest lights: the GPU holds at most " +
+             std::to_string(max_layers) + " shadow-map layers");
+    const double layers = double(plan.views.size());
+    while (size > 256 && layers * double(size) * double(size) * 4.0 > shadow_budget_bytes) size /= 2;
+    if (size != options.shadow_map_size) {
+        warn("shadow maps reduced to " + std::to_string(size) + "x" + std::to_string(size) + " so " +
+             std::to_string(plan.views.size()) + " of them fit in 1 GiB");
+        plan = detail::plan_shadows(rig, *bounds, count, size);
+    }
+
+    std::vector<GpuLight> gpu_lights(std::max<std::size_t>(rig.lights.size(), 1));
+    for (std::size_t i = 0; i < rig.lights.size(); ++i) {
+        const PlacedLight& light = rig.lights[i];
+        gpu_lights[i] = {light.directional ? glm::vec4(glm::normalize(glm::vec3(light.direction)), 0.0f)
+                                           : glm::vec4(glm::vec3(light.position), 1.0f),
+                         glm::vec4(glm::vec3(light.intensity), 0.0f),
+                         glm::ivec4(plan.first_layer[i], plan.layer_count[i], 0, 0)};
+    }
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, light_buffer.id());
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(gpu_lights.size() * sizeof(GpuLight)), gpu_lights.data(), GL_STATIC_DRAW);
+    std::vector<detail::ShadowView> views = plan.views;
+    if (views.empty()) views.push_back({});
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, shadow_view_buffer.id());
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(views.size() * sizeof(detail::ShadowView)), views.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+
+    if (plan.views.empty()) {
+        shadow_maps.reset();
+        shadow_framebuffer.reset();
+        shadow_layers = 0;
+        return;
+    }
+    if (shadow_layers != int(plan.views.size()) || shadow_size != size) {
+        shadow_maps = detail::make_texture();
+        glBindTexture(GL_TEXTURE_2D_ARRAY, shadow_maps.id());
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT32F, size, size, GLsizei(plan.views.size()), 0,
+                     GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+        // Hardware comparison with bilinear filtering: each tap is already a 2x2 PCF.
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        shadow_framebuffer = detail::make_framebuffer();
+        shadow_layers = int(plan.views.size());
+        shadow_size = size;
+    }
+
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_framebuffer.id());
+    glDrawBuffer(GL_NONE);
+    glViewport(0, 0, size, size);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    // Slope-scaled depth bias (the factor) plus a few units of depth resolution, so surfaces
+    // facing the light at a slant do not shadow themselves (acne). The normal offset in
+    // blinn_phong.frag covers the PCF kernel's reach.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(2.0f, 4.0f);
+    glUseProgram(depth.id());
+    const GLint world_to_clip = depth.uniform("world_to_clip");
+    for (std::size_t layer = 0; layer < plan.views.size(); ++layer) {
+        glFramebufferTextureLayer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, shadow_maps.id(), 0, GLint(layer));
+        if (layer == 0) detail::check_framebuffer("shadow map");
+        glClear(GL_DEPTH_BUFFER_BIT);
+        glUniformMatrix4fv(world_to_clip, 1, GL_FALSE, glm::value_ptr(plan.views[layer].world_to_clip));
+        for (const detail::GLMesh& mesh : meshes) mesh.draw();
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
+void Renderer::Impl::draw_scene(const Camera& camera, const glm::mat4& world_to_clip) const {
+    const detail::GLProgram& p = shading;
+    glUseProgram(p.id());
+    glUniformMatrix4fv(p.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
+    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    glUniform1i(p.uniform("light_count"), GLint(rig.lights.size()));
+    std::array<glm::vec3, 9> sh;
+    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
+    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding_lights, light_buffer.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding_shadow_views, shadow_view_buffer.id());
+    glUniform1i(p.uniform("shadow_maps"), unit_shadows);
+    bind_texture(unit_shadows, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
+    glUniform1i(p.uniform("diffuse_map"), unit_diffuse);
+    glUniform1i(p.uniform("specular_map"), unit_specular);
+    glUniform1i(p.uniform("bump_map"), unit_bump);
+    glUniform1i(p.uniform("normal_map"), unit_normal);
+
+    const GLint u_uv = p.uniform("uv_transform"), u_diffuse = p.uniform("diffuse_colour"),
+                u_specular = p.uniform("specular_colour"), u_shininess = p.uniform("shininess"),
+                u_emission = p.uniform("emission"), u_bump_scale = p.uniform("bump_scale"),
+                u_has_diffuse = p.uniform("has_diffuse_map"), u_has_specular = p.uniform("has_specular_map"),
+                u_has_bump = p.uniform("has_bump_map"), u_has_normal = p.uniform("has_normal_map");
+    const auto texture = [&](GLint unit, GLint flag, int index) {
+        const bool present = index >= 0 && std::size_t(index) < textures.size();
+        glUniform1i(flag, present ? 1 : 0);
+        bind_texture(unit, GL_TEXTURE_2D, present ? textures[std::size_t(index)].id() : 0);
+    };
+    for (const detail::GLMesh& mesh : meshes) {
+        const Material& m = materials[std::size_t(mesh.material)];
+        glUniformMatrix3fv(u_uv, 1, GL_FALSE, glm::value_ptr(m.uv_transform));
+        glUniform3fv(u_diffuse, 1, glm::value_ptr(m.diffuse));
+        glUniform3fv(u_specular, 1, glm::value_ptr(m.specular));
+        glUniform1f(u_shininess, m.shininess);
+        glUniform3fv(u_emission, 1, glm::value_ptr(m.emission));
+        glUniform1f(u_bump_scale, m.bump_scale);
+        texture(unit_diffuse, u_has_diffuse, m.diffuse_texture);
+        texture(unit_specular, u_has_specular, m.specular_texture);
+        texture(unit_bump, u_has_bump, m.bump_texture);
+        texture(unit_normal, u_has_normal, m.normal_texture);
+        mesh.draw();
+    }
+}
+
+void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& world_to_clip) const {
+    const detail::GLProgram& p = background;
+    glUseProgram(p.id());
+    glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
+    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
+    glUniform1i(p.uniform("environment"), unit_environment);
+    bind_texture(unit_environment, GL_TEXTURE_2D, environment.id());
+    // On the far plane, behind whatever the scene pass left in the depth buffer.
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(empty_vertex_array.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+}
+
+Renderer::Renderer(const RenderOptions& options) {
+    check_context();
+    check_options(options);
+    detail::GLStateGuard guard;
+    impl_ = std::make_unique<Impl>();
+    set_options(options);
+}
+
+Renderer::~Renderer() = default;
+
+const RenderOptions& Renderer::options() const noexcept { return impl_->options; }
+
+void Renderer::set_options(const RenderOptions& options) {
+    check_options(options);
+    if (options.reflections && !impl_->options.reflections)
+        warn("glossy reflections are not implemented yet: rendering without them");
+    const RenderOptions& old = impl_->options;
+    if (old.shadowed_lights != options.shadowed_lights || old.shadow_map_size != options.shadow_map_size)
+        impl_->lights_dirty = true;
+    impl_->options = options;
+}
+
+void Renderer::set_scene(const Scene& scene) {
+    const Bounds bounds = scene.bounds();
+    for (const Mesh& mesh : scene.meshes)
+        if (mesh.material < 0 || std::size_t(mesh.material) >= scene.materials.size())
+            throw Error("mesh '" + mesh.name + "' names material " + std::to_string(mesh.material) + " of " +
+                        std::to_string(scene.materials.size()));
+    detail::GLStateGuard guard;
+    // Built aside and swapped in, so a failing upload leaves the previous scene whole.
+    std::vector<GLName> textures;
+    textures.reserve(scene.textures.size());
+    for (const Texture& t : scene.textures) textures.push_back(detail::upload_texture(t));
+    std::vector<detail::GLMesh> meshes;
+    meshes.reserve(scene.meshes.size());
+    for (const Mesh& mesh : scene.meshes) meshes.push_back(detail::upload_mesh(mesh, scene.materials[std::size_t(mesh.material)]));
+    impl_->textures = std::move(textures);
+    impl_->meshes = std::move(meshes);
+    impl_->materials = scene.materials;
+    impl_->bounds = bounds;
+    impl_->lights_dirty = true;
+}
+
+void Renderer::set_lights(const LightRig& rig) {
+    impl_->rig = rig;
+    impl_->lights_dirty = true;
+}
+
+void Renderer::set_probe(const Probe& probe) {
+    detail::GLStateGuard guard;
+    const int limit = std::min(gl_integer(GL_MAX_TEXTURE_SIZE), max_size);
+    if (probe.layout() == ProbeLayout::LatLong && probe.width() <= limit) {
+        impl_->environment = detail::upload_environment(probe.radiance());
+    } else {
+        const int width = std::min(limit, 4096);
+        impl_->environment = detail::upload_environment(probe.resampled(ProbeLayout::LatLong, width, width / 2).radiance());
+    }
+    impl_->world_to_probe = glm::mat3(probe.from_world());
+}
+
+Image Renderer::render(const Camera& camera) {
+    Impl& r = *impl_;
+    if (!r.bounds) throw Error("Renderer::render: no scene (call set_scene first)");
+    if (r.options.background && !r.environment) throw Error("Renderer::render: background needs a probe (call set_probe first)");
+    const RenderOptions& o = r.options;
+    detail::GLStateGuard guard;
+    const int samples = std::min(o.msaa_samples, gl_integer(GL_MAX_SAMPLES));
+    if (!r.target || r.target->width() != o.width || r.target->height() != o.height || r.target->samples() != samples) {
+        r.target.reset();
+        while (glGetError() != GL_NO_ERROR) {}  // earlier errors (the host's) are not the target's
+        r.target.emplace(o.width, o.height, samples);
+    }
+    if (r.lights_dirty) {
+        r.update_lights();
+        r.lights_dirty = false;  // only once it all worked, so a failure is retried
+    }
+
+    const auto [near_plane, far_plane] = clip_planes(camera, *r.bounds);
+    const glm::mat4 world_to_clip(camera.projection_matrix(double(o.width) / double(o.height), near_plane, far_plane) *
+                                  camera.view_matrix());
+    r.target->bind();
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_MULTISAMPLE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    // Depth first, then shade only the fragments that survive: the light loop is the cost, and
+    // architecture overlaps itself (columns before walls before walls), so each pixel is shaded
+    // once rather than once per layer.
+    glUseProgram(r.depth.id());
+    glUniformMatrix4fv(r.depth.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const detail::GLMesh& mesh : r.meshes) mesh.draw();
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthFunc(GL_EQUAL);
+    glDepthMask(GL_FALSE);
+    r.draw_scene(camera, world_to_clip);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    if (o.background) r.draw_background(camera, world_to_clip);
+    return r.target->read();
+}
+
+}  // namespace ibl

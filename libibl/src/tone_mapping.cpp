@@ -1,0 +1,334 @@
+// Tone mapping: options, image statistics, and the per-pixel pass that applies each operator's
+// curve (tone_curves.hpp) with the image-wide figures it needs.
+#include "ibl/tone_mapping.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "ibl/error.hpp"
+#include "ibl/log.hpp"
+#include "parallel_for.hpp"
+#include "tone_curves.hpp"
+#include "tonemap_local.hpp"
+
+namespace ibl {
+
+namespace {
+
+constexpr std::array<std::pair<ToneOperator, std::string_view>, 7> kOperators{{
+    {ToneOperator::Gamma, "gamma"},
+    {ToneOperator::Exposure, "exposure"},
+    {ToneOperator::Reinhard, "reinhard"},
+    {ToneOperator::ReinhardLocal, "reinhard-local"},
+    {ToneOperator::Drago, "drago"},
+    {ToneOperator::Aces, "aces"},
+    {ToneOperator::Neutral, "neutral"},
+}};
+
+constexpr std::int64_t kPixelGrain = 1 << 14;
+
+std::string format_number(double v) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::string s = std::to_string(v);
+    s.erase(s.find_last_not_of('0') + 1);
+    if (s.back() == '.') s.pop_back();
+    return s;
+}
+
+/// Throws unless lo <= v <= hi (lo < v when open_low): "tone mapping: key must be in (0, 1], got 2".
+void check_range(std::string_view name, double v, double lo, double hi, bool open_low = false) {
+    const bool ok = std::isfinite(v) && (open_low ? v > lo : v >= lo) && v <= hi;
+    if (!ok)
+        throw Error("tone mapping: " + std::string(name) + " must be in " + (open_low ? "(" : "[") +
+                    format_number(lo) + ", " + format_number(hi) + "], got " + format_number(v));
+}
+
+/// A pixel's colour as linear RGB, grey images repeated over three channels, negatives at zero
+/// (scan_pixels has warned about them).
+glm::vec3 read_rgb(const float* p, int channels) {
+    const glm::vec3 c = channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
+    return glm::max(c, glm::vec3(0.0f));
+}
+
+/// The colour channels (alpha aside) that tone mapping reads.
+int colour_channels(const Image& image) { return image.channels() >= 3 ? 3 : 1; }
+
+/// Rejects empty images and NaN/infinite pixels; warns about negative ones (which read_rgb zeroes).
+void scan_pixels(const Image& image) {
+    if (image.empty())
+        throw Error("tone mapping: the image is empty (" + std::to_string(image.width()) + " x " +
+                    std::to_string(image.height()) + ")");
+    const int channels = image.channels();
+    const int used = colour_channels(image);
+    std::mutex m;
+    std::size_t nonfinite = 0, negative = 0;
+    std::size_t first_bad = std::numeric_limits<std::size_t>::max();
+    detail::parallel_for(std::int64_t(image.pixel_count()), [&](std::int64_t b, std::int64_t e) {
+        std::size_t bad = 0, neg = 0, first = std::numeric_limits<std::size_t>::max();
+        for (std::int64_t i = b; i < e; ++i) {
+            const float* p = image.data() + std::size_t(i) * std::size_t(channels);
+            bool is_bad = false, is_neg = false;
+            for (int c = 0; c < used; ++c) {
+                is_bad |= !std::isfinite(p[c]);
+                is_neg |= p[c] < 0.0f;
+            }
+            if (is_bad && first == std::numeric_limits<std::size_t>::max()) first = std::size_t(i);
+            bad += is_bad;
+            neg += is_neg && !is_bad;
+        }
+        std::lock_guard lock(m);
+        nonfinite += bad;
+        negative += neg;
+        first_bad = std::min(first_bad, first);
+    }, kPixelGrain);
+    if (nonfinite > 0) {
+        const std::size_t w = std::size_t(image.width());
+        throw Error("tone mapping: " + std::to_string(nonfinite) + " pixel" + (nonfinite == 1 ? " is" : "s are") +
+                    " NaN or infinite (first at x=" + std::to_string(first_bad % w) +
+                    ", y=" + std::to_string(first_bad / w) + ")");
+    }
+    if (negative > 0)
+        warn("tone mapping: " + std::to_string(negative) + " pixel" + (negative == 1 ? " has" : "s have") +
+             " negative values; they are read as zero");
+}
+
+/// Luminance of every pixel (negatives at zero).
+std::vector<float> luminance_plane(const Image& image) {
+    std::vector<float> Y(image.pixel_count());
+    const int channels = image.channels();
+    detail::parallel_for(std::int64_t(Y.size()), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t i = b; i < e; ++i)
+            Y[std::size_t(i)] = detail::luminance709(read_rgb(image.data() + std::size_t(i) * std::size_t(channels), channels));
+    }, kPixelGrain);
+    return Y;
+}
+
+/// Statistics of a luminance plane; the percentiles (a partial sort of a copy) only when asked.
+/// Partial sums are kept per fixed block and added in order, so the figures (and every image
+/// made from them) are the same whatever the thread count.
+LuminanceStatistics statistics_of(const std::vector<float>& Y, bool percentiles) {
+    struct Partial {
+        double log_sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+        std::size_t positive = 0;
+    };
+    constexpr std::size_t kBlock = 1 << 16;
+    std::vector<Partial> partials((Y.size() + kBlock - 1) / kBlock);
+    detail::parallel_for(std::int64_t(partials.size()), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t k = b; k < e; ++k) {
+            Partial& p = partials[std::size_t(k)];
+            const std::size_t end = std::min(Y.size(), (std::size_t(k) + 1) * kBlock);
+            for (std::size_t i = std::size_t(k) * kBlock; i < end; ++i) {
+                const double y = Y[i];
+                if (y <= 0.0) continue;
+                p.log_sum += std::log(y);
+                p.lo = std::min(p.lo, y);
+                p.hi = std::max(p.hi, y);
+                ++p.positive;
+            }
+        }
+    }, 1);
+    Partial total;
+    for (const Partial& p : partials) {
+        total.log_sum += p.log_sum;
+        total.lo = std::min(total.lo, p.lo);
+        total.hi = std::max(total.hi, p.hi);
+        total.positive += p.positive;
+    }
+    const double log_sum = total.log_sum, lo = total.lo, hi = total.hi;
+    const std::size_t positive = total.positive;
+
+    LuminanceStatistics stats;
+    stats.black_pixels = Y.size() - positive;
+    if (positive == 0) return stats;
+    stats.log_average = std::exp(log_sum / double(positive));
+    stats.minimum = lo;
+    stats.maximum = hi;
+    stats.low = lo;
+    stats.high = hi;
+    if (percentiles) {
+        std::vector<float> values;
+        values.reserve(positive);
+        for (float y : Y)
+            if (y > 0.0f) values.push_back(y);
+        auto at = [&](double q) {
+            const auto k = std::size_t(q * double(values.size() - 1));
+            std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
+            return double(values[k]);
+        };
+        stats.low = at(0.01);
+        stats.high = at(0.99);
+    }
+    return stats;
+}
+
+/// The key a of the Reinhard operators: the given one, or Reinhard's estimate.
+float reinhard_key(const ToneMapOptions& options, const LuminanceStatistics& stats) {
+    return float(options.auto_key ? estimate_key(stats) : options.key);
+}
+
+bool uses_statistics(const ToneMapOptions& o) {
+    switch (o.op) {
+        case ToneOperator::Reinhard:
+        case ToneOperator::ReinhardLocal:
+        case ToneOperator::Drago: return true;
+        default: return o.auto_exposure;
+    }
+}
+
+/// Applies `curve(rgb, Y, i) -> encoded rgb` to every pixel into a 3-channel image.
+template <typename Curve>
+Image map_pixels(const Image& hdr, const Curve& curve) {
+    Image out(hdr.width(), hdr.height(), 3);
+    const int channels = hdr.channels();
+    detail::parallel_for(std::int64_t(hdr.pixel_count()), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t i = b; i < e; ++i) {
+            const glm::vec3 c = read_rgb(hdr.data() + std::size_t(i) * std::size_t(channels), channels);
+            const glm::vec3 d = curve(c, std::size_t(i));
+            float* o = out.data() + std::size_t(i) * 3;
+            o[0] = d.r, o[1] = d.g, o[2] = d.b;
+        }
+    }, kPixelGrain);
+    return out;
+}
+
+glm::vec3 srgb(const glm::vec3& c) {
+    return {detail::srgb_encode(c.r), detail::srgb_encode(c.g), detail::srgb_encode(c.b)};
+}
+
+/// Operators that map luminance: Y_out = f(Y, i) per pixel, colour by the saturation rule, sRGB.
+template <typename LuminanceCurve>
+Image map_luminance(const Image& hdr, const ToneMapOptions& options, const LuminanceCurve& f) {
+    const float s = float(options.saturation);
+    return map_pixels(hdr, [&](const glm::vec3& c, std::size_t i) {
+        const float Y = detail::luminance709(c);
+        return srgb(detail::apply_luminance(c, Y, f(Y, i), s));
+    });
+}
+
+}  // namespace
+
+std::string_view tone_operator_name(ToneOperator op) noexcept {
+    for (const auto& [o, name] : kOperators)
+        if (o == op) return name;
+    return "unknown";
+}
+
+ToneOperator parse_tone_operator(std::string_view name) {
+    std::string valid;
+    for (const auto& [op, n] : kOperators) {
+        if (n == name) return op;
+        valid += (valid.empty() ? "" : ", ") + std::string(n);
+    }
+    throw Error("unknown tone mapping operator \"" + std::string(name) + "\"; valid operators: " + valid);
+}
+
+std::vector<ToneOperator> all_tone_operators() {
+    std::vector<ToneOperator> ops;
+    for (const auto& [op, name] : kOperators) ops.push_back(op);
+    return ops;
+}
+
+LuminanceStatistics luminance_statistics(const Image& image) {
+    scan_pixels(image);
+    return statistics_of(luminance_plane(image), true);
+}
+
+double estimate_key(const LuminanceStatistics& stats) noexcept {
+    // Reinhard, "Parameter Estimation for Photographic Tone Reproduction", JGT 7(1), 2002, eq. 1:
+    // the key grows with how far the log average sits above the middle of the image's range.
+    if (stats.log_average <= 0.0 || !(stats.high > stats.low) || stats.low <= 0.0) return 0.18;
+    const double l_min = std::log2(stats.low), l_max = std::log2(stats.high);
+    const double l_avg = std::log2(stats.log_average);
+    return 0.18 * std::pow(4.0, (2.0 * l_avg - l_min - l_max) / (l_max - l_min));
+}
+
+void validate(const ToneMapOptions& o) {
+    if (tone_operator_name(o.op) == "unknown")
+        throw Error("tone mapping: operator value " + std::to_string(int(o.op)) + " is not a ToneOperator");
+    check_range("exposure", o.exposure, -40.0, 40.0);
+    check_range("key", o.key, 0.0, 1.0, true);
+    if (!(o.white >= 0.0))
+        throw Error("tone mapping: white must be 0 (the image's largest luminance) or positive, got " +
+                    format_number(o.white));
+    check_range("phi", o.phi, 0.0, 100.0, true);
+    check_range("epsilon", o.epsilon, 0.0, 1.0, true);
+    if (o.scales < 1 || o.scales > 12)
+        throw Error("tone mapping: scales must be in [1, 12], got " + std::to_string(o.scales));
+    check_range("bias", o.bias, 0.0, 1.0, true);
+    check_range("gamma", o.gamma, 0.2, 5.0);
+    check_range("saturation", o.saturation, 0.0, 2.0);
+}
+
+Image tone_map(const Image& hdr, const ToneMapOptions& options) {
+    validate(options);
+    scan_pixels(hdr);
+
+    std::vector<float> Y;
+    LuminanceStatistics stats;
+    if (uses_statistics(options)) {
+        Y = luminance_plane(hdr);
+        stats = statistics_of(Y, options.auto_key &&
+                                     (options.op == ToneOperator::Reinhard || options.op == ToneOperator::ReinhardLocal));
+        if (stats.black_pixels == hdr.pixel_count()) {
+            warn("tone mapping: the image is black everywhere; the result is black");
+            return Image(hdr.width(), hdr.height(), 3);
+        }
+    }
+
+    // The exposure-type operators' linear scale: 2^exposure, after auto exposure to the key.
+    float scale = float(std::exp2(options.exposure));
+    if (options.auto_exposure && uses_statistics(options) && stats.log_average > 0.0)
+        scale *= float(options.key / stats.log_average);
+
+    switch (options.op) {
+        case ToneOperator::Gamma: {
+            const float gamma = float(options.gamma);
+            return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) {
+                const glm::vec3 v = scale * c;
+                return glm::vec3(detail::gamma_encode(v.r, gamma), detail::gamma_encode(v.g, gamma),
+                                 detail::gamma_encode(v.b, gamma));
+            });
+        }
+        case ToneOperator::Exposure:
+            return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) { return srgb(scale * c); });
+        case ToneOperator::Aces:
+            return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) { return srgb(detail::aces_narkowicz(scale * c)); });
+        case ToneOperator::Neutral:
+            return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) { return srgb(detail::pbr_neutral(scale * c)); });
+        case ToneOperator::Reinhard: {
+            // Reinhard 2002, eq. 2: L = a Y / Y_avg.
+            const float to_L = reinhard_key(options, stats) / float(stats.log_average);
+            const float white = options.white > 0.0 ? float(options.white) : to_L * float(stats.maximum);
+            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::reinhard_global(to_L * y, white); });
+        }
+        case ToneOperator::ReinhardLocal: {
+            const float key = reinhard_key(options, stats);
+            const float to_L = key / float(stats.log_average);
+            std::vector<float> L(Y.size());
+            for (std::size_t i = 0; i < Y.size(); ++i) L[i] = to_L * Y[i];
+            const std::vector<float> adaptation = detail::reinhard_local_adaptation(
+                L, hdr.width(), hdr.height(), key, float(options.phi), float(options.epsilon), options.scales);
+            return map_luminance(hdr, options, [&](float, std::size_t i) {
+                return detail::reinhard_local(L[i], adaptation[i]);
+            });
+        }
+        case ToneOperator::Drago: {
+            // Drago 2003: world luminance relative to the world adaptation luminance (the log
+            // average), times the exposure.
+            const float to_Lw = float(std::exp2(options.exposure) / stats.log_average);
+            const float Lw_max = to_Lw * float(stats.maximum);
+            const float exponent = detail::drago_bias_exponent(float(options.bias));
+            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::drago(to_Lw * y, Lw_max, exponent); });
+        }
+    }
+    throw Error("tone mapping: unhandled operator");
+}
+
+}  // namespace ibl

@@ -1,0 +1,256 @@
+#include "vrml_import.hpp"
+
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkMapper.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTriangleFilter.h>
+#include <vtkVRMLImporter.h>
+
+#include "ibl/error.hpp"
+#include "ibl/log.hpp"
+#include "mesh_tangents.hpp"
+#include "texture_loading.hpp"
+
+namespace ibl::detail {
+
+namespace {
+
+// VTK reports problems as events and on its output window; collect them instead, so a bad file
+// becomes one ibl::Error and nothing is printed behind the caller's back.
+struct ErrorLog {
+    std::vector<std::string> messages;
+    static void record(vtkObject*, unsigned long, void* self, void* call_data) {
+        if (call_data) static_cast<ErrorLog*>(self)->messages.emplace_back(static_cast<const char*>(call_data));
+    }
+};
+
+// Keeps VTK from printing its own warnings while we turn them into errors and warnings of ours.
+struct QuietVtk {
+    int previous = vtkObject::GetGlobalWarningDisplay();
+    QuietVtk() { vtkObject::GlobalWarningDisplayOff(); }
+    ~QuietVtk() { vtkObject::SetGlobalWarningDisplay(previous); }
+    QuietVtk(const QuietVtk&) = delete;
+    QuietVtk& operator=(const QuietVtk&) = delete;
+};
+
+glm::dmat4 to_glm(vtkMatrix4x4* m) {
+    glm::dmat4 r(1.0);
+    for (int row = 0; row < 4; ++row)
+        for (int column = 0; column < 4; ++column) r[column][row] = m->GetElement(row, column);
+    return r;
+}
+
+// vtkVRMLImporter (VTK 9.1) reads texture coordinates but ignores ImageTexture nodes. The texture
+// of each Shape is found here by scanning the file's tokens: Shapes come out as actors in file
+// order, so the n-th Shape's url belongs to the n-th actor. DEF/USE of textures is followed.
+std::vector<std::string> shape_texture_urls(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    std::vector<std::string> tokens;
+    for (std::size_t i = 0; i < text.size();) {
+        const char c = text[i];
+        if (c == '#') {
+            while (i < text.size() && text[i] != '\n') ++i;
+        } else if (std::isspace(static_cast<unsigned char>(c)) || c == ',') {
+            ++i;
+        } else if (c == '"') {
+            const std::size_t end = text.find('"', i + 1);
+            tokens.push_back(text.substr(i, (end == std::string::npos ? text.size() : end + 1) - i));
+            i = end == std::string::npos ? text.size() : end + 1;
+        } else if (c == '{' || c == '}' || c == '[' || c == ']') {
+            tokens.emplace_back(1, c);
+            ++i;
+        } else {
+            std::size_t end = i;
+            while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end])) &&
+                   std::string_view("{}[]\",#").find(text[end]) == std::string_view::npos)
+                ++end;
+            tokens.push_back(text.substr(i, end - i));
+            i = end;
+        }
+    }
+    std::vector<std::string> urls;
+    std::map<std::string, std::string> defined;
+    for (std::size_t i = 0; i < tokens.size(); ++i) {
+        if (tokens[i] == "Shape") urls.emplace_back();
+        if (urls.empty()) continue;
+        if (tokens[i] == "ImageTexture") {
+            std::string url;
+            for (std::size_t j = i + 1, depth = 0; j < tokens.size(); ++j) {
+                if (tokens[j] == "{" || tokens[j] == "[") ++depth;
+                if (tokens[j] == "}" || tokens[j] == "]") {
+                    if (--depth == 0) break;
+                }
+                if (tokens[j] == "url" && j + 1 < tokens.size()) {
+                    std::size_t k = j + 1;
+                    if (tokens[k] == "[" && k + 1 < tokens.size()) ++k;
+                    if (tokens[k].size() >= 2 && tokens[k].front() == '"') url = tokens[k].substr(1, tokens[k].size() - 2);
+                    break;
+                }
+            }
+            urls.back() = url;
+            if (i >= 2 && tokens[i - 2] == "DEF") defined[tokens[i - 1]] = url;
+        }
+        if (tokens[i] == "texture" && i + 2 < tokens.size() && tokens[i + 1] == "USE") {
+            const auto found = defined.find(tokens[i + 2]);
+            if (found != defined.end()) urls.back() = found->second;
+        }
+    }
+    return urls;
+}
+
+Material material_of(vtkProperty* p, const std::string& name) {
+    Material m;
+    m.name = name;
+    double c[3];
+    p->GetDiffuseColor(c);
+    m.diffuse = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetDiffuse());
+    p->GetSpecularColor(c);
+    m.specular = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetSpecular());
+    // VTK turns VRML's shininess (0..1) into a Phong exponent of 128 * shininess.
+    m.shininess = std::max(1.0f, float(p->GetSpecularPower()));
+    m.opacity = float(p->GetOpacity());
+    return m;
+}
+
+}  // namespace
+
+Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& options, const glm::dmat4& correction) {
+    const std::string label = path.string();
+    ErrorLog log;
+    vtkNew<vtkCallbackCommand> on_error;
+    on_error->SetCallback(&ErrorLog::record);
+    on_error->SetClientData(&log);
+
+    vtkNew<vtkVRMLImporter> importer;
+    importer->AddObserver(vtkCommand::ErrorEvent, on_error);
+    importer->AddObserver(vtkCommand::WarningEvent, on_error);
+    importer->SetFileName(label.c_str());
+    // The importer fills a renderer of a window it is given; the window never opens (nothing
+    // renders), so this works headless.
+    vtkNew<vtkRenderWindow> window;
+    importer->SetRenderWindow(window);
+    const QuietVtk quiet;
+    importer->Update();
+    if (!log.messages.empty()) throw Error(label + ": cannot import VRML: " + log.messages.front());
+
+    Scene scene;
+    scene.name = path.stem().string();
+    const glm::dmat3 normal_correction = glm::transpose(glm::inverse(glm::dmat3(correction)));
+    vtkActorCollection* actors = importer->GetRenderer()->GetActors();
+    actors->InitTraversal();
+    int shape = 0;
+    const std::vector<std::string> urls = shape_texture_urls(path);
+    if (int(urls.size()) != actors->GetNumberOfItems() && !urls.empty())
+        warn(label + ": " + std::to_string(urls.size()) + " Shapes but " + std::to_string(actors->GetNumberOfItems()) +
+             " imported objects; textures are matched to objects in file order");
+    while (vtkActor* actor = actors->GetNextActor()) {
+        const std::string name = "shape " + std::to_string(++shape);
+        vtkMapper* mapper = actor->GetMapper();
+        if (!mapper) continue;
+        mapper->Update();
+        vtkPolyData* input = vtkPolyData::SafeDownCast(mapper->GetInputDataObject(0, 0));
+        if (!input || input->GetNumberOfPolys() + input->GetNumberOfStrips() == 0) continue;
+
+        vtkNew<vtkTriangleFilter> triangles;
+        triangles->SetInputData(input);
+        triangles->PassVertsOff();
+        triangles->PassLinesOff();
+        vtkNew<vtkPolyDataNormals> normals;
+        normals->SetInputConnection(triangles->GetOutputPort());
+        normals->SetFeatureAngle(options.crease_angle_degrees);
+        normals->SplittingOn();
+        normals->ConsistencyOn();
+        normals->ComputePointNormalsOn();
+        normals->ComputeCellNormalsOff();
+        // A file's own normals win: recompute only where it has none.
+        vtkPolyData* mesh_data = nullptr;
+        if (input->GetPointData()->GetNormals()) {
+            triangles->Update();
+            mesh_data = triangles->GetOutput();
+        } else {
+            normals->Update();
+            mesh_data = normals->GetOutput();
+        }
+
+        vtkNew<vtkMatrix4x4> actor_matrix;
+        actor->GetMatrix(actor_matrix);
+        const glm::dmat4 to_world = correction * to_glm(actor_matrix);
+        const glm::dmat3 normal_to_world = normal_correction * glm::transpose(glm::inverse(glm::dmat3(to_glm(actor_matrix))));
+
+        Mesh mesh;
+        mesh.name = name;
+        vtkDataArray* point_normals = mesh_data->GetPointData()->GetNormals();
+        vtkDataArray* tcoords = mesh_data->GetPointData()->GetTCoords();
+        for (vtkIdType i = 0; i < mesh_data->GetNumberOfPoints(); ++i) {
+            double p[3];
+            mesh_data->GetPoint(i, p);
+            mesh.positions.push_back(glm::vec3(to_world * glm::dvec4(p[0], p[1], p[2], 1.0)));
+            glm::dvec3 n(0.0, 1.0, 0.0);
+            if (point_normals) {
+                double v[3];
+                point_normals->GetTuple(i, v);
+                n = glm::dvec3(v[0], v[1], v[2]);
+            }
+            mesh.normals.push_back(glm::vec3(glm::normalize(normal_to_world * n)));
+            if (tcoords) {
+                double t[3] = {0, 0, 0};
+                tcoords->GetTuple(i, t);
+                mesh.uvs.emplace_back(float(t[0]), float(t[1]));
+            }
+        }
+        vtkCellArray* polys = mesh_data->GetPolys();
+        polys->InitTraversal();
+        vtkNew<vtkIdList> cell;
+        while (polys->GetNextCell(cell))
+            if (cell->GetNumberOfIds() == 3)
+                for (int k = 0; k < 3; ++k) mesh.indices.push_back(std::uint32_t(cell->GetId(k)));
+        if (mesh.indices.empty()) continue;
+
+        Material material = material_of(actor->GetProperty(), name);
+        const std::string url = shape - 1 < int(urls.size()) ? urls[shape - 1] : std::string();
+        if (!url.empty() && !mesh.uvs.empty()) {
+            const auto file = find_texture_file(path.parent_path(), url);
+            if (file) {
+                Texture texture;
+                texture.path = *file;
+                texture.kind = TextureKind::Color;
+                texture.image = decode_texture_file(*file, TextureKind::Color);
+                material.diffuse_texture = int(scene.textures.size());
+                scene.textures.push_back(std::move(texture));
+            } else {
+                warn(label + ": texture '" + url + "' of " + name + " not found; using the material colour");
+            }
+        }
+        if (!mesh.uvs.empty() && material.diffuse_texture >= 0) mesh.tangents = compute_tangents(mesh, material.uv_transform);
+        mesh.material = int(scene.materials.size());
+        scene.materials.push_back(std::move(material));
+        scene.meshes.push_back(std::move(mesh));
+    }
+    if (scene.triangle_count() == 0) throw Error(label + ": the model has no faces");
+    return scene;
+}
+
+}  // namespace ibl::detail
