@@ -141,20 +141,15 @@ LuminanceStatistics statistics_of(const std::vector<float>& Y, bool percentiles)
         total.hi = std::max(total.hi, p.hi);
         total.positive += p.positive;
     }
-    const double log_sum = total.log_sum, lo = total.lo, hi = total.hi;
-    const std::size_t positive = total.positive;
-
     LuminanceStatistics stats;
-    stats.black_pixels = Y.size() - positive;
-    if (positive == 0) return stats;
-    stats.log_average = std::exp(log_sum / double(positive));
-    stats.minimum = lo;
-    stats.maximum = hi;
-    stats.low = lo;
-    stats.high = hi;
+    stats.black_pixels = Y.size() - total.positive;
+    if (total.positive == 0) return stats;
+    stats.log_average = std::exp(total.log_sum / double(total.positive));
+    stats.minimum = stats.low = total.lo;
+    stats.maximum = stats.high = total.hi;
     if (percentiles) {
         std::vector<float> values;
-        values.reserve(positive);
+        values.reserve(total.positive);
         for (float y : Y)
             if (y > 0.0f) values.push_back(y);
         auto at = [&](double q) {
@@ -284,8 +279,7 @@ Image tone_map(const Image& hdr, const ToneMapOptions& options) {
 
     // The exposure-type operators' linear scale: 2^exposure, after auto exposure to the key.
     float scale = float(std::exp2(options.exposure));
-    if (options.auto_exposure && uses_statistics(options) && stats.log_average > 0.0)
-        scale *= float(options.key / stats.log_average);
+    if (options.auto_exposure) scale *= float(options.key / stats.log_average);
 
     switch (options.op) {
         case ToneOperator::Gamma: {
@@ -312,7 +306,7 @@ Image tone_map(const Image& hdr, const ToneMapOptions& options) {
             const float key = reinhard_key(options, stats);
             const float to_L = key / float(stats.log_average);
             std::vector<float> L(Y.size());
-            for (std::size_t i = 0; i < Y.size(); ++i) L[i] = to_L * Y[i];
+            std::transform(Y.begin(), Y.end(), L.begin(), [&](float y) { return to_L * y; });
             const std::vector<float> adaptation = detail::reinhard_local_adaptation(
                 L, hdr.width(), hdr.height(), key, float(options.phi), float(options.epsilon), options.scales);
             return map_luminance(hdr, options, [&](float, std::size_t i) {

@@ -139,6 +139,7 @@ def test_cli_tonemaps_a_probe_to_png_jpeg_and_tiff(run_cli, data_file, tmp_path)
 
     for name, args in [("drago.jpg", ["--op", "drago", "--bias", "0.8"]),
                        ("gamma.tif", ["--op", "gamma", "--gamma", "2.0", "--exposure", "1"]),
+                       ("drago.tif", ["--op", "drago", "--gamma", "2.0"]),  # --gamma is the gamma operator's only
                        ("auto.png", ["--op", "reinhard", "--key", "auto", "--white", "4"]),
                        ("aces.png", ["--op", "aces", "--auto-exposure"])]:
         done = run_cli("tonemap", probe, tmp_path / name, *args)
@@ -148,6 +149,8 @@ def test_cli_tonemaps_a_probe_to_png_jpeg_and_tiff(run_cli, data_file, tmp_path)
     tif = np.asarray(ibl.read_image(tmp_path / "gamma.tif").image)
     expected = ibl.tonemap(ibl.read_image(probe).image, "gamma", gamma=2.0, exposure=1.0) ** 2.0
     assert np.allclose(tif, expected, atol=1e-5)
+    tif = np.asarray(ibl.read_image(tmp_path / "drago.tif").image)
+    assert np.allclose(tif, srgb_decode(ibl.tonemap(ibl.read_image(probe).image, "drago")), atol=1e-5)
 
 
 def test_cli_errors_exit_2(run_cli, data_file, tmp_path):

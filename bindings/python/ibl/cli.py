@@ -263,6 +263,7 @@ def cmd_resample(args: argparse.Namespace) -> int:
 
 TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
 DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
+GAMMA_DEFAULT = 1.8  # the gamma operator's default (ToneMapOptions::gamma), the first paper's value
 
 
 def key_value(text: str) -> float | str:
@@ -304,7 +305,7 @@ def cmd_tonemap(args: argparse.Namespace) -> int:
     if os.path.splitext(args.output)[1].lower() in (".tif", ".tiff"):
         # ibl.write_image stores TIFF as linear float: give it the display's light, decoded from
         # the encoding the operator applied, so the file's "Linear" tag tells the truth.
-        display = display_light(display, args.gamma or 1.8 if args.op == "gamma" else None)
+        display = display_light(display, (args.gamma or GAMMA_DEFAULT) if args.op == "gamma" else None)
     # PNG and JPEG: the values are display-encoded already, written as they are (8-bit, sRGB-tagged).
     ibl.write_image(display, args.output)
     print(f"wrote {args.output} ({args.op}, {hdr.width} x {hdr.height}, {1000 * seconds:.0f} ms)")
