@@ -219,10 +219,13 @@ image alive.)doc")
           "returns an ImageFile. LDR files are linearised from sRGB with a warning; alpha is dropped. Raises "
           "ibl.Error naming the file for a missing, unreadable, truncated or zero-sized image.");
 
-    py::enum_<ibl::ImageEncoding>(m, "ImageEncoding", "How write_image encodes pixel values.")
-        .value("Linear", ibl::ImageEncoding::Linear, "Values as they are (.exr, .hdr, .pfm, float .tif).")
+    py::enum_<ibl::ImageEncoding>(m, "ImageEncoding", "What the values handed to write_image are.")
+        .value("Linear", ibl::ImageEncoding::Linear,
+               "Scene-linear light, stored as floats (.exr, .hdr, .pfm, .tif) or clamped 8-bit (.png, .jpg).")
         .value("Srgb", ibl::ImageEncoding::Srgb,
-               "Clamped to [0, 1] and sRGB-encoded (display images: .png, .jpg).");
+               "Scene-linear light for a display: clamped, sRGB-encoded, 8-bit, tagged sRGB.")
+        .value("Encoded", ibl::ImageEncoding::Encoded,
+               "Values already display-encoded in [0, 1] (tonemap's output): 8-bit as they are, tagged sRGB.");
 
     constexpr const char* write_doc =
         "Writes an image, format chosen by the file's extension, atomically (a temporary file renamed over "

@@ -29,13 +29,18 @@ bool is_integer_format(OIIO::TypeDesc type) {
            type.basetype != OIIO::TypeDesc::DOUBLE;
 }
 
-// Formats that store 8-bit display values; everything else receives floats.
-bool is_display_format(const std::filesystem::path& path) {
+std::string lower_extension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+// Formats that hold 8-bit values only, and formats that hold floats only.
+bool is_8bit_only_format(const std::string& ext) {
     return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp" ||
            ext == ".gif" || ext == ".webp";
 }
+bool is_float_only_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
 
 }  // namespace
 
@@ -82,10 +87,12 @@ void write_image(const Image& image, const std::filesystem::path& path, ImageEnc
     if (!output)
         throw Error(quoted(path) + ": no image writer for this file type: " + oiio_message(OIIO::geterror()));
 
-    const bool display = is_display_format(path);
+    const std::string ext = lower_extension(path);
+    const bool display_values = encoding != ImageEncoding::Linear;
+    const bool eight_bit = is_8bit_only_format(ext) || (display_values && !is_float_only_format(ext));
     OIIO::ImageSpec spec(image.width(), image.height(), image.channels(),
-                         display ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-    spec.attribute("oiio:ColorSpace", encoding == ImageEncoding::Srgb || display ? "sRGB" : "Linear");
+                         eight_bit ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+    spec.attribute("oiio:ColorSpace", display_values ? "sRGB" : "Linear");
 
     const float* pixels = image.data();
     std::vector<float> encoded;

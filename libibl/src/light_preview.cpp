@@ -208,7 +208,7 @@ Image draw_light_preview(const Probe& probe, const LightSet& lights, int width) 
 
 void write_light_preview(const Probe& probe, const LightSet& lights, const std::filesystem::path& path, int width) {
     // The preview already holds display (sRGB) values: write them as they are.
-    write_image(draw_light_preview(probe, lights, width), path, ImageEncoding::Linear);
+    write_image(draw_light_preview(probe, lights, width), path, ImageEncoding::Encoded);
 }
 
 }  // namespace ibl

@@ -177,7 +177,7 @@ TEST(Probe, BadFilesGiveErrorsNamingTheFile) {
 TEST(Probe, LdrImagesAreLinearisedWithAWarning) {
     const auto dir = ibl::test::scratch_dir("ldr_probe");
     Image img = filled(64, 32, 0.5f, 0.5f, 0.5f);
-    ibl::write_image(img, dir / "sky.png");  // stores 8-bit 128 (0.5 as a code value)
+    ibl::write_image(img, dir / "sky.png", ibl::ImageEncoding::Encoded);  // 8-bit 128, tagged sRGB
     CapturedWarnings warnings;
     const Probe probe = Probe::load(dir / "sky.png");
     ASSERT_FALSE(warnings.messages.empty());

@@ -145,12 +145,12 @@ def test_cli_tonemaps_a_probe_to_png_jpeg_and_tiff(run_cli, data_file, tmp_path)
         done = run_cli("tonemap", probe, tmp_path / name, *args)
         assert done.returncode == 0, done.stderr
         assert (tmp_path / name).stat().st_size > 1000
-    # TIFF is written as linear float (ibl.write_image's convention for .tif): the display's light.
-    tif = np.asarray(ibl.read_image(tmp_path / "gamma.tif").image)
-    expected = ibl.tonemap(ibl.read_image(probe).image, "gamma", gamma=2.0, exposure=1.0) ** 2.0
-    assert np.allclose(tif, expected, atol=1e-5)
-    tif = np.asarray(ibl.read_image(tmp_path / "drago.tif").image)
-    assert np.allclose(tif, srgb_decode(ibl.tonemap(ibl.read_image(probe).image, "drago")), atol=1e-5)
+    # TIFF, like PNG, holds the display-encoded values in 8 bits, tagged sRGB.
+    for name, op, params in [("gamma.tif", "gamma", {"gamma": 2.0, "exposure": 1.0}), ("drago.tif", "drago", {})]:
+        with pytest.warns(ibl.IblWarning, match="read as sRGB and linearised"):
+            written = ibl.read_image(tmp_path / name)
+        expected = ibl.tonemap(ibl.read_image(probe).image, op, **params)
+        assert np.max(np.abs(srgb(np.asarray(written.image)) - expected)) <= 0.5 / 255 + 1e-4
 
 
 def test_cli_errors_exit_2(run_cli, data_file, tmp_path):

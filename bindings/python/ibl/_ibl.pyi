@@ -51,6 +51,7 @@ class ImageFile:
 class ImageEncoding(enum.Enum):
     Linear = 0
     Srgb = 1
+    Encoded = 2
 
 def read_image(path: PathLike) -> ImageFile: ...
 @overload

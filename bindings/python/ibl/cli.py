@@ -263,7 +263,6 @@ def cmd_resample(args: argparse.Namespace) -> int:
 
 TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
 DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
-GAMMA_DEFAULT = 1.8  # the gamma operator's default (ToneMapOptions::gamma), the first paper's value
 
 
 def key_value(text: str) -> float | str:
@@ -274,13 +273,6 @@ def key_value(text: str) -> float | str:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be a number or 'auto', got {text}") from None
-
-
-def display_light(encoded, gamma: float | None):
-    """Linear display light from display values: v^gamma, or the inverse sRGB transfer function."""
-    if gamma is not None:
-        return np.power(encoded, gamma, dtype=np.float32)
-    return np.where(encoded <= 0.04045, encoded / 12.92, ((encoded + 0.055) / 1.055) ** 2.4).astype(np.float32)
 
 
 def cmd_tonemap(args: argparse.Namespace) -> int:
@@ -302,12 +294,8 @@ def cmd_tonemap(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     display = ibl.tonemap(hdr, args.op, **params)
     seconds = time.perf_counter() - start
-    if os.path.splitext(args.output)[1].lower() in (".tif", ".tiff"):
-        # ibl.write_image stores TIFF as linear float: give it the display's light, decoded from
-        # the encoding the operator applied, so the file's "Linear" tag tells the truth.
-        display = display_light(display, (args.gamma or GAMMA_DEFAULT) if args.op == "gamma" else None)
-    # PNG and JPEG: the values are display-encoded already, written as they are (8-bit, sRGB-tagged).
-    ibl.write_image(display, args.output)
+    # The values are display-encoded already: stored 8-bit as they are, tagged sRGB.
+    ibl.write_image(display, args.output, ibl.ImageEncoding.Encoded)
     print(f"wrote {args.output} ({args.op}, {hdr.width} x {hdr.height}, {1000 * seconds:.0f} ms)")
     return 0
 

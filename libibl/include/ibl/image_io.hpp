@@ -20,10 +20,17 @@ struct ImageFile {
 /// Throws ibl::Error naming the file for a missing, unreadable, truncated or zero-sized image.
 IBL_API ImageFile read_image(const std::filesystem::path& path);
 
-/// How write_image encodes pixel values.
+/// What the values handed to write_image are, which decides how they are stored.
 enum class ImageEncoding {
-    Linear,  ///< Values as they are (for .exr, .hdr, .pfm, .tif float).
-    Srgb,    ///< Clamp to [0,1] and apply the sRGB transfer function (display images: .png, .jpg).
+    /// Scene-linear light: float formats (.exr, .hdr, .pfm, .tif) store it as it is; 8-bit-only
+    /// formats (.png, .jpg, ...) store it clamped to [0,1], tagged linear.
+    Linear,
+    /// Scene-linear light for a display: clamped to [0,1], sRGB-encoded, stored 8-bit (any
+    /// format but .exr, .hdr and .pfm, which hold floats only) and tagged sRGB.
+    Srgb,
+    /// Values already display-encoded in [0,1] (a tone mapper's or a preview's output): stored
+    /// 8-bit as they are where the format allows, tagged sRGB.
+    Encoded,
 };
 
 /// Writes an image, format chosen by the file's extension. The file is written to a temporary

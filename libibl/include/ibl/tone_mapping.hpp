@@ -97,8 +97,8 @@ IBL_API void validate(const ToneMapOptions& options);
 
 /// Tone maps a linear image (1 channel: grey; 3: RGB; 4: RGB and an alpha that is ignored) and
 /// returns a 3-channel image of display-encoded values in [0, 1]: sRGB-encoded, or encoded with
-/// `options.gamma` for the gamma operator. Write it with write_image(..., ImageEncoding::Linear),
-/// which stores PNG and JPEG as 8-bit tagged sRGB.
+/// `options.gamma` for the gamma operator. Write it with write_image(..., ImageEncoding::Encoded),
+/// which stores it 8-bit as it is (PNG, JPEG, TIFF), tagged sRGB.
 ///
 /// The log-average luminance leaves out black pixels (Y = 0), so a render's empty background
 /// does not darken the key. Bad input: an empty image or NaN/infinite pixels throw ibl::Error
