@@ -6,3 +6,5 @@ foreach(src ${IBL_BENCHES})
   target_link_libraries(${name} PRIVATE ibl::ibl)
   target_compile_definitions(${name} PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The GPU column times the pass on a texture already uploaded, which it makes with epoxy.
+target_link_libraries(bench_tone_mapping PRIVATE PkgConfig::epoxy)

@@ -69,8 +69,11 @@ target_sources(ibl PRIVATE
   src/demo_scene.cpp
 )
 # OpenGL: headless context, renderer, shaders (issue 3).
-pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+# GLOBAL: the GPU tone mapping test and benchmark make their own textures with it.
+pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET GLOBAL epoxy)
 pkg_check_modules(egl REQUIRED IMPORTED_TARGET egl)
+# The interactive viewer's window and input.
+pkg_check_modules(glfw3 REQUIRED IMPORTED_TARGET glfw3)
 # The GLSL files are embedded into the library, so every front end draws with the same text.
 set(IBL_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/blinn_phong.vert
@@ -78,7 +81,17 @@ set(IBL_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/background.vert
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/background.frag)
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/background.frag
+  # Tone mapping on the GPU (issue 4): the curves, the statistics and the local operator's passes.
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_curves.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_statistics.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_statistics.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_statistics_reduce.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_percentile.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_blur.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_activity.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap.frag)
 set(IBL_SHADER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_source.cpp)
 add_custom_command(OUTPUT ${IBL_SHADER_SOURCE}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${IBL_SHADER_SOURCE} "-DSHADERS=${IBL_SHADERS}"
@@ -96,7 +109,22 @@ target_sources(ibl PRIVATE
   src/mesh_tangents.cpp
   src/shadow_plan.cpp
   src/renderer.cpp
+  src/gpu_tone_mapper.cpp
   ${IBL_SHADER_SOURCE}
+)
+# The GLFW viewer (issue 3).
+target_sources(ibl PRIVATE
+  src/orbit_camera.cpp
+  src/viewer.cpp
+)
+# Radiosity (issue 5).
+target_sources(ibl PRIVATE
+  src/patch_mesh.cpp
+  src/ray_caster.cpp
+  src/form_factors.cpp
+  src/radiosity_model.cpp
+  src/radiosity_solver.cpp
+  src/distant_hemisphere.cpp
 )
 set_source_files_properties(${IBL_SHADER_SOURCE} PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(ibl::ibl ALIAS ibl)
@@ -111,7 +139,7 @@ target_compile_options(ibl PRIVATE -Wall -Wextra -Wpedantic)
 # glm is part of the public API (directions and colours are glm vectors).
 target_link_libraries(ibl
   PUBLIC glm::glm
-  PRIVATE PkgConfig::OpenImageIO PkgConfig::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads PkgConfig::epoxy PkgConfig::egl)
+  PRIVATE PkgConfig::OpenImageIO PkgConfig::assimp nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads PkgConfig::epoxy PkgConfig::egl PkgConfig::glfw3)
 
 install(TARGETS ibl EXPORT iblTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

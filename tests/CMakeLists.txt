@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 # Every tests/cpp/test_*.cpp is one GoogleTest file of the single test binary.
 file(GLOB IBL_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
 add_executable(ibl_tests ${IBL_CPP_TESTS} cpp/test_data.cpp)
-target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main)
+# epoxy: test_gpu_tone_mapping.cpp makes its own textures and framebuffers.
+target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main PkgConfig::epoxy)
 target_include_directories(ibl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_definitions(ibl_tests PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -14,9 +15,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
+#include <pybind11/stl_bind.h>
 
 #include "ibl/color.hpp"
 #include "ibl/ibl.hpp"
+#include "ibl/camera.hpp"
+#include "ibl/demo_scene.hpp"
+#include "ibl/gl_context.hpp"
+#include "ibl/renderer.hpp"
+#include "ibl/scene.hpp"
+#include "ibl/viewer.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -58,6 +66,13 @@ template <>
 struct type_caster<glm::dvec3> : glm_dvec_caster<3> {};
 
 }  // namespace pybind11::detail
+
+// A Scene's lists are bound as references into it (ibl.MeshList, ...), not copied on every read.
+PYBIND11_MAKE_OPAQUE(std::vector<ibl::Mesh>)
+PYBIND11_MAKE_OPAQUE(std::vector<ibl::Material>)
+PYBIND11_MAKE_OPAQUE(std::vector<ibl::Texture>)
+PYBIND11_MAKE_OPAQUE(std::vector<ibl::SceneNode>)
+PYBIND11_MAKE_OPAQUE(std::vector<ibl::Camera>)
 
 namespace {
 
@@ -853,8 +868,604 @@ infinite pixels and empty images raise ibl.Error; negative pixels read as zero w
 
 }  // namespace
 
+// --- scenes, cameras, GL contexts, the renderer, the demo (issue 3) -----------------------------
+
+namespace {
+
+/// A glm::vec3 (float) field as a property of tuples of floats.
+template <typename C>
+auto vec3f_getter(glm::vec3 C::*member) {
+    return [member](const C& c) { return glm::dvec3(c.*member); };
+}
+template <typename C>
+auto vec3f_setter(glm::vec3 C::*member) {
+    return [member](C& c, const glm::dvec3& v) { c.*member = glm::vec3(v); };
+}
+
+/// A copy of per-vertex float vectors as an (n, L) float32 array.
+template <typename V>
+py::array_t<float> vectors_array(const std::vector<V>& values) {
+    constexpr auto L = py::ssize_t(V::length());
+    py::array_t<float> a({py::ssize_t(values.size()), L});
+    if (!values.empty()) std::memcpy(a.mutable_data(), values.data(), values.size() * sizeof(V));
+    return a;
+}
+
+/// Per-vertex float vectors from an (n, L) array (an empty array clears them).
+template <typename V>
+std::vector<V> array_vectors(const py::array_t<float, py::array::c_style | py::array::forcecast>& a, const char* what) {
+    constexpr auto L = py::ssize_t(V::length());
+    if (a.size() == 0) return {};
+    if (a.ndim() != 2 || a.shape(1) != L)
+        throw ibl::Error(std::string(what) + " need shape (n, " + std::to_string(L) + "), got " +
+                         std::to_string(a.ndim()) + " dimensions" +
+                         (a.ndim() == 2 ? " of width " + std::to_string(a.shape(1)) : std::string()));
+    std::vector<V> values(std::size_t(a.shape(0)));
+    std::memcpy(values.data(), a.data(), values.size() * sizeof(V));
+    return values;
+}
+
+/// A dmat4 as a row-major numpy (4, 4) array M, so that numpy's M @ p is glm's m * p.
+py::array_t<double> matrix4_array(const glm::dmat4& m) {
+    py::array_t<double> a({4, 4});
+    auto r = a.mutable_unchecked<2>();
+    for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 4; ++col) r(row, col) = m[col][row];
+    return a;
+}
+
+glm::dmat4 array_matrix4(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+    if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) throw ibl::Error("a transform needs shape (4, 4)");
+    glm::dmat4 m;
+    auto r = a.unchecked<2>();
+    for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 4; ++col) m[col][row] = r(row, col);
+    return m;
+}
+
+py::array_t<double> matrix3_from_float(const glm::mat3& m) { return matrix_array(glm::dmat3(m)); }
+
+glm::mat3 array_matrix3(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) throw ibl::Error("a uv transform needs shape (3, 3)");
+    glm::mat3 m;
+    auto r = a.unchecked<2>();
+    for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) m[col][row] = float(r(row, col));
+    return m;
+}
+
+std::string bounds_text(const ibl::Bounds& b) { return "Bounds(min=" + vec_repr(b.min) + ", max=" + vec_repr(b.max) + ")"; }
+
+void bind_scene(py::module_& m) {
+    py::enum_<ibl::TextureKind>(m, "TextureKind", "What a texture's values mean.")
+        .value("Color", ibl::TextureKind::Color, "sRGB-encoded colour in the file, linearised on load.")
+        .value("Height", ibl::TextureKind::Height, "Bump map: one channel of height, used through its gradient.")
+        .value("Normal", ibl::TextureKind::Normal, "Tangent-space normal map, values as stored (0..1 to -1..1).");
+
+    py::class_<ibl::Texture>(m, "Texture", "A texture of a scene: its file, what it holds and its pixels.")
+        .def(py::init<>())
+        .def_property(
+            "path",
+            [](const ibl::Texture& t) -> std::optional<std::filesystem::path> {
+                if (t.path.empty()) return std::nullopt;
+                return t.path;
+            },
+            [](ibl::Texture& t, const std::optional<std::filesystem::path>& path) { t.path = path.value_or(""); },
+            "The file it came from, or None for a texture made in code.")
+        .def_readwrite("kind", &ibl::Texture::kind, "A TextureKind.")
+        .def_readwrite("image", &ibl::Texture::image,
+                       "The pixels, row 0 at the top: linear RGB(A) for Color, one channel in [0, 1] for Height, "
+                       "RGB as stored for Normal.")
+        .def("__repr__", [](const ibl::Texture& t) {
+            static constexpr const char* kinds[] = {"color", "height", "normal"};
+            return std::string("<ibl.Texture ") + kinds[int(t.kind)] + " " + std::to_string(t.image.width()) + "x" +
+                   std::to_string(t.image.height()) + "x" + std::to_string(t.image.channels()) +
+                   (t.path.empty() ? std::string(" (made in code)") : " '" + t.path.filename().string() + "'") + ">";
+        });
+
+    py::class_<ibl::Material>(m, "Material", R"doc(
+A Blinn-Phong material (the first paper's shading model). Colours are linear Rec.709 RGB tuples;
+where a texture is set (an index into Scene.textures, -1 for none) the colour multiplies it.)doc")
+        .def(py::init<>())
+        .def_readwrite("name", &ibl::Material::name)
+        .def_property("diffuse", vec3f_getter(&ibl::Material::diffuse), vec3f_setter(&ibl::Material::diffuse),
+                      "Diffuse albedo (RGB).")
+        .def_property("specular", vec3f_getter(&ibl::Material::specular), vec3f_setter(&ibl::Material::specular),
+                      "Specular colour (RGB).")
+        .def_readwrite("shininess", &ibl::Material::shininess, "Blinn-Phong exponent.")
+        .def_readwrite("opacity", &ibl::Material::opacity, "1 for opaque.")
+        .def_property("emission", vec3f_getter(&ibl::Material::emission), vec3f_setter(&ibl::Material::emission),
+                      "Emitted radiance (RGB).")
+        .def_readwrite("diffuse_texture", &ibl::Material::diffuse_texture, "Index into Scene.textures, -1 for none.")
+        .def_readwrite("specular_texture", &ibl::Material::specular_texture, "Index into Scene.textures, -1 for none.")
+        .def_readwrite("bump_texture", &ibl::Material::bump_texture, "A Height texture's index, -1 for none.")
+        .def_readwrite("bump_scale", &ibl::Material::bump_scale, "Height units per texture unit of the bump map.")
+        .def_readwrite("normal_texture", &ibl::Material::normal_texture, "A Normal texture's index, -1 for none.")
+        .def_property(
+            "uv_transform", [](const ibl::Material& mat) { return matrix3_from_float(mat.uv_transform); },
+            [](ibl::Material& mat, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+                mat.uv_transform = array_matrix3(a);
+            },
+            "Homogeneous 2D transform of the texture coordinates, a (3, 3) array (a copy; assign to change).")
+        .def("__repr__", [](const ibl::Material& mat) {
+            return "<ibl.Material '" + mat.name + "' diffuse " + vec_repr(glm::dvec3(mat.diffuse)) + ">";
+        });
+
+    py::class_<ibl::Mesh>(m, "Mesh", R"doc(
+A triangle mesh in world space (+Y up, metres; its node's transform applied). The per-vertex
+arrays read as numpy copies: positions and normals (n, 3), uvs (n, 2) (OpenGL convention: v = 0
+is the texture's bottom row), tangents (n, 4) and indices (triangles, 3) uint32. Assign an array
+to change one.)doc")
+        .def(py::init<>())
+        .def_readwrite("name", &ibl::Mesh::name)
+        .def_property(
+            "positions", [](const ibl::Mesh& mesh) { return vectors_array(mesh.positions); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.positions = array_vectors<glm::vec3>(a, "positions");
+            },
+            "Vertex positions, an (n, 3) float32 array (a copy).")
+        .def_property(
+            "normals", [](const ibl::Mesh& mesh) { return vectors_array(mesh.normals); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.normals = array_vectors<glm::vec3>(a, "normals");
+            },
+            "Unit vertex normals, an (n, 3) float32 array (a copy).")
+        .def_property(
+            "uvs", [](const ibl::Mesh& mesh) { return vectors_array(mesh.uvs); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.uvs = array_vectors<glm::vec2>(a, "uvs");
+            },
+            "Texture coordinates, an (n, 2) float32 array, or (0, 2) when the mesh has none (a copy).")
+        .def_property(
+            "tangents", [](const ibl::Mesh& mesh) { return vectors_array(mesh.tangents); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.tangents = array_vectors<glm::vec4>(a, "tangents");
+            },
+            "Tangents (xyz, w the handedness), an (n, 4) float32 array, or (0, 4) (a copy).")
+        .def_property(
+            "indices",
+            [](const ibl::Mesh& mesh) {
+                py::array_t<std::uint32_t> a({py::ssize_t(mesh.indices.size() / 3), py::ssize_t(3)});
+                if (!mesh.indices.empty())
+                    std::memcpy(a.mutable_data(), mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+                return a;
+            },
+            [](ibl::Mesh& mesh, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& a) {
+                if (a.size() % 3 != 0 || (a.ndim() == 2 && a.shape(1) != 3) || a.ndim() > 2)
+                    throw ibl::Error("indices need shape (triangles, 3) or (3 * triangles,)");
+                std::vector<std::uint32_t> indices(std::size_t(a.size()));
+                for (std::size_t i = 0; i < indices.size(); ++i) {
+                    const std::int64_t v = a.data()[i];
+                    if (v < 0 || v > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
+                        throw ibl::Error("index " + std::to_string(v) + " is out of range");
+                    indices[i] = std::uint32_t(v);
+                }
+                mesh.indices = std::move(indices);
+            },
+            "Vertex indices, three a triangle, as a (triangles, 3) uint32 array (a copy).")
+        .def_readwrite("material", &ibl::Mesh::material, "Index into Scene.materials.")
+        .def_readwrite("node", &ibl::Mesh::node, "Index into Scene.nodes, -1 for none.")
+        .def_property_readonly("vertex_count", [](const ibl::Mesh& mesh) { return mesh.positions.size(); })
+        .def_property_readonly("triangle_count", [](const ibl::Mesh& mesh) { return mesh.indices.size() / 3; })
+        .def("__repr__", [](const ibl::Mesh& mesh) {
+            return "<ibl.Mesh '" + mesh.name + "' " + std::to_string(mesh.indices.size() / 3) + " triangles>";
+        });
+
+    py::class_<ibl::SceneNode>(m, "SceneNode", "One node of the file's hierarchy, kept so objects can be picked by name.")
+        .def(py::init<>())
+        .def_readwrite("name", &ibl::SceneNode::name)
+        .def_readwrite("parent", &ibl::SceneNode::parent, "Index of the parent node, -1 for the root.")
+        .def_property(
+            "local", [](const ibl::SceneNode& n) { return matrix4_array(n.local); },
+            [](ibl::SceneNode& n, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+                n.local = array_matrix4(a);
+            },
+            "Transform to the parent's frame, a (4, 4) array M (M @ p; a copy).")
+        .def_property(
+            "world", [](const ibl::SceneNode& n) { return matrix4_array(n.world); },
+            [](ibl::SceneNode& n, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+                n.world = array_matrix4(a);
+            },
+            "Transform to the world (+Y up, metres), a (4, 4) array (a copy). The meshes have it applied.")
+        .def_readwrite("meshes", &ibl::SceneNode::meshes, "Indices into Scene.meshes (a list; a copy).")
+        .def("__repr__", [](const ibl::SceneNode& n) {
+            return "<ibl.SceneNode '" + n.name + "' " + std::to_string(n.meshes.size()) + " meshes>";
+        });
+
+    py::class_<ibl::Camera>(m, "Camera", R"doc(
+A pinhole camera in world space (right-handed, +Y up, metres). near_plane and far_plane 0 let the
+renderer fit the clip planes to the scene's bounds.)doc")
+        .def(py::init([](const glm::dvec3& position, const glm::dvec3& target, const glm::dvec3& up,
+                         double vertical_fov_degrees, double near_plane, double far_plane, std::string name) {
+                 ibl::Camera c;
+                 c.position = position;
+                 c.target = target;
+                 c.up = up;
+                 c.vertical_fov_degrees = vertical_fov_degrees;
+                 c.near_plane = near_plane;
+                 c.far_plane = far_plane;
+                 c.name = std::move(name);
+                 return c;
+             }),
+             "position"_a = glm::dvec3(0.0, 0.0, 5.0), "target"_a = glm::dvec3(0.0), "up"_a = glm::dvec3(0.0, 1.0, 0.0),
+             "vertical_fov_degrees"_a = 45.0, "near_plane"_a = 0.0, "far_plane"_a = 0.0, "name"_a = "")
+        .def_readwrite("name", &ibl::Camera::name)
+        .def_readwrite("position", &ibl::Camera::position, "Eye position.")
+        .def_readwrite("target", &ibl::Camera::target, "The point looked at.")
+        .def_readwrite("up", &ibl::Camera::up, "Up direction.")
+        .def_readwrite("vertical_fov_degrees", &ibl::Camera::vertical_fov_degrees, "Vertical field of view.")
+        .def_readwrite("near_plane", &ibl::Camera::near_plane, "Near clip distance; 0 fits it to the scene.")
+        .def_readwrite("far_plane", &ibl::Camera::far_plane, "Far clip distance; 0 fits it to the scene.")
+        .def("view_matrix", [](const ibl::Camera& c) { return matrix4_array(c.view_matrix()); },
+             "World -> eye as a (4, 4) numpy array M (M @ p). Raises ibl.Error when position and target coincide.")
+        .def(
+            "projection_matrix",
+            [](const ibl::Camera& c, double aspect, double near_plane, double far_plane) {
+                return matrix4_array(c.projection_matrix(aspect, near_plane, far_plane));
+            },
+            "aspect"_a, "near_plane"_a, "far_plane"_a,
+            "OpenGL projection (clip z in [-1, 1]) for aspect = width / height, as a (4, 4) numpy array.")
+        .def_static("framing", &ibl::Camera::framing, "bounds"_a, "vertical_fov_degrees"_a = 45.0,
+                    "A three-quarter view that frames the bounds: from the front-right (+X, +Z), above, looking at "
+                    "the centre, far enough that the bounding sphere fills the vertical field of view.")
+        .def("__repr__", [](const ibl::Camera& c) {
+            return "Camera(position=" + vec_repr(c.position) + ", target=" + vec_repr(c.target) +
+                   ", vertical_fov_degrees=" + py::repr(py::float_(c.vertical_fov_degrees)).cast<std::string>() +
+                   ", name=" + py::repr(py::str(c.name)).cast<std::string>() + ")";
+        });
+
+    // The scene's lists are bound as references (MeshList, ...), so scene.meshes[0].name = "x"
+    // changes the scene. Like any reference into a list, an element read before the list is
+    // appended to may be left dangling: read it again after changing the list.
+    const auto list = [&m](auto tag, const char* name, const char* items) {
+        using List = typename decltype(tag)::type;
+        py::bind_vector<List>(m, name, (std::string("The ") + items + " of a Scene (a reference to its list).").c_str())
+            .def("__repr__", [name, items](const List& l) {
+                return std::string("<ibl.") + name + " of " + std::to_string(l.size()) + " " + items + ">";
+            });
+    };
+    list(std::type_identity<std::vector<ibl::Mesh>>{}, "MeshList", "meshes");
+    list(std::type_identity<std::vector<ibl::Material>>{}, "MaterialList", "materials");
+    list(std::type_identity<std::vector<ibl::Texture>>{}, "TextureList", "textures");
+    list(std::type_identity<std::vector<ibl::SceneNode>>{}, "SceneNodeList", "nodes");
+    list(std::type_identity<std::vector<ibl::Camera>>{}, "CameraList", "cameras");
+    // Plain Python lists (any iterable) convert: scene.meshes = [mesh] replaces the list.
+    py::implicitly_convertible<py::iterable, std::vector<ibl::Mesh>>();
+    py::implicitly_convertible<py::iterable, std::vector<ibl::Material>>();
+    py::implicitly_convertible<py::iterable, std::vector<ibl::Texture>>();
+    py::implicitly_convertible<py::iterable, std::vector<ibl::SceneNode>>();
+    py::implicitly_convertible<py::iterable, std::vector<ibl::Camera>>();
+
+    py::class_<ibl::Scene>(m, "Scene", R"doc(
+A model ready to render: meshes in world space (+Y up, metres), materials, textures, the node
+hierarchy and the file's cameras. Its lists (meshes, materials, textures, nodes, cameras) are
+references into the scene: scene.meshes[0].material = 1 changes it.)doc")
+        .def(py::init<>(), "An empty scene.")
+        .def_readwrite("meshes", &ibl::Scene::meshes, "The meshes (a MeshList).")
+        .def_readwrite("materials", &ibl::Scene::materials, "The materials (a MaterialList).")
+        .def_readwrite("textures", &ibl::Scene::textures, "The textures (a TextureList).")
+        .def_readwrite("nodes", &ibl::Scene::nodes, "The node hierarchy (a SceneNodeList).")
+        .def_readwrite("cameras", &ibl::Scene::cameras, "The file's cameras (a CameraList).")
+        .def_readwrite("name", &ibl::Scene::name)
+        .def("bounds", &ibl::Scene::bounds, "Axis-aligned Bounds of all vertices. Raises ibl.Error for a scene with none.")
+        .def("triangle_count", &ibl::Scene::triangle_count, "Triangles in all meshes.")
+        .def("vertex_count", &ibl::Scene::vertex_count, "Vertices in all meshes.")
+        .def("__repr__", [](const ibl::Scene& s) {
+            return "<ibl.Scene '" + s.name + "' " + std::to_string(s.meshes.size()) + " meshes, " +
+                   std::to_string(s.triangle_count()) + " triangles, " + std::to_string(s.materials.size()) +
+                   " materials, " + std::to_string(s.textures.size()) + " textures>";
+        });
+
+    m.def(
+        "load_scene",
+        [](const std::filesystem::path& path, std::optional<std::string> up_axis, double scale, double crease_angle) {
+            ibl::SceneLoadOptions options;
+            if (up_axis) {
+                if (up_axis->size() != 1)
+                    throw ibl::Error(path.string() + ": up axis must be 'x', 'y' or 'z', not '" + *up_axis + "'");
+                options.up_axis = (*up_axis)[0];
+            }
+            options.scale = scale;
+            options.crease_angle_degrees = crease_angle;
+            py::gil_scoped_release release;
+            return ibl::load_scene(path, options);
+        },
+        "path"_a, "up_axis"_a = py::none(), "scale"_a = 0.0, "crease_angle"_a = 60.0, R"doc(
+Imports a model: 3DS, OBJ/MTL, glTF 2.0, PLY, STL through Assimp; VRML 2.0 through VTK when the
+build has it. Returns a Scene converted to +Y up. up_axis ("x", "y" or "z") overrides the format's
+convention (+Z for 3DS, +Y for OBJ and glTF); scale multiplies every length (0.01 for
+centimetres; 0 keeps the file's units); meshes without normals get smooth normals split at
+crease_angle degrees. Raises ibl.Error naming the file for unreadable or truncated files, models
+with no faces and textures that do not decode; a missing texture warns (ibl.IblWarning) and falls
+back to the material's colour, and dropped degenerate faces are counted in a warning.)doc");
+
+    py::class_<ibl::SkyOptions>(m, "SkyOptions", "The place and time of make_sky_probe's clear sky.")
+        .def(py::init([](double latitude, double longitude, int year, int month, int day, double hour_utc,
+                         double turbidity, double ground_albedo, int width) {
+                 ibl::SkyOptions o;
+                 o.latitude_degrees = latitude;
+                 o.longitude_degrees = longitude;
+                 o.year = year;
+                 o.month = month;
+                 o.day = day;
+                 o.hour_utc = hour_utc;
+                 o.turbidity = turbidity;
+                 o.ground_albedo = ground_albedo;
+                 o.width = width;
+                 return o;
+             }),
+             "latitude_degrees"_a = ibl::SkyOptions{}.latitude_degrees,
+             "longitude_degrees"_a = ibl::SkyOptions{}.longitude_degrees, "year"_a = ibl::SkyOptions{}.year,
+             "month"_a = ibl::SkyOptions{}.month, "day"_a = ibl::SkyOptions{}.day,
+             "hour_utc"_a = ibl::SkyOptions{}.hour_utc, "turbidity"_a = ibl::SkyOptions{}.turbidity,
+             "ground_albedo"_a = ibl::SkyOptions{}.ground_albedo, "width"_a = ibl::SkyOptions{}.width)
+        .def_readwrite("latitude_degrees", &ibl::SkyOptions::latitude_degrees, "North positive.")
+        .def_readwrite("longitude_degrees", &ibl::SkyOptions::longitude_degrees, "East positive.")
+        .def_readwrite("year", &ibl::SkyOptions::year)
+        .def_readwrite("month", &ibl::SkyOptions::month)
+        .def_readwrite("day", &ibl::SkyOptions::day)
+        .def_readwrite("hour_utc", &ibl::SkyOptions::hour_utc, "Hours since midnight UTC.")
+        .def_readwrite("turbidity", &ibl::SkyOptions::turbidity, "2 (very clear) to 10 (hazy).")
+        .def_readwrite("ground_albedo", &ibl::SkyOptions::ground_albedo, "Albedo of the ground below the horizon.")
+        .def_readwrite("width", &ibl::SkyOptions::width, "Width of the lat-long probe; its height is width / 2.")
+        .def("__repr__", [](const ibl::SkyOptions& o) {
+            return py::str("SkyOptions(latitude_degrees={}, longitude_degrees={}, date={:04d}-{:02d}-{:02d}, "
+                           "hour_utc={}, turbidity={})")
+                .format(o.latitude_degrees, o.longitude_degrees, o.year, o.month, o.day, o.hour_utc, o.turbidity)
+                .cast<std::string>();
+        });
+
+    m.def("make_sky_probe", &ibl::make_sky_probe, "options"_a = ibl::SkyOptions{},
+          py::call_guard<py::gil_scoped_release>(), R"doc(
+A clear-sky lat-long Probe from the Preetham, Shirley & Smits analytic sky (SIGGRAPH 1999) with a
+sun disc, for SkyOptions' place and time; north is -Z, east +X. Absolute units (radiance in
+kcd/m^2-like units: a sunlit wall renders around 30), so tone map with auto exposure or a key.)doc");
+    m.def("sun_direction", &ibl::sun_direction, "options"_a = ibl::SkyOptions{},
+          "The sun's unit world direction (north -Z, east +X, up +Y) for SkyOptions' place and time.");
+    m.def("make_demo_scene", &ibl::make_demo_scene, py::call_guard<py::gil_scoped_release>(), R"doc(
+The built-in architectural demo: a cloister (a courtyard ringed by arcades of columns and arches
+under pitched roofs), about 30 000 triangles, with procedural textures and bump maps, in metres,
++Y up, centred on the origin. Its cameras are "overview" and "courtyard".)doc");
+}
+
+// --- GL contexts and the renderer ---------------------------------------------------------------
+
+struct PyRenderer;
+
+/// ibl.HeadlessGLContext: the library's context plus what Python needs of it: close() (and a
+/// context manager) to free it at a known time, the renderers made in it (freed before it), and
+/// which one Python last made current on this thread (new renderers attach to it).
+struct PyGLContext : std::enable_shared_from_this<PyGLContext> {
+    std::unique_ptr<ibl::HeadlessGLContext> context;
+    std::string description;
+    std::vector<PyRenderer*> renderers;
+
+    void check() const {
+        if (!context) throw ibl::Error("HeadlessGLContext: the context is closed");
+    }
+    void make_current();
+    void close() noexcept;
+    ~PyGLContext() { close(); }
+};
+
+thread_local std::weak_ptr<PyGLContext> t_current_context;
+
+struct PyRenderer {
+    std::unique_ptr<ibl::Renderer> renderer;
+    std::shared_ptr<PyGLContext> context;  // null when drawing into a context made elsewhere
+
+    PyRenderer(const ibl::RenderOptions& options, std::shared_ptr<PyGLContext> c) : context(std::move(c)) {
+        if (context) context->make_current();
+        renderer = std::make_unique<ibl::Renderer>(options);
+        if (context) context->renderers.push_back(this);
+    }
+    PyRenderer(const PyRenderer&) = delete;
+    PyRenderer& operator=(const PyRenderer&) = delete;
+    ~PyRenderer() {
+        if (!context) return;  // renderer freed in whatever context is current
+        std::erase(context->renderers, this);
+        if (renderer) {
+            try {
+                context->make_current();  // its GL objects live there
+            } catch (...) {
+                (void)renderer.release();  // cannot reach them (current on another thread): leak, never free others'
+            }
+        }
+        renderer.reset();
+    }
+
+    /// The renderer, its context made current on this thread.
+    ibl::Renderer& use() {
+        if (!renderer) throw ibl::Error("Renderer: its HeadlessGLContext was closed; make a new context and renderer");
+        if (context) context->make_current();
+        return *renderer;
+    }
+};
+
+void PyGLContext::make_current() {
+    check();
+    try {
+        context->make_current();
+    } catch (const ibl::Error& e) {
+        throw ibl::Error(std::string(e.what()) +
+                         ": a context can be current on one thread at a time; use it (and its renderers) from "
+                         "the thread that created it");
+    }
+    t_current_context = weak_from_this();
+}
+
+void PyGLContext::close() noexcept {
+    if (!context) return;
+    try {
+        context->make_current();
+        for (PyRenderer* r : renderers) r->renderer.reset();  // free their GL objects while it is current
+    } catch (...) {
+        for (PyRenderer* r : renderers) (void)r->renderer.release();  // unreachable: let the context take them
+    }
+    renderers.clear();
+    context.reset();
+    if (auto current = t_current_context.lock(); current.get() == this) t_current_context.reset();
+}
+
+void bind_rendering(py::module_& m) {
+    py::class_<PyGLContext, std::shared_ptr<PyGLContext>>(m, "HeadlessGLContext", R"doc(
+An OpenGL 4.x core context without a window, through EGL: Mesa's surfaceless platform (llvmpipe),
+or the EGL device platform on NVIDIA. A Renderer draws with the context current on its thread;
+a Renderer made while a HeadlessGLContext is current on the thread belongs to it (it keeps it
+alive and makes it current for every call).
+
+Contexts are thread-bound: EGL lets a context be current on one thread at a time, so create the
+context, its renderers and call them from one thread (renders release the GIL, so other Python
+threads run meanwhile). Use it as a context manager to free it at a known time:
+
+    with ibl.HeadlessGLContext.create() as gl:
+        print(gl.description)
+        renderer = ibl.Renderer(ibl.RenderOptions(width=640, height=360))
+        ...
+
+close() (and leaving the with block) frees the context and the GL objects of its renderers;
+they raise ibl.Error afterwards.)doc")
+        .def_static(
+            "create",
+            []() {
+                auto c = std::make_shared<PyGLContext>();
+                {
+                    py::gil_scoped_release release;
+                    c->context = ibl::HeadlessGLContext::create();
+                    c->description = c->context->description();
+                }
+                c->make_current();
+                return c;
+            },
+            "Creates a context and makes it current on this thread. Raises ibl.Error saying which step failed (no "
+            "EGL display, no OpenGL 4.x core config, ...) when no driver can give one.")
+        .def("make_current", &PyGLContext::make_current,
+             "Makes the context current on this thread (a renderer made next belongs to it). Raises ibl.Error when "
+             "it is closed or current on another thread.")
+        .def_property_readonly(
+            "description",
+            [](const PyGLContext& c) {
+                c.check();
+                return c.description;
+            },
+            "GL_RENDERER and GL_VERSION, e.g. \"llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6\".")
+        .def_property_readonly("closed", [](const PyGLContext& c) { return !c.context; }, "True once closed.")
+        .def("close", &PyGLContext::close,
+             "Frees the context and its renderers' GL objects now (otherwise that happens when the last reference "
+             "to it, its renderers' included, goes). Closing twice does nothing.")
+        .def("__enter__", [](std::shared_ptr<PyGLContext> c) {
+            c->make_current();
+            return c;
+        })
+        .def("__exit__", [](PyGLContext& c, py::args) { c.close(); })
+        .def("__repr__", [](const PyGLContext& c) {
+            return c.context ? "<ibl.HeadlessGLContext " + c.description + ">"
+                             : std::string("<ibl.HeadlessGLContext closed>");
+        });
+
+    const ibl::RenderOptions d;
+    py::class_<ibl::RenderOptions>(m, "RenderOptions", "Options of a Renderer.")
+        .def(py::init([](int width, int height, int shadowed_lights, int shadow_map_size, int msaa_samples,
+                         bool background, bool reflections) {
+                 return ibl::RenderOptions{width, height, shadowed_lights, shadow_map_size, msaa_samples, background,
+                                           reflections};
+             }),
+             "width"_a = d.width, "height"_a = d.height, "shadowed_lights"_a = d.shadowed_lights,
+             "shadow_map_size"_a = d.shadow_map_size, "msaa_samples"_a = d.msaa_samples,
+             "background"_a = d.background, "reflections"_a = d.reflections)
+        .def_readwrite("width", &ibl::RenderOptions::width, "Image width in pixels.")
+        .def_readwrite("height", &ibl::RenderOptions::height, "Image height in pixels.")
+        .def_readwrite("shadowed_lights", &ibl::RenderOptions::shadowed_lights,
+                       "Shadow maps for the strongest this many lights (by irradiance); -1 for all, 0 for none.")
+        .def_readwrite("shadow_map_size", &ibl::RenderOptions::shadow_map_size, "Side of each shadow map in texels.")
+        .def_readwrite("msaa_samples", &ibl::RenderOptions::msaa_samples, "MSAA samples; 1 turns antialiasing off.")
+        .def_readwrite("background", &ibl::RenderOptions::background,
+                       "Draw the probe behind the model (needs Renderer.set_probe).")
+        .def_readwrite("reflections", &ibl::RenderOptions::reflections,
+                       "Glossy reflections of the probe on specular materials (not implemented yet: warns).")
+        .def("__repr__", [](const ibl::RenderOptions& o) {
+            return py::str("RenderOptions(width={}, height={}, shadowed_lights={}, shadow_map_size={}, "
+                           "msaa_samples={}, background={}, reflections={})")
+                .format(o.width, o.height, o.shadowed_lights, o.shadow_map_size, o.msaa_samples, o.background,
+                        o.reflections)
+                .cast<std::string>();
+        });
+
+    py::class_<PyRenderer>(m, "Renderer", R"doc(
+The GLSL Blinn-Phong renderer (first paper): material and texture, the rig's ambient (SH
+irradiance) once, then diffuse and energy-normalised Blinn-Phong specular for every light, with
+PCF shadow maps for the strongest lights, into a float HDR framebuffer.
+
+It needs a current OpenGL 4.3+ core context: by default the HeadlessGLContext Python last made
+current on this thread (the renderer then belongs to it, see HeadlessGLContext), or pass one as
+`context`; with none, whatever context is current (one made outside Python). Every call releases
+the GIL, but the context is thread-bound: call a renderer from the thread its context is current
+on, and never from two threads at once.
+
+    with ibl.HeadlessGLContext.create():
+        renderer = ibl.Renderer(ibl.RenderOptions(width=640, height=360))
+        renderer.set_scene(scene)
+        renderer.set_lights(rig)
+        hdr = renderer.render(camera)        # ibl.Image, linear RGB, row 0 at the top
+        ibl.write_image(ibl.tonemap(hdr), "render.png", ibl.ImageEncoding.Encoded))doc")
+        .def(py::init([](const ibl::RenderOptions& options, std::shared_ptr<PyGLContext> context) {
+                 if (!context) context = t_current_context.lock();
+                 return std::make_unique<PyRenderer>(options, std::move(context));
+             }),
+             "options"_a = ibl::RenderOptions{}, "context"_a = py::none(),
+             "Raises ibl.Error for sizes out of range (0, or above the GL limit) or when no OpenGL 4.3 context is "
+             "current.")
+        .def_property(
+            "options", [](PyRenderer& r) { return r.use().options(); },
+            [](PyRenderer& r, const ibl::RenderOptions& o) { r.use().set_options(o); },
+            "The RenderOptions (a copy; assign new options to change them, e.g. the size between renders).")
+        .def(
+            "set_scene",
+            [](PyRenderer& r, const ibl::Scene& scene) {
+                ibl::Renderer& renderer = r.use();
+                py::gil_scoped_release release;
+                renderer.set_scene(scene);
+            },
+            "scene"_a,
+            "Uploads a Scene (meshes, textures with mipmaps), replacing the previous one; later changes to the Scene "
+            "need another set_scene. Raises ibl.Error for a scene with no vertices or a mesh naming a missing material.")
+        .def(
+            "set_lights",
+            [](PyRenderer& r, const ibl::LightRig& rig) {
+                ibl::Renderer& renderer = r.use();
+                py::gil_scoped_release release;
+                renderer.set_lights(rig);
+            },
+            "rig"_a, "Sets the lights (a LightRig from place_lights, or one built by hand).")
+        .def(
+            "set_probe",
+            [](PyRenderer& r, const ibl::Probe& probe) {
+                ibl::Renderer& renderer = r.use();
+                py::gil_scoped_release release;
+                renderer.set_probe(probe);
+            },
+            "probe"_a, "The probe drawn as the background (RenderOptions.background).")
+        .def(
+            "render",
+            [](PyRenderer& r, const ibl::Camera& camera) {
+                ibl::Renderer& renderer = r.use();
+                py::gil_scoped_release release;
+                return renderer.render(camera);
+            },
+            "camera"_a,
+            "Renders the scene from a Camera and returns a linear HDR RGB Image (row 0 at the top; its .array is a "
+            "numpy view). Pixels the scene does not cover are 0 unless the background is drawn.")
+        .def("__repr__", [](PyRenderer& r) {
+            if (!r.renderer) return std::string("<ibl.Renderer closed>");
+            const auto& o = r.renderer->options();
+            return "<ibl.Renderer " + std::to_string(o.width) + "x" + std::to_string(o.height) + ">";
+        });
+}
+
+}  // namespace
+
 PYBIND11_MODULE(_ibl, m) {
-    m.doc() = "libibl's C++ API: light probes, light extraction, light rigs (use it through the package ibl).";
+    m.doc() = "libibl's C++ API: light probes, light extraction, light rigs, scenes, the renderer, tone mapping (use it through the package ibl).";
     m.attr("__version__") = IBL_VERSION;
     bind_errors(m);
     bind_images(m);
@@ -863,4 +1474,66 @@ PYBIND11_MODULE(_ibl, m) {
     bind_lights(m);
     bind_rig(m);
     bind_tone_mapping(m);
+    bind_scene(m);
+    bind_rendering(m);
+
+    // --- the GLFW viewer (viewer.hpp) ---------------------------------------------------------
+    py::class_<ibl::ViewerSummary>(m, "ViewerSummary", "What a viewer session did (ibl.run_viewer's result).")
+        .def_readonly("frames", &ibl::ViewerSummary::frames, "Frames rendered.")
+        .def_readonly("last_frame_ms", &ibl::ViewerSummary::last_frame_ms, "Render and display time of the last one.")
+        .def_readonly("title", &ibl::ViewerSummary::title, "The window's last title (the frame-time readout).")
+        .def("__repr__", [](const ibl::ViewerSummary& s) {
+            return "<ibl.ViewerSummary " + std::to_string(s.frames) + " frames, '" + s.title + "'>";
+        });
+    const ibl::ViewerOptions vd;
+    m.def(
+        "run_viewer",
+        [](const ibl::Scene& scene, const std::vector<ibl::Probe>& probes, int width, int height,
+           const EnumOrName<ibl::LightMethod>& method, int lights, const EnumOrName<ibl::LightPlacement>& placement,
+           bool shadows, int shadowed_lights, bool background, int msaa_samples, double exposure, double gamma,
+           std::optional<ibl::Camera> camera, int frames, std::optional<std::filesystem::path> screenshot,
+           std::string keys) {
+            ibl::ViewerOptions o;
+            o.width = width;
+            o.height = height;
+            o.method = to_method(method);
+            o.light_count = lights;
+            o.placement = to_placement(placement);
+            o.shadows = shadows;
+            o.shadowed_lights = shadowed_lights;
+            o.background = background;
+            o.msaa_samples = msaa_samples;
+            o.exposure = exposure;
+            o.gamma = gamma;
+            o.camera = std::move(camera);
+            o.max_frames = frames;
+            o.screenshot = screenshot.value_or(std::filesystem::path());
+            o.key_script = std::move(keys);
+            // The loop runs without the GIL; Ctrl-C reaches Python's handler through this poll.
+            o.interrupted = [] {
+                py::gil_scoped_acquire gil;
+                return PyErr_CheckSignals() != 0;
+            };
+            ibl::ViewerSummary summary;
+            {
+                py::gil_scoped_release release;
+                summary = ibl::run_viewer(scene, probes, o);
+            }
+            if (PyErr_Occurred()) throw py::error_already_set();
+            return summary;
+        },
+        "scene"_a, "probes"_a, py::kw_only(), "width"_a = vd.width, "height"_a = vd.height, "method"_a = "median-cut",
+        "lights"_a = 0, "placement"_a = "directional", "shadows"_a = vd.shadows, "shadowed_lights"_a = vd.shadowed_lights,
+        "background"_a = vd.background, "msaa_samples"_a = vd.msaa_samples, "exposure"_a = vd.exposure,
+        "gamma"_a = vd.gamma, "camera"_a = py::none(), "frames"_a = 0, "screenshot"_a = py::none(), "keys"_a = "",
+        R"doc(
+Opens a GLFW window on the scene lit by lights extracted from probes[0] and returns a ViewerSummary
+when it closes (Esc, Q, the close button, Ctrl-C, or after `frames` frames when that is above 0).
+Mouse: left drag orbits, middle or shift-left drag pans, the wheel zooms. Keys: P next probe,
+M next light method, + / - double or halve the light count, S shadows, B background, [ / ] exposure
+-/+ half a stop, R reset the camera. The title reads e.g. "libibl — 64 median-cut lights, shadows
+on — 1830 ms/frame". Frames are shown with the gamma operator (gamma 1.8, clamp) after auto exposure.
+screenshot: write the last frame as the window showed it (PNG). keys: typed one after each frame,
+to drive the viewer without a person. Raises ibl.Error when no window can be opened (no display:
+set DISPLAY or run under Xvfb). docs/viewer.md has the details.)doc");
 }

@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "mesh_tangents.hpp"
+
 namespace ibl::demo {
 
 namespace {
@@ -124,27 +126,10 @@ Mesh MeshBuilder::finish(std::string name, int material, int node) const {
     mesh.uvs = uvs_;
     mesh.indices = indices_;
 
-    // Tangents (Lengyel, "Computing Tangent Space Basis Vectors for an Arbitrary Mesh", 2001): the
-    // directions of increasing u and v on each triangle, summed at its vertices, then made
-    // orthogonal to the normal; w = ±1 says whether cross(normal, tangent) points along +v.
-    std::vector<glm::vec3> along_u(positions_.size(), glm::vec3(0.0f)), along_v(positions_.size(), glm::vec3(0.0f));
-    for (std::size_t t = 0; t < indices_.size(); t += 3) {
-        const std::uint32_t i0 = indices_[t], i1 = indices_[t + 1], i2 = indices_[t + 2];
-        const glm::vec3 e1 = positions_[i1] - positions_[i0], e2 = positions_[i2] - positions_[i0];
-        const glm::vec2 d1 = uvs_[i1] - uvs_[i0], d2 = uvs_[i2] - uvs_[i0];
-        const float det = d1.x * d2.y - d2.x * d1.y;
-        if (std::abs(det) < 1e-12f) continue;
-        const glm::vec3 tu = (e1 * d2.y - e2 * d1.y) / det, tv = (e2 * d1.x - e1 * d2.x) / det;
-        for (const std::uint32_t i : {i0, i1, i2}) along_u[i] += tu, along_v[i] += tv;
-    }
-    mesh.tangents.resize(positions_.size());
-    for (std::size_t i = 0; i < positions_.size(); ++i) {
-        const glm::vec3& n = normals_[i];
-        glm::vec3 t = along_u[i] - n * glm::dot(n, along_u[i]);
-        if (glm::length(t) < 1e-8f) t = glm::cross(n, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0));
-        t = glm::normalize(t);
-        mesh.tangents[i] = glm::vec4(t, glm::dot(glm::cross(n, t), along_v[i]) < 0.0f ? -1.0f : 1.0f);
-    }
+    // The renderer's tangents (Lengyel 2001), along the raw metre uvs: a demo material's
+    // uv_transform is a uniform scale (demo_scene.cpp), which turns no tangent and flips no
+    // handedness, so these are the ones the renderer would compute for the material.
+    mesh.tangents = detail::compute_tangents(mesh, glm::mat3(1.0f));
     return mesh;
 }
 

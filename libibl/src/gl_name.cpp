@@ -12,6 +12,7 @@ void GLName::reset() noexcept {
         case GLKind::VertexArray: glDeleteVertexArrays(1, &id_); break;
         case GLKind::Program: glDeleteProgram(id_); break;
         case GLKind::Shader: glDeleteShader(id_); break;
+        case GLKind::Sampler: glDeleteSamplers(1, &id_); break;
     }
     id_ = 0;
 }
@@ -46,6 +47,12 @@ GLName make_vertex_array() {
     GLuint id = 0;
     glGenVertexArrays(1, &id);
     return {GLKind::VertexArray, id};
+}
+
+GLName make_sampler() {
+    GLuint id = 0;
+    glGenSamplers(1, &id);
+    return {GLKind::Sampler, id};
 }
 
 }  // namespace ibl::detail

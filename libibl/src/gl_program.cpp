@@ -24,8 +24,31 @@ std::string program_log(GLuint program) {
     return log.data();
 }
 
+/// The shader's text with each `#include "x.glsl"` line replaced by x.glsl (one level deep).
+std::string expand_includes(std::string_view text) {
+    constexpr std::string_view directive = "#include \"";
+    std::string out;
+    int line = 1;
+    while (!text.empty()) {
+        const std::size_t end = text.find('\n');
+        const std::string_view current = text.substr(0, end == std::string_view::npos ? text.size() : end + 1);
+        text.remove_prefix(current.size());
+        if (current.starts_with(directive)) {
+            const std::size_t close = current.find('"', directive.size());
+            if (close == std::string_view::npos) throw Error("shader line " + std::to_string(line) + ": unterminated #include");
+            out += "#line 1 1\n";
+            out += shader_source(current.substr(directive.size(), close - directive.size()));
+            out += "\n#line " + std::to_string(line + 1) + " 0\n";
+        } else {
+            out += current;
+        }
+        ++line;
+    }
+    return out;
+}
+
 GLName compile(GLenum stage, std::string_view file) {
-    const std::string_view text = shader_source(file);
+    const std::string text = expand_includes(shader_source(file));
     GLName shader(GLKind::Shader, glCreateShader(stage));
     const GLchar* source = text.data();
     const GLint length = static_cast<GLint>(text.size());
@@ -54,6 +77,16 @@ GLProgram::GLProgram(std::string_view vertex_file, std::string_view fragment_fil
     if (ok != GL_TRUE)
         throw Error("shaders/" + std::string(vertex_file) + " + shaders/" + std::string(fragment_file) +
                     " do not link: " + program_log(program_.id()));
+}
+
+GLProgram::GLProgram(std::string_view compute_file) : program_(GLKind::Program, glCreateProgram()) {
+    const GLName compute = compile(GL_COMPUTE_SHADER, compute_file);
+    glAttachShader(program_.id(), compute.id());
+    glLinkProgram(program_.id());
+    glDetachShader(program_.id(), compute.id());
+    GLint ok = GL_FALSE;
+    glGetProgramiv(program_.id(), GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE) throw Error("shaders/" + std::string(compute_file) + " does not link: " + program_log(program_.id()));
 }
 
 }  // namespace ibl::detail

@@ -8,11 +8,16 @@
 
 namespace ibl::detail {
 
-/// A linked GLSL program made from shader files embedded from libibl/shaders/.
+/// A linked GLSL program made from shader files embedded from libibl/shaders/. A line
+/// `#include "name.glsl"` in a shader is replaced by that embedded file (GLSL itself has no
+/// include), with #line directives so the driver's log names the right lines: source string 0
+/// is the shader, 1 the included file.
 class GLProgram {
 public:
     /// Compiles and links; throws ibl::Error naming the shader file and quoting the driver's log.
     GLProgram(std::string_view vertex_file, std::string_view fragment_file);
+    /// A compute program (OpenGL 4.3), same errors.
+    explicit GLProgram(std::string_view compute_file);
 
     GLuint id() const noexcept { return program_.id(); }
     /// Location of a uniform, -1 when the linker dropped it (unused), which glUniform ignores.

@@ -16,6 +16,7 @@
 #include "ibl/log.hpp"
 #include "latlong_grid.hpp"
 #include "light_methods.hpp"
+#include "nearest_site.hpp"
 #include "parallel_for.hpp"
 
 namespace ibl::detail {
@@ -166,17 +167,6 @@ std::vector<std::size_t> importance_sites(const EnergyBins& bins, int count) {
     return sites;
 }
 
-/// Index of the site nearest (largest dot product) to d.
-int nearest_site(const dvec3& d, const std::vector<dvec3>& sites) noexcept {
-    int best = 0;
-    double best_dot = -2.0;
-    for (int s = 0; s < int(sites.size()); ++s) {
-        const double c = glm::dot(d, sites[s]);
-        if (c > best_dot) best_dot = c, best = s;
-    }
-    return best;
-}
-
 /// Adds sites until there are `count`, each at the energetic bin worst represented by the sites
 /// so far (largest energy × (1 - cos of the angle to its nearest site)): the term of the Lloyd
 /// energy it would remove. Stops early when every energetic bin already holds a site.
@@ -184,19 +174,27 @@ void add_sites(std::vector<dvec3>& sites, int count, const std::vector<std::size
                const std::vector<dvec3>& point_dirs, const EnergyBins& bins) {
     if (int(sites.size()) >= count) return;
     std::vector<double> closest(points.size(), -2.0);
-    for (std::size_t k = 0; k < points.size(); ++k)
-        for (const dvec3& s : sites) closest[k] = std::max(closest[k], glm::dot(point_dirs[k], s));
-    while (int(sites.size()) < count) {
-        std::size_t best = 0;
-        double best_score = 0.0;
+    if (!sites.empty()) {
+        const NearestSite nearest(sites);
+        int previous = 0;
         for (std::size_t k = 0; k < points.size(); ++k) {
-            const double score = bins.energy[points[k]] * (1.0 - closest[k]);
-            if (score > best_score) best_score = score, best = k;
+            previous = nearest(point_dirs[k], previous);
+            closest[k] = glm::dot(point_dirs[k], sites[previous]);
         }
-        if (best_score <= 0.0) return;
+    }
+    const auto score = [&](std::size_t k) { return bins.energy[points[k]] * (1.0 - closest[k]); };
+    std::size_t best = 0;
+    double best_score = 0.0;
+    for (std::size_t k = 0; k < points.size(); ++k)
+        if (score(k) > best_score) best_score = score(k), best = k;
+    while (int(sites.size()) < count && best_score > 0.0) {
         sites.push_back(point_dirs[best]);
-        for (std::size_t k = 0; k < points.size(); ++k)
+        // One pass both brings each bin's nearest site up to date and finds the next worst bin.
+        best_score = 0.0;
+        for (std::size_t k = 0; k < points.size(); ++k) {
             closest[k] = std::max(closest[k], glm::dot(point_dirs[k], sites.back()));
+            if (score(k) > best_score) best_score = score(k), best = k;
+        }
     }
 }
 
@@ -226,24 +224,37 @@ MethodLights lloyd_lights(const Probe& probe, int count, int iterations, int wor
     for (std::size_t b : importance_sites(bins, count)) sites.push_back(bins.direction(b));
     add_sites(sites, count, points, point_dirs, bins);
 
+    // Each step's search starts from the cell's site of the previous step, or on the first step
+    // from the previous cell's (the grid's neighbour): both are near, which keeps the exact search
+    // short.
     std::vector<int> cell(points.size(), -1);
     for (int it = 0; it < iterations; ++it) {
+        const NearestSite nearest(sites);
         std::atomic<bool> changed = false;
         parallel_for(
             std::int64_t(points.size()),
             [&](std::int64_t k0, std::int64_t k1) {
                 bool local_change = false;
+                int previous = 0;
                 for (std::int64_t k = k0; k < k1; ++k) {
-                    const int s = nearest_site(point_dirs[k], sites);
+                    const int guess = cell[k] >= 0 && cell[k] < int(sites.size()) ? cell[k] : previous;
+                    const int s = nearest(point_dirs[k], guess);
                     local_change |= s != cell[k];
-                    cell[k] = s;
+                    cell[k] = previous = s;
                 }
                 if (local_change) changed = true;
             },
             2048);
         if (!changed) break;
+        // Neighbouring cells mostly share a site: the running sum stays in a register along such a
+        // run, the same additions in the same order, without a store and reload for every cell.
         std::vector<dvec3> centroid(sites.size(), dvec3(0.0));
-        for (std::size_t k = 0; k < points.size(); ++k) centroid[cell[k]] += bins.moment[points[k]];
+        for (std::size_t k = 0; k < points.size();) {
+            const int s = cell[k];
+            dvec3 sum = centroid[s];
+            for (; k < points.size() && cell[k] == s; ++k) sum += bins.moment[points[k]];
+            centroid[s] = sum;
+        }
         std::vector<dvec3> moved;
         for (const dvec3& c : centroid)
             if (glm::length(c) > 0.0) moved.push_back(glm::normalize(c));
@@ -255,9 +266,11 @@ MethodLights lloyd_lights(const Probe& probe, int count, int iterations, int wor
     // Every bin, dark ones too, joins its nearest site's cell; the cells' sums are the lights.
     std::vector<Light> cells(sites.size());
     std::vector<dvec3> moment(sites.size(), dvec3(0.0));
+    const NearestSite nearest(sites);
+    int previous = 0;
     for (std::size_t b = 0; b < bins.energy.size(); ++b) {
         if (bins.solid_angle[b] <= 0.0) continue;
-        const int s = nearest_site(bins.direction(b), sites);
+        const int s = previous = nearest(bins.direction(b), previous);
         cells[s].irradiance += bins.power[b];
         cells[s].solid_angle += bins.solid_angle[b];
         moment[s] += bins.moment[b];

@@ -15,6 +15,7 @@
 #include "ibl/log.hpp"
 #include "parallel_for.hpp"
 #include "tone_curves.hpp"
+#include "tone_parameters.hpp"
 #include "tonemap_local.hpp"
 
 namespace ibl {
@@ -62,9 +63,7 @@ int colour_channels(const Image& image) { return image.channels() >= 3 ? 3 : 1; 
 
 /// Rejects empty images and NaN/infinite pixels; warns about negative ones (which read_rgb zeroes).
 void scan_pixels(const Image& image) {
-    if (image.empty())
-        throw Error("tone mapping: the image is empty (" + std::to_string(image.width()) + " x " +
-                    std::to_string(image.height()) + ")");
+    if (image.empty()) throw Error(detail::empty_image_message(image.width(), image.height()));
     const int channels = image.channels();
     const int used = colour_channels(image);
     std::mutex m;
@@ -88,15 +87,8 @@ void scan_pixels(const Image& image) {
         negative += neg;
         first_bad = std::min(first_bad, first);
     }, kPixelGrain);
-    if (nonfinite > 0) {
-        const std::size_t w = std::size_t(image.width());
-        throw Error("tone mapping: " + std::to_string(nonfinite) + " pixel" + (nonfinite == 1 ? " is" : "s are") +
-                    " NaN or infinite (first at x=" + std::to_string(first_bad % w) +
-                    ", y=" + std::to_string(first_bad / w) + ")");
-    }
-    if (negative > 0)
-        warn("tone mapping: " + std::to_string(negative) + " pixel" + (negative == 1 ? " has" : "s have") +
-             " negative values; they are read as zero");
+    if (nonfinite > 0) throw Error(detail::nonfinite_pixels_message(nonfinite, first_bad, image.width()));
+    if (negative > 0) warn(detail::negative_pixels_message(negative));
 }
 
 /// Luminance of every pixel (negatives at zero).
@@ -163,20 +155,6 @@ LuminanceStatistics statistics_of(const std::vector<float>& Y, bool percentiles)
     return stats;
 }
 
-/// The key a of the Reinhard operators: the given one, or Reinhard's estimate.
-float reinhard_key(const ToneMapOptions& options, const LuminanceStatistics& stats) {
-    return float(options.auto_key ? estimate_key(stats) : options.key);
-}
-
-bool uses_statistics(const ToneMapOptions& o) {
-    switch (o.op) {
-        case ToneOperator::Reinhard:
-        case ToneOperator::ReinhardLocal:
-        case ToneOperator::Drago: return true;
-        default: return o.auto_exposure;
-    }
-}
-
 /// Applies `curve(rgb, Y, i) -> encoded rgb` to every pixel into a 3-channel image.
 template <typename Curve>
 Image map_pixels(const Image& hdr, const Curve& curve) {
@@ -208,6 +186,55 @@ Image map_luminance(const Image& hdr, const ToneMapOptions& options, const Lumin
 }
 
 }  // namespace
+
+namespace detail {
+
+bool uses_statistics(const ToneMapOptions& o) {
+    switch (o.op) {
+        case ToneOperator::Reinhard:
+        case ToneOperator::ReinhardLocal:
+        case ToneOperator::Drago: return true;
+        default: return o.auto_exposure;
+    }
+}
+
+bool uses_percentiles(const ToneMapOptions& o) {
+    return o.auto_key && (o.op == ToneOperator::Reinhard || o.op == ToneOperator::ReinhardLocal);
+}
+
+ToneConstants tone_constants(const ToneMapOptions& options, const LuminanceStatistics& stats) {
+    ToneConstants k;
+    // The exposure-type operators' linear scale: 2^exposure, after auto exposure to the key.
+    k.scale = float(std::exp2(options.exposure));
+    if (options.auto_exposure) k.scale *= float(options.key / stats.log_average);
+    // Reinhard 2002, eq. 2: L = a Y / Y_avg, the key given or Reinhard's estimate.
+    k.key = float(options.auto_key ? estimate_key(stats) : options.key);
+    k.to_L = k.key / float(stats.log_average);
+    k.white = options.white > 0.0 ? float(options.white) : k.to_L * float(stats.maximum);
+    // Drago 2003: world luminance relative to the world adaptation luminance (the log average),
+    // times the exposure.
+    k.to_Lw = float(std::exp2(options.exposure) / stats.log_average);
+    k.Lw_max = k.to_Lw * float(stats.maximum);
+    k.bias_exponent = drago_bias_exponent(float(options.bias));
+    return k;
+}
+
+std::string empty_image_message(int width, int height) {
+    return "tone mapping: the image is empty (" + std::to_string(width) + " x " + std::to_string(height) + ")";
+}
+
+std::string nonfinite_pixels_message(std::size_t count, std::size_t first, int width) {
+    const std::size_t w = std::size_t(width);
+    return "tone mapping: " + std::to_string(count) + " pixel" + (count == 1 ? " is" : "s are") +
+           " NaN or infinite (first at x=" + std::to_string(first % w) + ", y=" + std::to_string(first / w) + ")";
+}
+
+std::string negative_pixels_message(std::size_t count) {
+    return "tone mapping: " + std::to_string(count) + " pixel" + (count == 1 ? " has" : "s have") +
+           " negative values; they are read as zero";
+}
+
+}  // namespace detail
 
 std::string_view tone_operator_name(ToneOperator op) noexcept {
     for (const auto& [o, name] : kOperators)
@@ -267,19 +294,16 @@ Image tone_map(const Image& hdr, const ToneMapOptions& options) {
 
     std::vector<float> Y;
     LuminanceStatistics stats;
-    if (uses_statistics(options)) {
+    if (detail::uses_statistics(options)) {
         Y = luminance_plane(hdr);
-        stats = statistics_of(Y, options.auto_key &&
-                                     (options.op == ToneOperator::Reinhard || options.op == ToneOperator::ReinhardLocal));
+        stats = statistics_of(Y, detail::uses_percentiles(options));
         if (stats.black_pixels == hdr.pixel_count()) {
-            warn("tone mapping: the image is black everywhere; the result is black");
+            warn(detail::kBlackImageMessage);
             return Image(hdr.width(), hdr.height(), 3);
         }
     }
-
-    // The exposure-type operators' linear scale: 2^exposure, after auto exposure to the key.
-    float scale = float(std::exp2(options.exposure));
-    if (options.auto_exposure) scale *= float(options.key / stats.log_average);
+    const detail::ToneConstants k = detail::tone_constants(options, stats);
+    const float scale = k.scale;
 
     switch (options.op) {
         case ToneOperator::Gamma: {
@@ -296,31 +320,19 @@ Image tone_map(const Image& hdr, const ToneMapOptions& options) {
             return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) { return srgb(detail::aces_narkowicz(scale * c)); });
         case ToneOperator::Neutral:
             return map_pixels(hdr, [&](const glm::vec3& c, std::size_t) { return srgb(detail::pbr_neutral(scale * c)); });
-        case ToneOperator::Reinhard: {
-            // Reinhard 2002, eq. 2: L = a Y / Y_avg.
-            const float to_L = reinhard_key(options, stats) / float(stats.log_average);
-            const float white = options.white > 0.0 ? float(options.white) : to_L * float(stats.maximum);
-            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::reinhard_global(to_L * y, white); });
-        }
+        case ToneOperator::Reinhard:
+            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::reinhard_global(k.to_L * y, k.white); });
         case ToneOperator::ReinhardLocal: {
-            const float key = reinhard_key(options, stats);
-            const float to_L = key / float(stats.log_average);
             std::vector<float> L(Y.size());
-            std::transform(Y.begin(), Y.end(), L.begin(), [&](float y) { return to_L * y; });
+            std::transform(Y.begin(), Y.end(), L.begin(), [&](float y) { return k.to_L * y; });
             const std::vector<float> adaptation = detail::reinhard_local_adaptation(
-                L, hdr.width(), hdr.height(), key, float(options.phi), float(options.epsilon), options.scales);
+                L, hdr.width(), hdr.height(), k.key, float(options.phi), float(options.epsilon), options.scales);
             return map_luminance(hdr, options, [&](float, std::size_t i) {
                 return detail::reinhard_local(L[i], adaptation[i]);
             });
         }
-        case ToneOperator::Drago: {
-            // Drago 2003: world luminance relative to the world adaptation luminance (the log
-            // average), times the exposure.
-            const float to_Lw = float(std::exp2(options.exposure) / stats.log_average);
-            const float Lw_max = to_Lw * float(stats.maximum);
-            const float exponent = detail::drago_bias_exponent(float(options.bias));
-            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::drago(to_Lw * y, Lw_max, exponent); });
-        }
+        case ToneOperator::Drago:
+            return map_luminance(hdr, options, [&](float y, std::size_t) { return detail::drago(k.to_Lw * y, k.Lw_max, k.bias_exponent); });
     }
     throw Error("tone mapping: unhandled operator");
 }

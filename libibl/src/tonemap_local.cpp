@@ -17,10 +17,6 @@ namespace ibl::detail {
 
 namespace {
 
-/// Reinhard 2002's scale ratio: centre and surround differ by 1.6 (alpha_2 = 1.6 alpha_1), and
-/// consecutive scales by the same factor, so the surround at s is the centre at 1.6 s.
-constexpr double kScaleRatio = 1.6;
-
 /// Standard deviation of the centre Gaussian at scale s: exp(-r^2 / (alpha_1 s)^2) has
 /// sigma = alpha_1 s / sqrt(2), alpha_1 = 1 / (2 sqrt(2)), so sigma = s / 4.
 double centre_sigma(double s) { return s / 4.0; }
@@ -45,8 +41,10 @@ constexpr std::int64_t kRowGrain = 16;
 
 }  // namespace
 
+std::vector<float> reinhard_centre_taps(double s) { return gaussian_taps(centre_sigma(s)); }
+
 std::vector<float> reinhard_centre_blur(const std::vector<float>& L, int width, int height, double s) {
-    const std::vector<float> taps = gaussian_taps(centre_sigma(s));
+    const std::vector<float> taps = reinhard_centre_taps(s);
     const int radius = int(taps.size()) - 1;
     const std::size_t w = std::size_t(width);
     std::vector<float> horizontal(L.size());
@@ -100,8 +98,8 @@ std::vector<float> reinhard_local_adaptation(const std::vector<float>& L, int wi
     const float sharpening = std::pow(2.0f, phi) * key;
 
     double s = 1.0;
-    for (int i = 0; i < scales; ++i, s *= kScaleRatio) {
-        std::vector<float> surround = reinhard_centre_blur(L, width, height, s * kScaleRatio);
+    for (int i = 0; i < scales; ++i, s *= kReinhardScaleRatio) {
+        std::vector<float> surround = reinhard_centre_blur(L, width, height, s * kReinhardScaleRatio);
         const float sharpening_over_s2 = sharpening / float(s * s);
         std::atomic<std::int64_t> open{0};
         parallel_for(std::int64_t(n), [&](std::int64_t b, std::int64_t e) {

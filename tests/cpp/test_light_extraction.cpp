@@ -18,6 +18,8 @@
 #include "ibl/probe.hpp"
 #include "ibl/probe_stats.hpp"
 #include "test_data.hpp"
+// Internal and header-only: the exact search Lloyd relaxation runs, checked against a linear scan.
+#include "../../libibl/src/nearest_site.hpp"
 
 namespace {
 
@@ -149,6 +151,41 @@ TEST(LightExtraction, LloydConservesEnergyOfNativePixels) {
     const ibl::LightSet set = extract(probe, ibl::LightMethod::Lloyd, 64);
     const dvec3 total = probe.total_power(), power = set.light_power();
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(power[c], total[c], 1e-9 * total[c]);
+}
+
+TEST(LightExtraction, LloydNearestSiteSearchIsExact) {
+    IBL_REQUIRE_FILE(path, ibl::test::blender_probe("sunrise"));
+    // Real sites, huddled round the sun and sparse elsewhere; every cell of a Lloyd-sized working
+    // grid, from a neighbour's site (as Lloyd starts) and from an arbitrary one (the long way).
+    std::vector<dvec3> sites;
+    for (const ibl::Light& l : extract(ibl::Probe::load(path), ibl::LightMethod::Lloyd, 64).lights)
+        sites.push_back(l.direction);
+    const ibl::detail::NearestSite nearest(sites);
+    const int w = 512, h = 256;
+    int previous = 0, mismatches = 0;
+    for (int k = 0; k < w * h; ++k) {
+        const double phi = 2.0 * pi * ((k % w + 0.5) / w - 0.5), theta = pi * (k / w + 0.5) / h;
+        const dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+        const int expected = ibl::detail::nearest_site_linear(d, sites);
+        mismatches += nearest(d, previous) != expected;
+        mismatches += nearest(d, int((k * 7919L) % long(sites.size()))) != expected;
+        previous = expected;
+    }
+    EXPECT_EQ(mismatches, 0);
+
+    // Exact ties (directions equidistant from two, three or four octahedron corners, one corner
+    // given twice) go to the lowest index, as the linear scan has them, from every guess.
+    const std::vector<dvec3> corners = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, 1, 0}};
+    const ibl::detail::NearestSite corner_search(corners);
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z) {
+                if (x == 0 && y == 0 && z == 0) continue;
+                const dvec3 d = glm::normalize(dvec3(x, y, z));
+                for (int guess = 0; guess < int(corners.size()); ++guess)
+                    EXPECT_EQ(corner_search(d, guess), ibl::detail::nearest_site_linear(d, corners))
+                        << x << " " << y << " " << z << " from " << guess;
+            }
 }
 
 TEST(LightExtraction, RotatingTheProbeRotatesTheLightsAndRegions) {

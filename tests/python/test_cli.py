@@ -66,15 +66,16 @@ def test_resample(run_cli, blender_probe, tmp_path):
     assert (probe.layout, probe.width, probe.height) == (ibl.ProbeLayout.Angular, 128, 128)
 
 
-def test_demo(run_cli, blender_probe, tmp_path):
-    blender_probe("sunrise")  # the demo's probe
+def test_demo(run_cli, tmp_path):
+    # The README's main job at its default size (1280x720); test_render.py checks the pictures.
     result = run_cli("demo", "--out", tmp_path / "demo")
     assert result.returncode == 0, result.stderr
     lights = ibl.LightSet.load(tmp_path / "demo" / "lights.json")
-    # Asked for 64; the sunrise sun is a few pixels, where median cut stops early (with a warning).
-    assert lights.method == "median-cut" and 0 < len(lights) <= 64
-    assert (tmp_path / "demo" / "lights.png").stat().st_size > 0
-    assert str(tmp_path / "demo" / "lights.png") in result.stdout
+    assert lights.method == "median-cut" and len(lights) == 64
+    for name in ("render.png", "render.exr", "lights.png"):
+        assert (tmp_path / "demo" / name).stat().st_size > 0
+        assert str(tmp_path / "demo" / name) in result.stdout
+    assert ibl.read_image(tmp_path / "demo" / "render.exr").image.width == 1280
 
 
 def test_truncated_hdr_is_an_error_naming_the_file(run_cli, data_file, tmp_path):

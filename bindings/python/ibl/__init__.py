@@ -10,6 +10,17 @@ them around a model::
     ibl.write_light_preview(probe, lights, "lights.png")
     ibl.write_image(ibl.tonemap(probe.radiance, "reinhard-local"), "probe.png")  # for a screen
 
+and render a model lit by them (a headless OpenGL context must be current)::
+
+    scene = ibl.load_scene("model.obj")              # or ibl.make_demo_scene()
+    rig = ibl.place_lights(lights, scene.bounds())
+    with ibl.HeadlessGLContext.create():
+        renderer = ibl.Renderer(ibl.RenderOptions(width=1280, height=720))
+        renderer.set_scene(scene)
+        renderer.set_lights(rig)
+        hdr = renderer.render(ibl.Camera.framing(scene.bounds()))
+    ibl.write_image(ibl.tonemap(hdr, "aces", auto_exposure=True), "render.png", ibl.ImageEncoding.Encoded)
+
 Conventions (docs in the C++ headers and DESIGN.md): world right-handed, +Y up, metres; colour
 linear Rec.709 RGB; vectors are tuples of floats; images and per-pixel data are numpy arrays that
 share the library's memory. Failures raise ibl.Error; library warnings arrive as Python warnings
@@ -18,8 +29,11 @@ of category ibl.IblWarning. The command line is ``python3 -m ibl`` (see ``python
 
 from ._ibl import (
     Bounds,
+    Camera,
+    CameraList,
     Error,
     ExtractionOptions,
+    HeadlessGLContext,
     IblWarning,
     Image,
     ImageEncoding,
@@ -32,14 +46,28 @@ from ._ibl import (
     LightRig,
     LightSet,
     LuminanceStatistics,
+    Material,
+    MaterialList,
+    Mesh,
+    MeshList,
     PlacedLight,
     Probe,
     ProbeLayout,
     ProbeMapping,
     ProbeStatistics,
+    RenderOptions,
+    Renderer,
     RigOptions,
+    Scene,
+    SceneNode,
+    SceneNodeList,
+    SkyOptions,
     SphericalHarmonics9,
+    Texture,
+    TextureKind,
+    TextureList,
     ToneOperator,
+    ViewerSummary,
     __version__,
     all_layouts,
     all_tone_operators,
@@ -54,8 +82,11 @@ from ._ibl import (
     layout_aspect,
     layout_name,
     linear_to_srgb,
+    load_scene,
     luminance,
     luminance_statistics,
+    make_demo_scene,
+    make_sky_probe,
     method_name,
     parse_layout,
     parse_method,
@@ -66,10 +97,12 @@ from ._ibl import (
     probe_irradiance,
     project_probe,
     read_image,
+    run_viewer,
     set_thread_count,
     sha256_file,
     sphere_normals,
     srgb_to_linear,
+    sun_direction,
     thread_count,
     tone_operator_name,
     tonemap,
@@ -79,8 +112,11 @@ from ._ibl import (
 
 __all__ = [
     "Bounds",
+    "Camera",
+    "CameraList",
     "Error",
     "ExtractionOptions",
+    "HeadlessGLContext",
     "IblWarning",
     "Image",
     "ImageEncoding",
@@ -93,14 +129,28 @@ __all__ = [
     "LightRig",
     "LightSet",
     "LuminanceStatistics",
+    "Material",
+    "MaterialList",
+    "Mesh",
+    "MeshList",
     "PlacedLight",
     "Probe",
     "ProbeLayout",
     "ProbeMapping",
     "ProbeStatistics",
+    "RenderOptions",
+    "Renderer",
     "RigOptions",
+    "Scene",
+    "SceneNode",
+    "SceneNodeList",
+    "SkyOptions",
     "SphericalHarmonics9",
+    "Texture",
+    "TextureKind",
+    "TextureList",
     "ToneOperator",
+    "ViewerSummary",
     "__version__",
     "all_layouts",
     "all_tone_operators",
@@ -115,8 +165,11 @@ __all__ = [
     "layout_aspect",
     "layout_name",
     "linear_to_srgb",
+    "load_scene",
     "luminance",
     "luminance_statistics",
+    "make_demo_scene",
+    "make_sky_probe",
     "method_name",
     "parse_layout",
     "parse_method",
@@ -127,10 +180,12 @@ __all__ = [
     "probe_irradiance",
     "project_probe",
     "read_image",
+    "run_viewer",
     "set_thread_count",
     "sha256_file",
     "sphere_normals",
     "srgb_to_linear",
+    "sun_direction",
     "thread_count",
     "tone_operator_name",
     "tonemap",

@@ -3,9 +3,11 @@
 Commands:
   info      figures of a light probe (size, layout, luminance, dynamic range, the brightest region)
   lights    extract lights from a probe, write them as JSON and draw a preview
-  demo      the built-in default job: analyse a probe the set-up installs and draw its lights
+  demo      the built-in default job: render the demo cloister under the built-in sky
+  render    render a model (default: the demo cloister) lit by a probe's lights (default: the built-in sky)
   resample  convert a probe to another layout and size
   tonemap   tone map an HDR image to a display image (PNG, JPEG, TIFF)
+  view      look at a model lit by probes in a window (orbit, pan, zoom; keys switch probe and lights)
 
 Directions are world vectors (right-handed, +Y up). Azimuth is measured about +Y from -Z (the
 centre of a lat-long probe) towards +X, elevation from the horizon towards +Y, both in degrees.
@@ -27,9 +29,9 @@ import numpy as np
 
 import ibl
 
-# Blender's sunrise probe (Debian's blender-data, which scripts/setup.sh installs): of the eight
-# it has the clearest sun (`python3 -m ibl info`: 53% of the energy from 0.001% of the sphere).
-DEMO_PROBE = "/usr/share/blender/datafiles/studiolights/world/sunrise.exr"
+# The demo's sky: render's defaults for --sky-date, --sky-time, --latitude, --longitude (Split, on
+# the Adriatic, on a June afternoon: the sun in the west-south-west, 37 degrees up).
+DEMO_SKY = "2026-06-21 15:00 UTC, 43.5 N 16.4 E"
 
 LAYOUT_NAMES = [ibl.layout_name(layout) for layout in ibl.all_layouts()]
 METHOD_NAMES = [ibl.method_name(method) for method in ibl.LightMethod.__members__.values()]
@@ -228,18 +230,17 @@ def cmd_lights(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    if not os.path.exists(DEMO_PROBE):
-        raise ibl.Error(f"{DEMO_PROBE}: not found; the demo probe comes with Debian's blender-data "
-                        f"(scripts/setup.sh installs it)")
+    """The built-in default job: the demo cloister under the built-in sky, rendered like
+    `render --out DIR/render.png --exr DIR/render.exr`, plus the sky's lights as JSON and a preview."""
     os.makedirs(args.out, exist_ok=True)
-    print("ibl demo: analysing Blender's sunrise probe and extracting 64 lights by median cut")
-    stage(f"loading {DEMO_PROBE}...")
-    probe = ibl.Probe.load(DEMO_PROBE)
-    print_facts(probe_facts(probe, ibl.compute_statistics(probe)))
+    png, exr = os.path.join(args.out, "render.png"), os.path.join(args.out, "render.exr")
+    print(f"ibl demo: the built-in cloister under a Preetham sky ({DEMO_SKY}), 64 median-cut lights, "
+          f"16 of them shadowed, {args.size}")
+    render_args = build_parser().parse_args(["render", "--out", png, "--exr", exr, "--size", args.size])
+    made = render_job(render_args)
+    probe, lights = made["probe"], made["lights"]
     print()
-    lights, _ = extract(probe, "median-cut", {"count": 64})
-    normals = ibl.sphere_normals(ERROR_NORMALS)
-    print_lights(probe, lights, normals)
+    print_lights(probe, lights, ibl.sphere_normals(ERROR_NORMALS))
     print()
     write_outputs(probe, lights, os.path.join(args.out, "lights.json"), os.path.join(args.out, "lights.png"))
     return 0
@@ -300,6 +301,334 @@ def cmd_tonemap(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- render ----------------------------------------------------------------------------------------
+
+# The operator the renderer's pictures are tone mapped with unless --tonemap says otherwise, and
+# how it is exposed: see RENDER_TONEMAP_HELP.
+DEFAULT_RENDER_TONEMAP = "aces"
+FLOAT_EXTENSIONS = (".exr", ".hdr", ".pfm")
+CAMERA_FORM = '"px,py,pz:tx,ty,tz[:fov]"'
+MAX_RENDER_SIZE = 16384
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """--size WxH: two whole numbers from 1 to MAX_RENDER_SIZE (the renderer refuses what the GL
+    driver cannot hold)."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts) if len(parts) == 2 else (None, None)
+    except ValueError:
+        width = height = None
+    if width is None:
+        raise ibl.Error(f"--size {text}: expected WIDTHxHEIGHT, e.g. 1280x720")
+    if not (1 <= width <= MAX_RENDER_SIZE and 1 <= height <= MAX_RENDER_SIZE):
+        raise ibl.Error(f"--size {text}: width and height must be 1 to {MAX_RENDER_SIZE} pixels")
+    return width, height
+
+
+def parse_vector(text: str) -> tuple[float, float, float] | None:
+    values = text.split(",")
+    if len(values) != 3:
+        return None
+    try:
+        vector = tuple(float(v) for v in values)
+    except ValueError:
+        return None
+    return vector if all(math.isfinite(v) for v in vector) else None
+
+
+def choose_camera(spec: str | None, scene: ibl.Scene, what: str) -> ibl.Camera:
+    """--camera NAME (one of the model's cameras) or "px,py,pz:tx,ty,tz[:fov]"; without it the
+    model's first camera, else a three-quarter view framing the bounds."""
+    names = [camera.name for camera in scene.cameras]
+    if spec is None:
+        return scene.cameras[0] if len(scene.cameras) else ibl.Camera.framing(scene.bounds())
+    if spec in names:
+        return scene.cameras[names.index(spec)]
+    parts = spec.split(":")
+    position = parse_vector(parts[0])
+    target = parse_vector(parts[1]) if len(parts) in (2, 3) else None
+    fov = 45.0
+    if len(parts) == 3:
+        try:
+            fov = float(parts[2])
+        except ValueError:
+            fov = math.nan
+    if position is None or target is None or not 0.0 < fov < 180.0:
+        cameras = f"{what} has cameras: {', '.join(names)}" if names else f"{what} has no cameras"
+        raise ibl.Error(f"--camera {spec}: expected a camera name or {CAMERA_FORM} (position, target, "
+                        f"vertical field of view in degrees, 0 to 180; default 45); {cameras}")
+    if position == target:
+        raise ibl.Error(f"--camera {spec}: the position and the target coincide")
+    return ibl.Camera(position=position, target=target, vertical_fov_degrees=fov, name="command line")
+
+
+def sky_options(args: argparse.Namespace) -> ibl.SkyOptions:
+    """The built-in sky's place and time: --sky-date YYYY-MM-DD, --sky-time HH:MM[:SS] in UTC, or
+    with an offset (15:00+02:00)."""
+    import datetime as dt
+    try:
+        date = dt.date.fromisoformat(args.sky_date)
+    except ValueError:
+        raise ibl.Error(f"--sky-date {args.sky_date}: expected YYYY-MM-DD, e.g. 2026-06-21") from None
+    try:
+        clock = dt.time.fromisoformat(args.sky_time)
+    except ValueError:
+        raise ibl.Error(f"--sky-time {args.sky_time}: expected HH:MM in UTC, or with an offset (15:00+02:00)") from None
+    when = dt.datetime.combine(date, clock.replace(tzinfo=clock.tzinfo or dt.timezone.utc))
+    utc = when.astimezone(dt.timezone.utc)
+    if not -90.0 <= args.latitude <= 90.0:
+        raise ibl.Error(f"--latitude {args.latitude:g}: must be -90 to 90 degrees")
+    if not -180.0 <= args.longitude <= 360.0:
+        raise ibl.Error(f"--longitude {args.longitude:g}: must be -180 to 180 degrees (east positive)")
+    if not 1.7 <= args.turbidity <= 10.0:
+        raise ibl.Error(f"--turbidity {args.turbidity:g}: the sky model holds for 2 (very clear) to 10 (hazy)")
+    return ibl.SkyOptions(latitude_degrees=args.latitude, longitude_degrees=args.longitude, year=utc.year,
+                          month=utc.month, day=utc.day,
+                          hour_utc=utc.hour + utc.minute / 60 + (utc.second + utc.microsecond / 1e6) / 3600,
+                          turbidity=args.turbidity)
+
+
+def check_output(path: str, extensions: tuple[str, ...], what: str) -> None:
+    """Fails before any work when an output cannot be written: wrong kind of file, no such folder."""
+    if os.path.splitext(path)[1].lower() not in extensions:
+        raise ibl.Error(f"{path}: {what} must be {', '.join(extensions)}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ibl.Error(f"{path}: the folder {folder} does not exist")
+
+
+class Clock:
+    """Progress of one stage on stderr: "loading model x.obj..." then its result and seconds."""
+
+    def __init__(self, message: str) -> None:
+        stage(f"{message}...")
+        self.start = time.perf_counter()
+
+    def done(self, detail: str = "") -> float:
+        seconds = time.perf_counter() - self.start
+        stage(f"  {detail + ', ' if detail else ''}{seconds:.2f} s")
+        return seconds
+
+
+def tonemap_parameters(args: argparse.Namespace) -> dict:
+    """ibl.tonemap's keyword arguments from render's tone mapping options. The renderer's units
+    are absolute (the built-in sky's kcd/m^2 put a sunlit wall near 30), so the operators that
+    take an exposure get auto exposure (log average to the key) unless --no-auto-exposure."""
+    params: dict = {}
+    if args.exposure is not None:
+        params["exposure"] = args.exposure
+    if args.white is not None:
+        params["white"] = args.white
+    if args.gamma is not None:
+        params["gamma"] = args.gamma
+    if args.key == "auto":
+        params["auto_key"] = True
+    elif args.key is not None:
+        params["key"] = args.key
+    params["auto_exposure"] = args.auto_exposure
+    return params
+
+
+def render_job(args: argparse.Namespace) -> dict:
+    """The whole render: model, probe, lights, GL context, upload, render, tone map, write.
+    Returns what it made (probe, lights, files) for the demo to add to."""
+    width, height = parse_size(args.size)
+    check_output(args.out, DISPLAY_EXTENSIONS, "--out (the display image)")
+    if args.exr:
+        check_output(args.exr, FLOAT_EXTENSIONS, "--exr (the linear HDR image)")
+    if args.threads is not None:
+        ibl.set_thread_count(args.threads)
+    if args.method == "median-cut" and args.lights & (args.lights - 1):
+        below = 1 << (args.lights.bit_length() - 1)
+        raise ibl.Error(f"--lights {args.lights}: median-cut makes 2^k lights; try {below} or {2 * below}")
+    tone = tonemap_parameters(args)
+    if args.background is None:
+        args.background = args.probe is None  # the built-in sky is the scene's own
+    sky = sky_options(args) if args.probe is None else None
+    started = time.perf_counter()
+
+    if args.model is None:
+        clock = Clock("building the demo cloister")
+        scene = ibl.make_demo_scene()
+        what = "the demo scene"
+    else:
+        if not os.path.exists(args.model):
+            raise ibl.Error(f"{args.model}: no such file")
+        clock = Clock(f"loading model {args.model}")
+        scene = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale)
+        what = args.model
+    bounds = scene.bounds()
+    clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles, {len(scene.materials)} materials, "
+               f"{len(scene.textures)} textures, {len(scene.cameras)} cameras; bounds "
+               f"{format_vector(bounds.min, 2)} to {format_vector(bounds.max, 2)} m")
+    camera = choose_camera(args.camera, scene, what)
+
+    if sky is None:
+        clock = Clock(f"loading probe {args.probe}")
+        probe = ibl.Probe.load(args.probe, layout=args.layout, rotation=args.rotation,
+                               flip_vertical=args.flip_vertical)
+    else:
+        clock = Clock(f"making the sky for {sky.year:04d}-{sky.month:02d}-{sky.day:02d} {sky.hour_utc:05.2f} h UTC at "
+                      f"{sky.latitude_degrees:g} N, {sky.longitude_degrees:g} E, turbidity {sky.turbidity:g}")
+        probe = ibl.make_sky_probe(sky)
+        probe.rotation_degrees = args.rotation
+    azimuth, elevation = azimuth_elevation(ibl.compute_statistics(probe).brightest_direction)
+    clock.done(f"{probe.width} x {probe.height} {ibl.layout_name(probe.layout)}, brightest at azimuth "
+               f"{azimuth:.0f} deg, elevation {elevation:.0f} deg")
+
+    count = args.lights or ibl.default_light_count(ibl.parse_method(args.method))
+    clock = Clock(f"extracting {count} lights ({args.method})")
+    lights = ibl.extract_lights(probe, method=args.method, count=count, separation_degrees=args.separation)
+    rig = ibl.place_lights(lights, bounds, args.placement)
+    shadowed = len(rig) if args.shadows < 0 else min(args.shadows, len(rig))
+    clock.done(f"{len(lights)} lights placed {args.placement}, {shadowed} of them shadowed")
+
+    clock = Clock("creating the OpenGL context")
+    with ibl.HeadlessGLContext.create() as gl:
+        clock.done(gl.description)
+        options = ibl.RenderOptions(width=width, height=height, shadowed_lights=args.shadows,
+                                    shadow_map_size=args.shadow_map, msaa_samples=args.msaa,
+                                    background=args.background)
+        renderer = ibl.Renderer(options)
+        clock = Clock("uploading the scene")
+        renderer.set_scene(scene)
+        renderer.set_lights(rig)
+        if args.background:
+            renderer.set_probe(probe)
+        clock.done(f"{scene.vertex_count()} vertices, {len(scene.textures)} textures")
+        clock = Clock(f"rendering {width} x {height} ({len(rig)} lights, {shadowed} shadow maps of "
+                      f"{args.shadow_map}^2, {args.msaa}x MSAA{', background' if args.background else ''})")
+        hdr = renderer.render(camera)
+        render_seconds = clock.done()
+    stats = ibl.luminance_statistics(hdr)
+
+    clock = Clock(f"tone mapping ({args.tonemap})")
+    display = ibl.tonemap(hdr, args.tonemap, **tone)
+    clock.done(f"log-average luminance {stats.log_average:.3g}, 99th percentile {stats.high:.3g}")
+
+    clock = Clock("writing")
+    ibl.write_image(display, args.out, ibl.ImageEncoding.Encoded)
+    if args.exr:
+        ibl.write_image(hdr, args.exr, ibl.ImageEncoding.Linear)
+    clock.done()
+    print(f"wrote {args.out} ({width} x {height}, {what}, camera '{camera.name}', {len(rig)} {args.method} lights, "
+          f"tone mapped {args.tonemap}; rendered in {render_seconds:.2f} s, "
+          f"{time.perf_counter() - started:.1f} s in all)")
+    if args.exr:
+        print(f"wrote {args.exr} (linear HDR RGB)")
+    return {"probe": probe, "lights": lights, "scene": scene, "hdr": hdr}
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    render_job(args)
+    return 0
+
+
+def add_render_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", metavar="MODEL", nargs="?",
+                        help="model file: .3ds, .obj, .gltf/.glb, .ply, .stl, .wrl (default: the built-in "
+                             "demo cloister)")
+    parser.add_argument("--up-axis", choices=["x", "y", "z"],
+                        help="the model's up axis (default: the format's, +Z for 3DS, +Y for OBJ and glTF)")
+    parser.add_argument("--scale", type=float, default=0.0,
+                        help="multiply the model's lengths (0.01 for centimetres; default: as they are)")
+    probe = parser.add_argument_group("probe and lights")
+    probe.add_argument("--probe", metavar="PROBE",
+                       help="light probe (.hdr, .exr, ...; default: the built-in Preetham sky of --sky-*)")
+    probe.add_argument("--layout", choices=LAYOUT_NAMES, help="the probe's layout (default: detected)")
+    probe.add_argument("--rotation", type=float, default=0.0, metavar="DEG",
+                       help="turn the probe about +Y, counter-clockwise seen from above (degrees)")
+    probe.add_argument("--flip-vertical", action="store_true", help="the probe file stores its bottom row first")
+    probe.add_argument("--method", choices=METHOD_NAMES, default="median-cut",
+                       help="how lights are found (default median-cut)")
+    probe.add_argument("--lights", type=positive_int, default=64, metavar="N",
+                       help="number of lights (default 64; a power of two for median-cut)")
+    probe.add_argument("--separation", type=float, default=0.0, metavar="DEG",
+                       help="brightest: minimum angle between two lights")
+    probe.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
+                       default="directional", help="where the lights go around the model (default directional)")
+    sky = parser.add_argument_group("built-in sky (without --probe)")
+    sky.add_argument("--sky-date", default="2026-06-21", metavar="YYYY-MM-DD", help="date (default 2026-06-21)")
+    sky.add_argument("--sky-time", default="15:00", metavar="HH:MM",
+                     help="time of day in UTC, or with an offset such as 17:00+02:00 (default 15:00 UTC)")
+    sky.add_argument("--latitude", type=float, default=43.5, metavar="DEG", help="north positive (default 43.5)")
+    sky.add_argument("--longitude", type=float, default=16.4, metavar="DEG", help="east positive (default 16.4)")
+    sky.add_argument("--turbidity", type=float, default=3.0, metavar="T",
+                     help="2 (very clear) to 10 (hazy), default 3")
+    render = parser.add_argument_group("rendering")
+    render.add_argument("--shadows", type=int, default=16, metavar="N",
+                        help="shadow maps for the strongest N lights (default 16; -1 all, 0 none)")
+    render.add_argument("--shadow-map", type=positive_int, default=2048, metavar="S",
+                        help="shadow map size in texels (default 2048)")
+    render.add_argument("--msaa", type=positive_int, default=4, metavar="N",
+                        help="MSAA samples (default 4; 1 turns antialiasing off)")
+    render.add_argument("--size", default="1280x720", metavar="WxH", help="image size (default 1280x720)")
+    render.add_argument("--camera", metavar="NAME|VIEW",
+                        help=f"one of the model's cameras by name, or {CAMERA_FORM} (default: the model's first "
+                             "camera, else a three-quarter view of its bounds)")
+    render.add_argument("--background", action=argparse.BooleanOptionalAction, default=None,
+                        help="draw the probe behind the model (default: on for the built-in sky, off for a probe)")
+    render.add_argument("--threads", type=int, metavar="N", help="worker threads of the CPU stages (default: all)")
+    tone = parser.add_argument_group("tone mapping")
+    tone.add_argument("--tonemap", choices=TONE_OPERATORS, default=DEFAULT_RENDER_TONEMAP, metavar="OP",
+                      help=f"operator for the display image: {', '.join(TONE_OPERATORS)} (default "
+                           f"{DEFAULT_RENDER_TONEMAP}; 'gamma' is the first paper's gamma 1.8 and clamp)")
+    tone.add_argument("--exposure", type=float, metavar="STOPS",
+                      help="exposure compensation in stops (gamma, exposure, aces, neutral, drago)")
+    tone.add_argument("--auto-exposure", action=argparse.BooleanOptionalAction, default=True,
+                      help="gamma, exposure, aces, neutral: scale the log-average luminance to the key first "
+                           "(default on: the renderer's units are absolute)")
+    tone.add_argument("--key", type=key_value, metavar="A|auto",
+                      help="key value the log average maps to (default 0.18) or 'auto' (reinhard, reinhard-local)")
+    tone.add_argument("--white", type=float, metavar="L", help="reinhard: key-scaled luminance that maps to white")
+    tone.add_argument("--gamma", type=float, metavar="G", help="gamma: display gamma (default 1.8)")
+    out = parser.add_argument_group("output")
+    out.add_argument("--out", required=True, metavar="FILE",
+                     help="display image: .png, .jpg, .tif")
+    out.add_argument("--exr", metavar="FILE", help="also write the linear HDR image (.exr, .hdr, .pfm)")
+
+
+# --- view ------------------------------------------------------------------------------------------
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    """The GLFW viewer on a model (default: the demo cloister) lit by one or more probes (default:
+    the built-in sky); keys and options in docs/viewer.md."""
+    width, height = parse_size(args.size)
+    if args.screenshot:
+        check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+    if args.model is None:
+        clock = Clock("building the demo cloister")
+        scene, what = ibl.make_demo_scene(), "the demo scene"
+    else:
+        if not os.path.exists(args.model):
+            raise ibl.Error(f"{args.model}: no such file")
+        clock = Clock(f"loading model {args.model}")
+        scene, what = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale), args.model
+    clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles")
+    camera = choose_camera(args.camera, scene, what)
+    probes = []
+    for path in args.probe or []:
+        clock = Clock(f"loading probe {path}")
+        probes.append(ibl.Probe.load(path, layout=args.layout, rotation=args.rotation))
+        clock.done(f"{probes[-1].width} x {probes[-1].height} {ibl.layout_name(probes[-1].layout)}")
+    if not probes:
+        probes.append(ibl.make_sky_probe())
+    stage("viewing: drag to orbit, shift- or middle-drag to pan, wheel to zoom; P probe, M method, +/- lights, "
+          "S shadows, B background, [ ] exposure, R reset, Esc quit")
+    summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
+                             placement=args.placement, shadows=args.shadows != 0,
+                             shadowed_lights=args.shadows if args.shadows != 0 else 16,
+                             background=args.background, msaa_samples=args.msaa, exposure=args.exposure,
+                             gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
+                             keys=args.keys)
+    print(f"{summary.frames} frames; {summary.title}")
+    if args.screenshot:
+        print(f"wrote {args.screenshot}")
+    return 0
+
+
 # --- parser and entry point ------------------------------------------------------------------------
 
 
@@ -357,10 +686,14 @@ def build_parser() -> argparse.ArgumentParser:
     lights.add_argument("--report", action="store_true", help="compare all methods on the probe in a table")
     lights.set_defaults(run=cmd_lights)
 
-    demo = commands.add_parser("demo", help="analyse a built-in probe and draw its lights",
-                               description=f"Analyses {DEMO_PROBE}, extracts 64 lights by median cut and "
-                                           "writes DIR/lights.json and DIR/lights.png.")
+    demo = commands.add_parser("demo", help="render the built-in demo (the default job)",
+                               description="Renders the built-in cloister under the built-in Preetham sky "
+                                           f"({DEMO_SKY}) with 64 median-cut lights, 16 shadowed, and writes "
+                                           "DIR/render.png (tone mapped), DIR/render.exr (linear HDR), "
+                                           "DIR/lights.json and DIR/lights.png (the sky with its lights marked). "
+                                           "The same as `render --out DIR/render.png --exr DIR/render.exr`.")
     demo.add_argument("--out", default="ibl-demo", metavar="DIR", help="output folder (default: ./ibl-demo)")
+    demo.add_argument("--size", default="1280x720", metavar="WxH", help="image size (default 1280x720)")
     demo.set_defaults(run=cmd_demo)
 
     resample = commands.add_parser("resample", help="convert a probe to another layout",
@@ -402,6 +735,54 @@ def build_parser() -> argparse.ArgumentParser:
                          help="reinhard, reinhard-local, drago: colour saturation (default 1)")
     tonemap.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
     tonemap.set_defaults(run=cmd_tonemap)
+
+    render = commands.add_parser(
+        "render", help="render a model lit by a probe's lights",
+        description="Renders a model (default: the built-in demo cloister) lit by lights found in a probe "
+                    "(default: the built-in Preetham sky), with GLSL Blinn-Phong shading and shadow maps, on a "
+                    "headless OpenGL context; writes a tone-mapped display image and, with --exr, the linear HDR "
+                    "image. Progress and timings go to stderr.")
+    add_render_arguments(render)
+    render.set_defaults(run=cmd_render)
+
+    view = commands.add_parser(
+        "view", help="look at a model in a window",
+        description="Opens a window on a model (default: the built-in demo cloister) lit by lights found in a "
+                    "probe (default: the built-in sky). Left drag orbits, shift- or middle-drag pans, the wheel "
+                    "zooms; P next probe, M next light method, + and - double or halve the lights, S shadows, "
+                    "B background, [ and ] exposure, R reset the camera, Esc or Q quit. The title shows the "
+                    "frame time. Needs a display (DISPLAY, or run under xvfb-run).")
+    view.add_argument("model", metavar="MODEL", nargs="?",
+                      help="model file: .3ds, .obj, .gltf/.glb, .ply, .stl, .wrl (default: the demo cloister)")
+    view.add_argument("--up-axis", choices=["x", "y", "z"], help="the model's up axis (default: the format's)")
+    view.add_argument("--scale", type=float, default=0.0, help="multiply the model's lengths (default: as they are)")
+    view.add_argument("--probe", action="append", metavar="PROBE",
+                      help="light probe; repeat it to switch between probes with P (default: the built-in sky)")
+    view.add_argument("--layout", choices=LAYOUT_NAMES, help="the probes' layout (default: detected)")
+    view.add_argument("--rotation", type=float, default=0.0, metavar="DEG", help="turn the probes about +Y (degrees)")
+    view.add_argument("--method", choices=METHOD_NAMES, default="median-cut", help="light method at the start")
+    view.add_argument("--lights", type=positive_int, default=0, metavar="N",
+                      help="lights at the start (default: the method's; median-cut takes the power of two below)")
+    view.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
+                      default="directional", help="where the lights go around the model (default directional)")
+    view.add_argument("--shadows", type=int, default=16, metavar="N",
+                      help="shadow maps for the strongest N lights while shadows are on (default 16; -1 all; "
+                           "0 starts with shadows off)")
+    view.add_argument("--msaa", type=positive_int, default=4, metavar="N", help="MSAA samples (default 4)")
+    view.add_argument("--size", default="1280x720", metavar="WxH", help="window size (default 1280x720)")
+    view.add_argument("--camera", metavar="NAME|VIEW",
+                      help=f"one of the model's cameras by name, or {CAMERA_FORM} (default: the model's first, "
+                           "else a three-quarter view); R returns to it")
+    view.add_argument("--background", action=argparse.BooleanOptionalAction, default=True,
+                      help="draw the probe behind the model (default on)")
+    view.add_argument("--exposure", type=float, default=0.0, metavar="STOPS",
+                      help="exposure compensation after auto exposure (default 0)")
+    view.add_argument("--gamma", type=float, default=1.8, metavar="G", help="display gamma (default 1.8)")
+    view.add_argument("--frames", type=positive_int, default=0, metavar="N", help="close after N frames")
+    view.add_argument("--screenshot", metavar="FILE", help="write the last frame as shown (.png, .jpg, .tif)")
+    view.add_argument("--keys", default="", metavar="KEYS",
+                      help="keys typed one after each frame, e.g. 'm+s' (scripted runs without a person)")
+    view.set_defaults(run=cmd_view)
     return parser
 
 

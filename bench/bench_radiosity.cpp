@@ -1,0 +1,95 @@
+// Radiosity time to convergence for about 5 000, 20 000 and 80 000 patches: a 6 m room (floor and
+// three walls, open above) with a box on the floor and a lamp over it, under the distant hemisphere
+// of a sky probe (256 triangles). Prints patches, shooting steps, the unshot share reached and
+// seconds, with and without the box (the two solves a composite needs). Prints figures; passes or
+// fails nothing. Steps are capped so the largest case ends in minutes; its share shows how far it got.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include <ibl/parallel.hpp>
+#include <ibl/probe.hpp>
+#include <ibl/radiosity.hpp>
+
+namespace {
+
+using glm::dvec3;
+using ibl::RadiositySurface;
+using ibl::SurfaceGroup;
+
+RadiositySurface quad(const char* name, SurfaceGroup group, const dvec3& o, const dvec3& u, const dvec3& v, double albedo) {
+    RadiositySurface s;
+    s.name = name, s.group = group, s.albedo = dvec3(albedo);
+    s.positions = {o, o + u, o + u + v, o + v};
+    s.indices = {0, 1, 2, 0, 2, 3};
+    return s;
+}
+
+/// A probe whose sky brightens towards the zenith, over a dim ground.
+ibl::Probe sky_probe() {
+    ibl::Image image(256, 128, 3);
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const double cos_theta = std::cos(std::numbers::pi * (y + 0.5) / image.height());
+            float* p = image.pixel(x, y);
+            const double l = cos_theta > 0.0 ? 0.5 + 1.5 * cos_theta : 0.05;
+            p[0] = float(0.8 * l), p[1] = float(0.9 * l), p[2] = float(1.0 * l);
+        }
+    return ibl::Probe(std::move(image), ibl::ProbeLayout::LatLong);
+}
+
+std::vector<RadiositySurface> room(const ibl::Probe& probe) {
+    const double w = 6.0, h = 2.5;
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(-3, 0, -3), dvec3(0, 0, w), dvec3(w, 0, 0), 0.5),
+        quad("back wall", SurfaceGroup::Floor, dvec3(-3, 0, -3), dvec3(w, 0, 0), dvec3(0, h, 0), 0.6),
+        quad("left wall", SurfaceGroup::Floor, dvec3(-3, 0, -3), dvec3(0, h, 0), dvec3(0, 0, w), 0.6),
+        quad("right wall", SurfaceGroup::Floor, dvec3(3, 0, -3), dvec3(0, 0, w), dvec3(0, h, 0), 0.6),
+        quad("lamp light", SurfaceGroup::LampLight, dvec3(-1.6, 1.8, -0.2), dvec3(0.4, 0, 0), dvec3(0, 0, 0.4), 0.0),
+        quad("lamp shade", SurfaceGroup::LampBody, dvec3(-1.6, 1.81, -0.2), dvec3(0, 0, 0.4), dvec3(0.4, 0, 0), 0.3),
+    };
+    s[4].emission = dvec3(300.0, 280.0, 240.0);
+    // A 0.6 m box at the centre, faces out.
+    const dvec3 lo(-0.3, 0, -0.3), x(0.6, 0, 0), y(0, 0.6, 0), z(0, 0, 0.6);
+    s.push_back(quad("box bottom", SurfaceGroup::Object, lo, x, z, 0.5));
+    s.push_back(quad("box top", SurfaceGroup::Object, lo + y, z, x, 0.5));
+    s.push_back(quad("box back", SurfaceGroup::Object, lo, y, x, 0.5));
+    s.push_back(quad("box front", SurfaceGroup::Object, lo + z, x, y, 0.5));
+    s.push_back(quad("box left", SurfaceGroup::Object, lo, z, y, 0.5));
+    s.push_back(quad("box right", SurfaceGroup::Object, lo + x, y, z, 0.5));
+    ibl::DistantHemisphereOptions hemisphere;
+    hemisphere.subdivision = 3;
+    s.push_back(ibl::distant_hemisphere(probe, hemisphere));
+    return s;
+}
+
+void report(const char* what, const ibl::RadiositySolution& s) {
+    const ibl::RadiosityReport& r = s.report();
+    std::printf("    %-8s %7zu patches %6d steps  unshot %.2e%s  %7.2f s  (%.1f ms/step)\n", what, r.patches, r.steps,
+                r.unshot_share, r.converged ? "" : " (capped)", r.seconds, 1e3 * r.seconds / std::max(1, r.steps));
+}
+
+}  // namespace
+
+int main() {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // Figures appear as each solve ends.
+    ibl::set_thread_count(0);
+    std::printf("radiosity, %d threads, threshold 1e-3\n", ibl::thread_count());
+    const ibl::Probe probe = sky_probe();
+    const auto surfaces = room(probe);
+    // Patch sizes for about 5k, 20k and 80k patches (≈ 405 m² / s² over the room's quads).
+    struct Case {
+        double patch_size;
+        int max_steps;
+    };
+    for (const Case c : {Case{0.285, 20000}, Case{0.142, 5000}, Case{0.071, 600}}) {
+        const ibl::RadiosityModel model(surfaces, c.patch_size);
+        std::printf("  patch size %.3f m: %zu patches\n", c.patch_size, model.patches().size());
+        ibl::RadiositySolveOptions options;
+        options.max_steps = c.max_steps;
+        report("with", model.solve(options));
+        options.exclude = {SurfaceGroup::Object};
+        report("without", model.solve(options));
+    }
+}

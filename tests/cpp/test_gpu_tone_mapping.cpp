@@ -1,0 +1,312 @@
+// The GPU tone mapping pass against the CPU one: the same 8-bit picture within one code value on
+// real probes and a render, for every operator; the same errors and warnings for bad input; the
+// texture entry into an 8-bit framebuffer; the host's GL state left alone.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+#include <gtest/gtest.h>
+
+#include <ibl/demo_scene.hpp>
+#include <ibl/error.hpp>
+#include <ibl/gl_context.hpp>
+#include <ibl/gpu_tone_mapper.hpp>
+#include <ibl/image_io.hpp>
+#include <ibl/light_extraction.hpp>
+#include <ibl/light_rig.hpp>
+#include <ibl/log.hpp>
+#include <ibl/probe.hpp>
+#include <ibl/renderer.hpp>
+#include <ibl/tone_mapping.hpp>
+
+#include "test_data.hpp"
+
+namespace {
+
+using ibl::ToneOperator;
+
+class GpuToneMapping : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        context_ = ibl::HeadlessGLContext::create();
+        mapper_ = std::make_unique<ibl::GpuToneMapper>();
+    }
+    static void TearDownTestSuite() {
+        mapper_.reset();
+        context_.reset();
+    }
+    void SetUp() override { context_->make_current(); }
+    static std::unique_ptr<ibl::HeadlessGLContext> context_;
+    static std::unique_ptr<ibl::GpuToneMapper> mapper_;
+};
+std::unique_ptr<ibl::HeadlessGLContext> GpuToneMapping::context_;
+std::unique_ptr<ibl::GpuToneMapper> GpuToneMapping::mapper_;
+
+/// What PNG stores (OpenImageIO's float to 8-bit conversion rounds to nearest).
+int code(float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
+
+struct Agreement {
+    int max_difference = 0;
+    double differing_share = 0.0;  ///< Share of the colour values that differ at all.
+};
+
+Agreement compare(const ibl::Image& cpu, const ibl::Image& gpu) {
+    Agreement a;
+    std::size_t differing = 0;
+    const std::size_t n = cpu.pixel_count() * 3;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int d = std::abs(code(cpu.data()[i]) - code(gpu.data()[i]));
+        a.max_difference = std::max(a.max_difference, d);
+        differing += d != 0;
+    }
+    a.differing_share = double(differing) / double(n);
+    return a;
+}
+
+/// Every operator, and the variants that take other paths (auto key's percentiles, auto
+/// exposure, a given and an infinite white, the saturation rule).
+std::vector<std::pair<std::string, ibl::ToneMapOptions>> cases() {
+    std::vector<std::pair<std::string, ibl::ToneMapOptions>> out;
+    for (ToneOperator op : ibl::all_tone_operators()) {
+        ibl::ToneMapOptions o;
+        o.op = op;
+        out.emplace_back(std::string(ibl::tone_operator_name(op)), o);
+        o.auto_exposure = true;
+        out.emplace_back(std::string(ibl::tone_operator_name(op)) + " auto-exposure", o);
+    }
+    ibl::ToneMapOptions o;
+    o.auto_key = true;
+    out.emplace_back("reinhard auto-key", o);
+    o.op = ToneOperator::ReinhardLocal;
+    out.emplace_back("reinhard-local auto-key", o);
+    o = {};
+    o.white = std::numeric_limits<double>::infinity();
+    o.saturation = 0.6;
+    out.emplace_back("reinhard white=inf saturation=0.6", o);
+    o.white = 2.0;
+    o.saturation = 0.0;
+    out.emplace_back("reinhard white=2 saturation=0", o);
+    o = {};
+    o.op = ToneOperator::Drago;
+    o.bias = 0.7;
+    o.exposure = 1.0;
+    o.saturation = 1.4;
+    out.emplace_back("drago bias=0.7 exposure=1 saturation=1.4", o);
+    o = {};
+    o.op = ToneOperator::ReinhardLocal;
+    o.phi = 4.0;
+    o.epsilon = 0.02;
+    o.scales = 10;
+    out.emplace_back("reinhard-local phi=4 epsilon=0.02 scales=10", o);
+    o = {};
+    o.op = ToneOperator::Gamma;
+    o.gamma = 2.2;
+    o.exposure = -3.0;
+    out.emplace_back("gamma 2.2 exposure=-3", o);
+    return out;
+}
+
+/// Runs every case on `image`, prints the agreement and expects at most one code value.
+void expect_agreement(ibl::GpuToneMapper& mapper, const ibl::Image& image, const std::string& what) {
+    for (const auto& [name, options] : cases()) {
+        const ibl::Image cpu = ibl::tone_map(image, options);
+        const ibl::Image gpu = mapper.apply(image, options);
+        ASSERT_EQ(gpu.width(), cpu.width());
+        ASSERT_EQ(gpu.channels(), 3);
+        const Agreement a = compare(cpu, gpu);
+        std::cout << "[ agreement ] " << what << " " << name << ": max " << a.max_difference << " code value(s), "
+                  << 100.0 * a.differing_share << "% of values differ\n";
+        EXPECT_LE(a.max_difference, 1) << what << " " << name;
+    }
+}
+
+/// The probe resampled to lat-long, as the pfstmo peer test compares crosses and angular maps.
+ibl::Image latlong(const std::filesystem::path& path, int width) {
+    return ibl::Probe::load(path).resampled(ibl::ProbeLayout::LatLong, width, width / 2, 2).radiance();
+}
+
+struct WarningCatcher {
+    std::vector<std::string> messages;
+    ibl::WarningHandler previous;
+    WarningCatcher() {
+        previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
+    }
+    ~WarningCatcher() { ibl::set_warning_handler(previous); }
+};
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const ibl::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnStPetersCross) {
+    IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/stpeters_cross.hdr"));
+    expect_agreement(*mapper_, latlong(path, 512), "stpeters_cross.hdr -> lat-long 512x256");
+}
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnRnlProbe) {
+    IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/rnl_probe.hdr"));
+    expect_agreement(*mapper_, latlong(path, 512), "rnl_probe.hdr -> lat-long 512x256");
+}
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnGraceLatLong) {
+    IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/grace_latlong.exr"));
+    expect_agreement(*mapper_, latlong(path, 512), "grace_latlong.exr 512x256");
+}
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnBlenderCourtyardWithItsNegativePixels) {
+    IBL_REQUIRE_FILE(path, ibl::test::blender_probe("courtyard"));
+    WarningCatcher warnings;  // a few negative pixels, read as zero by both
+    expect_agreement(*mapper_, ibl::read_image(path).image, "blender courtyard.exr 1024x512");
+}
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnARender) {
+    // The built-in cloister under its sky, with an empty (black) background the statistics
+    // leave out.
+    const ibl::Scene scene = ibl::make_demo_scene();
+    const ibl::Probe sky = ibl::make_sky_probe();
+    ibl::RenderOptions options;
+    options.width = 320;
+    options.height = 200;
+    options.shadow_map_size = 512;
+    ibl::Renderer renderer(options);
+    renderer.set_scene(scene);
+    renderer.set_lights(ibl::place_lights(ibl::extract_lights(sky), scene.bounds()));
+    const ibl::Image render = renderer.render(ibl::Camera::framing(scene.bounds()));
+    expect_agreement(*mapper_, render, "demo render 320x200");
+}
+
+TEST_F(GpuToneMapping, TextureEntryWritesTheCpuResultIntoAnEightBitFramebuffer) {
+    IBL_REQUIRE_FILE(path, ibl::test::data_file("probes/stpeters_cross.hdr"));
+    const ibl::Image probe = latlong(path, 256);
+    const int w = probe.width(), h = probe.height();
+    // As a renderer holds its HDR colour: RGBA32F, the bottom row first.
+    std::vector<float> rgba(std::size_t(w) * std::size_t(h) * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 4; ++c)
+                rgba[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * 4 + std::size_t(c)] =
+                    c < 3 ? probe.pixel(x, y)[c] : 1.0f;
+    GLuint texture = 0, target = 0, framebuffer = 0;
+    glGenTextures(1, &texture);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, rgba.data());
+    glGenTextures(1, &target);
+    glBindTexture(GL_TEXTURE_2D, target);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &framebuffer);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(1, 2, 3, 4);
+
+    for (ToneOperator op : {ToneOperator::Reinhard, ToneOperator::ReinhardLocal, ToneOperator::Aces}) {
+        ibl::ToneMapOptions o;
+        o.op = op;
+        mapper_->apply(texture, w, h, o, framebuffer);
+        std::vector<std::uint8_t> bytes(std::size_t(w) * std::size_t(h) * 4);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+        const ibl::Image cpu = ibl::tone_map(probe, o);
+        int worst = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const int gpu = bytes[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * 4 + std::size_t(c)];
+                    worst = std::max(worst, std::abs(gpu - code(cpu.pixel(x, y)[c])));
+                }
+        std::cout << "[ agreement ] texture entry into RGBA8, " << ibl::tone_operator_name(op) << ": max " << worst << "\n";
+        EXPECT_LE(worst, 1) << ibl::tone_operator_name(op);
+    }
+    // The host's state is as it was.
+    GLint viewport[4] = {}, bound = -1;
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+    EXPECT_EQ(viewport[0], 1);
+    EXPECT_EQ(viewport[3], 4);
+    EXPECT_EQ(bound, 0);
+    EXPECT_THROW(mapper_->apply(texture + 1000, w, h, {}, framebuffer), ibl::Error);
+    glDeleteFramebuffers(1, &framebuffer);
+    glDeleteTextures(1, &target);
+    glDeleteTextures(1, &texture);
+}
+
+TEST_F(GpuToneMapping, GreyAndAlphaImagesMatchTheCpu) {
+    ibl::Image grey(40, 30, 1), grey_alpha(40, 30, 2), rgba(40, 30, 4);
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 40; ++x) {
+            const float v = 0.01f * float((x + 1) * (y + 1));
+            grey.pixel(x, y)[0] = v;
+            grey_alpha.pixel(x, y)[0] = v;
+            grey_alpha.pixel(x, y)[1] = 0.5f;
+            for (int c = 0; c < 3; ++c) rgba.pixel(x, y)[c] = v * float(c + 1);
+            rgba.pixel(x, y)[3] = 0.25f;
+        }
+    for (const ibl::Image* image : {&grey, &grey_alpha, &rgba})
+        for (ToneOperator op : ibl::all_tone_operators()) {
+            ibl::ToneMapOptions o;
+            o.op = op;
+            EXPECT_LE(compare(ibl::tone_map(*image, o), mapper_->apply(*image, o)).max_difference, 1)
+                << image->channels() << " channels, " << ibl::tone_operator_name(op);
+        }
+}
+
+TEST_F(GpuToneMapping, BadInputGivesTheCpuErrorsAndWarnings) {
+    ibl::Image image(5, 3, 3);
+    for (std::size_t i = 0; i < 15 * 3; ++i) image.data()[i] = 1.0f;
+    image.pixel(3, 1)[1] = std::numeric_limits<float>::quiet_NaN();
+    image.pixel(4, 2)[0] = std::numeric_limits<float>::infinity();
+    const std::string cpu_nan = error_of([&] { ibl::tone_map(image, {}); });
+    EXPECT_EQ(error_of([&] { mapper_->apply(image, {}); }), cpu_nan);
+    EXPECT_NE(cpu_nan.find("2 pixels are NaN or infinite (first at x=3, y=1)"), std::string::npos) << cpu_nan;
+
+    EXPECT_EQ(error_of([&] { mapper_->apply(ibl::Image(), {}); }), error_of([] { ibl::tone_map(ibl::Image(), {}); }));
+    EXPECT_NE(error_of([&] { mapper_->apply(0u, 0, 5, {}, 0u); }).find("empty"), std::string::npos);
+
+    ibl::ToneMapOptions bad;
+    bad.key = 1.5;
+    const std::string cpu_key = error_of([&] { ibl::tone_map(image, bad); });
+    EXPECT_FALSE(cpu_key.empty());
+    EXPECT_EQ(error_of([&] { mapper_->apply(image, bad); }), cpu_key);
+
+    ibl::Image negative(4, 4, 3);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int c = 0; c < 3; ++c) negative.pixel(x, y)[c] = x == 0 ? -2.0f : 1.0f;
+    ibl::ToneMapOptions drago;
+    drago.op = ToneOperator::Drago;
+    WarningCatcher warnings;
+    const ibl::Image cpu = ibl::tone_map(negative, drago);
+    const ibl::Image gpu = mapper_->apply(negative, drago);
+    ASSERT_EQ(warnings.messages.size(), 2u);
+    EXPECT_EQ(warnings.messages[0], warnings.messages[1]);
+    EXPECT_EQ(compare(cpu, gpu).max_difference, 0);
+
+    warnings.messages.clear();
+    const ibl::Image black(8, 4, 3);
+    for (ToneOperator op : ibl::all_tone_operators()) {
+        ibl::ToneMapOptions o;
+        o.op = op;
+        o.auto_exposure = true;
+        const ibl::Image b = mapper_->apply(black, o);
+        for (std::size_t i = 0; i < b.pixel_count() * 3; ++i) ASSERT_EQ(b.data()[i], 0.0f);
+    }
+    ASSERT_EQ(warnings.messages.size(), 7u);
+    EXPECT_NE(warnings.messages[0].find("black everywhere"), std::string::npos);
+}

@@ -1,0 +1,433 @@
+// Radiosity: the known answers. A closed furnace conserves energy (Σ B A = Φ / (1 - ρ)) and a
+// uniformly emitting one is uniform (B = M / (1 - ρ)); form factors close to 1 over an enclosure
+// and match Howell's catalogue; a box under a near lamp shadows the floor on its far side; a
+// uniform distant probe gives the open floor irradiance πL; nothing in gives nothing out.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "ibl/color.hpp"
+#include "ibl/error.hpp"
+#include "ibl/irradiance.hpp"
+#include "ibl/probe.hpp"
+#include "ibl/radiosity.hpp"
+
+namespace {
+
+using glm::dvec3;
+using ibl::RadiositySurface;
+using ibl::SurfaceGroup;
+using std::numbers::pi;
+
+/// A grid of cells × cells squares from `origin` along u and v, each two triangles, front side
+/// u × v.
+RadiositySurface grid(const std::string& name, SurfaceGroup group, const dvec3& origin, const dvec3& u, const dvec3& v,
+                      int cells, dvec3 albedo) {
+    RadiositySurface s;
+    s.name = name, s.group = group, s.albedo = albedo;
+    for (int j = 0; j <= cells; ++j)
+        for (int i = 0; i <= cells; ++i) s.positions.push_back(origin + u * (double(i) / cells) + v * (double(j) / cells));
+    auto at = [&](int i, int j) { return std::uint32_t(j * (cells + 1) + i); };
+    for (int j = 0; j < cells; ++j)
+        for (int i = 0; i < cells; ++i) s.indices.insert(s.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1),
+                                                                            at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    return s;
+}
+
+RadiositySurface quad(const std::string& name, SurfaceGroup group, const dvec3& origin, const dvec3& u, const dvec3& v,
+                      dvec3 albedo) {
+    return grid(name, group, origin, u, v, 1, albedo);
+}
+
+/// The six faces of an axis-aligned box, facing in (an enclosure) or out (an object).
+std::vector<RadiositySurface> box(const std::string& name, SurfaceGroup group, const dvec3& lo, const dvec3& hi,
+                                  bool inward, dvec3 albedo, int cells = 1) {
+    const dvec3 s = hi - lo, x(s.x, 0, 0), y(0, s.y, 0), z(0, 0, s.z);
+    // Each face as (origin, u, v) with u × v pointing out of the box.
+    const std::vector<std::array<dvec3, 3>> faces = {
+        {lo, x, z}, {lo + y, z, x},  // bottom (-y), top (+y)
+        {lo, y, x}, {lo + z, x, y},  // back (-z), front (+z)
+        {lo, z, y}, {lo + x, y, z},  // left (-x), right (+x)
+    };
+    std::vector<RadiositySurface> out;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const auto& [o, u, v] = faces[f];
+        out.push_back(inward ? grid(name + std::to_string(f), group, o, v, u, cells, albedo)
+                             : grid(name + std::to_string(f), group, o, u, v, cells, albedo));
+    }
+    return out;
+}
+
+double total_power_luminance(const ibl::RadiositySolution& solution) {
+    double sum = 0.0;
+    const auto& patches = solution.model().patches();
+    for (std::size_t i = 0; i < patches.size(); ++i) sum += ibl::luminance(solution.radiosity()[i]) * patches[i].area;
+    return sum;
+}
+
+// Howell's catalogue of configuration factors, C-14: rectangle 1 (w × l) to rectangle 2 (h × l),
+// perpendicular, sharing the edge of length l. H = h / l, W = w / l.
+double howell_perpendicular(double l, double w, double h) {
+    const double W = w / l, H = h / l, W2 = W * W, H2 = H * H, R = std::sqrt(H2 + W2);
+    const double log_term = std::log((1 + W2) * (1 + H2) / (1 + W2 + H2) *
+                                     std::pow(W2 * (1 + W2 + H2) / ((1 + W2) * (W2 + H2)), W2) *
+                                     std::pow(H2 * (1 + H2 + W2) / ((1 + H2) * (H2 + W2)), H2));
+    return (W * std::atan(1 / W) + H * std::atan(1 / H) - R * std::atan(1 / R) + 0.25 * log_term) / (pi * W);
+}
+
+// Howell C-41: disc of radius r1 to a parallel coaxial disc of radius r2 at distance d.
+double howell_coaxial_discs(double r1, double r2, double d) {
+    const double R1 = r1 / d, R2 = r2 / d, X = 1 + (1 + R2 * R2) / (R1 * R1);
+    return 0.5 * (X - std::sqrt(X * X - 4 * (R2 / R1) * (R2 / R1)));
+}
+
+/// A regular polygon of `sides` (a fan about its centre) with the area of the disc of radius r,
+/// facing along `normal` (+y or -y) at height y.
+RadiositySurface disc(const std::string& name, double r, double y, bool up, int sides) {
+    RadiositySurface s;
+    s.name = name, s.group = SurfaceGroup::Object, s.albedo = dvec3(0.5);
+    const double a = 2 * pi / sides, R = r * std::sqrt(2 * pi / (sides * std::sin(a)));
+    s.positions.push_back(dvec3(0, y, 0));
+    for (int k = 0; k < sides; ++k) s.positions.push_back(dvec3(R * std::cos(k * a), y, -R * std::sin(k * a)));
+    for (int k = 0; k < sides; ++k) {
+        const std::uint32_t p = 1 + k, q = 1 + (k + 1) % sides;
+        // (cos, 0, -sin) turning counter-clockwise seen from +y: centre, p, q faces up.
+        if (up) s.indices.insert(s.indices.end(), {0u, p, q});
+        else s.indices.insert(s.indices.end(), {0u, q, p});
+    }
+    return s;
+}
+
+/// Area-weighted mean over the patches of surface group A of the summed factors to group B.
+double area_form_factor(const ibl::RadiosityModel& model, std::uint32_t from_surface, std::uint32_t to_surface) {
+    const auto& patches = model.patches();
+    double sum = 0.0, area = 0.0;
+    for (std::size_t i = 0; i < patches.size(); ++i) {
+        if (patches[i].surface != from_surface) continue;
+        const std::vector<double> f = model.form_factors_from(i);
+        double to = 0.0;
+        for (std::size_t j = 0; j < patches.size(); ++j)
+            if (patches[j].surface == to_surface) to += f[j];
+        sum += to * patches[i].area;
+        area += patches[i].area;
+    }
+    return sum / area;
+}
+
+// A 2 m closed room of albedo 0.5 with a 0.25 m square emitter in its ceiling (per-triangle E1).
+std::vector<RadiositySurface> furnace(double albedo, double exitance) {
+    auto room = box("room", SurfaceGroup::Floor, dvec3(-1, 0, -1), dvec3(1, 2, 1), true, dvec3(albedo), 4);
+    // The ceiling is face 1 (top); its grid cell (1, 1) of the 4 x 4 emits.
+    RadiositySurface& ceiling = room[1];
+    ceiling.triangle_emission.assign(ceiling.indices.size() / 3, dvec3(0.0));
+    const int cell = 1 * 4 + 1;
+    ceiling.triangle_emission[2 * cell] = ceiling.triangle_emission[2 * cell + 1] = dvec3(exitance);
+    return room;
+}
+
+TEST(RadiosityFurnace, OneEmitterReachesTheGeometricSeries) {
+    const double rho = 0.5, m = 10.0;
+    const ibl::RadiosityModel model(furnace(rho, m), 0.5);
+    ibl::RadiositySolveOptions options;
+    std::vector<double> progress;
+    options.progress = [&](double f) { progress.push_back(f); };
+    const ibl::RadiositySolution s = model.solve(options);
+    const double phi = m * 0.5 * 0.5;  // The emitting cell is 0.5 m square.
+    ASSERT_TRUE(s.report().converged);
+    EXPECT_NEAR(ibl::luminance(s.report().emitted_power), phi, 1e-9 * phi);
+    // Each receiver's factors are exact and sum to 1, but what a shooter delivers, Σ_i A_i F_ij,
+    // equals A_j only as far as the receivers' centroids integrate F_ij over their areas (the
+    // midpoint rule; reciprocity holds for the exact factors only): 0.35% at 4 patches per
+    // 0.5 m cell. The unshot power left adds at most ρ·1e-3. Hence 1% of Φ / (1 - ρ).
+    const double analytic = phi / (1 - rho);
+    EXPECT_NEAR(total_power_luminance(s), analytic, 0.01 * analytic);
+    // Irradiance and radiosity agree: B = E1 + ρ E on every patch.
+    for (std::size_t i = 0; i < s.radiosity().size(); ++i)
+        EXPECT_NEAR(s.radiosity()[i].g, model.patches()[i].emission.g + rho * s.irradiance()[i].g, 1e-9);
+    ASSERT_FALSE(progress.empty());
+    EXPECT_EQ(progress.back(), 1.0);
+    for (std::size_t k = 1; k < progress.size(); ++k) EXPECT_GE(progress[k], progress[k - 1]);
+}
+
+TEST(RadiosityFurnace, UniformEmissionGivesUniformRadiosity) {
+    // Every patch emits M: the uniform B = M / (1 - ρ) satisfies B = M + ρ Σ F B exactly when the
+    // factors sum to 1. The solve stops with at most a 1e-3 share of Φ unshot, and a patch's
+    // deficit is at most of the order of the mean unshot exitance / (1 - ρ), 1e-3 · 2 of B: 0.5%
+    // leaves room for its uneven spread.
+    const double rho = 0.5, m = 1.0;
+    auto room = box("room", SurfaceGroup::Floor, dvec3(-1, 0, -1), dvec3(1, 2, 1), true, dvec3(rho), 2);
+    for (auto& s : room) s.emission = dvec3(m);
+    const ibl::RadiosityModel model(room, 0.75);
+    const ibl::RadiositySolution s = model.solve();
+    const double expected = m / (1 - rho);
+    for (std::size_t i = 0; i < s.radiosity().size(); ++i) EXPECT_NEAR(s.radiosity()[i].r, expected, 5e-3 * expected);
+    // Read between patch centres, on the floor, through the vertex interpolation.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> in(-0.95, 0.95);
+    for (int k = 0; k < 50; ++k) {
+        const auto b = s.radiosity_at(dvec3(in(rng), 0.0, in(rng)), dvec3(0, 1, 0));
+        ASSERT_TRUE(b.has_value());
+        EXPECT_NEAR(b->g, expected, 5e-3 * expected);
+    }
+}
+
+TEST(RadiosityFormFactor, EnclosureSumsToOne) {
+    // Empty room: exact factors, the sum is 1 to rounding. With a block inside, visibility is
+    // sampled; the occluded share is a partial-visibility estimate, so the sum is 1 within its
+    // sampling error (2%).
+    auto room = box("room", SurfaceGroup::Floor, dvec3(-1, 0, -1), dvec3(1, 2, 1), true, dvec3(0.5), 2);
+    {
+        const ibl::RadiosityModel model(room, 0.5);
+        for (std::size_t i : {std::size_t(0), model.patches().size() / 2, model.patches().size() - 1}) {
+            double sum = 0.0;
+            for (double f : model.form_factors_from(i)) sum += f;
+            EXPECT_NEAR(sum, 1.0, 1e-9) << "patch " << i;
+        }
+    }
+    for (auto& s : box("block", SurfaceGroup::Object, dvec3(-0.3, 0.4, -0.3), dvec3(0.3, 1.0, 0.3), false, dvec3(0.5)))
+        room.push_back(s);
+    const ibl::RadiosityModel model(room, 0.25);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < model.patches().size(); i += 37) {
+        double sum = 0.0;
+        for (double f : model.form_factors_from(i)) sum += f;
+        worst = std::max(worst, std::abs(sum - 1.0));
+    }
+    EXPECT_LT(worst, 0.02);
+    // Without the block (excluded), the sums are exact again.
+    double sum = 0.0;
+    for (double f : model.form_factors_from(0, {SurfaceGroup::Object})) sum += f;
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+}
+
+TEST(RadiosityFormFactor, PerpendicularRectanglesMatchHowell) {
+    // Floor 1 m (along x, the shared edge) by 0.8 m, wall 1 m by 0.6 m, meeting at z = 0.
+    const double l = 1.0, w = 0.8, h = 0.6;
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(0, 0, 0), dvec3(0, 0, w), dvec3(l, 0, 0), dvec3(0.5)),
+        quad("wall", SurfaceGroup::Object, dvec3(0, 0, 0), dvec3(l, 0, 0), dvec3(0, h, 0), dvec3(0.5)),
+    };
+    const ibl::RadiosityModel model(s, 0.08);
+    const double analytic = howell_perpendicular(l, w, h);
+    EXPECT_NEAR(area_form_factor(model, 0, 1), analytic, 0.02 * analytic);
+    // Reciprocity: A1 F12 = A2 F21.
+    EXPECT_NEAR(area_form_factor(model, 1, 0) * l * h, analytic * l * w, 0.02 * analytic * l * w);
+}
+
+TEST(RadiosityFormFactor, CoaxialDiscsMatchHowell) {
+    const double r1 = 0.5, r2 = 0.3, d = 0.7;
+    const ibl::RadiosityModel model({disc("lower", r1, 0.0, true, 24), disc("upper", r2, d, false, 24)}, 0.12);
+    const double analytic = howell_coaxial_discs(r1, r2, d);
+    EXPECT_NEAR(area_form_factor(model, 0, 1), analytic, 0.02 * analytic);
+}
+
+TEST(RadiosityBvh, TraceMatchesBruteForce) {
+    // Random triangles kept whole; every ray's first hit from the BVH equals a linear search.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> pos(-2.0, 2.0), small(-0.3, 0.3);
+    RadiositySurface soup;
+    soup.name = "soup", soup.subdivide = false;
+    for (int t = 0; t < 600; ++t) {
+        const dvec3 c(pos(rng), pos(rng), pos(rng));
+        for (int k = 0; k < 3; ++k) {
+            soup.indices.push_back(std::uint32_t(soup.positions.size()));
+            soup.positions.push_back(c + dvec3(small(rng), small(rng), small(rng)));
+        }
+    }
+    const ibl::RadiosityModel model({soup}, 1.0);
+    const auto& patches = model.patches();
+    const auto& v = model.vertices();
+    int hits = 0;
+    for (int r = 0; r < 2000; ++r) {
+        const dvec3 o(pos(rng) * 2, pos(rng) * 2, pos(rng) * 2);
+        const dvec3 d = glm::normalize(dvec3(pos(rng), pos(rng), pos(rng)));
+        double best = std::numeric_limits<double>::infinity();
+        std::size_t best_patch = 0;
+        for (std::size_t i = 0; i < patches.size(); ++i) {
+            const dvec3 a = v[patches[i].vertices[0]], e1 = v[patches[i].vertices[1]] - a, e2 = v[patches[i].vertices[2]] - a;
+            const dvec3 p = glm::cross(d, e2);
+            const double det = glm::dot(e1, p);
+            if (std::abs(det) < 1e-14) continue;
+            const dvec3 s = o - a, q = glm::cross(s, e1);
+            const double u = glm::dot(s, p) / det, w = glm::dot(d, q) / det, t = glm::dot(e2, q) / det;
+            if (u >= 0 && w >= 0 && u + w <= 1 && t > 0 && t < best) best = t, best_patch = i;
+        }
+        const auto hit = model.trace(o, d);
+        ASSERT_EQ(hit.has_value(), std::isfinite(best)) << "ray " << r;
+        if (!hit) continue;
+        ++hits;
+        EXPECT_NEAR(hit->distance, best, 1e-4) << "ray " << r;
+        // A different patch at the same distance (a shared edge) is as good a first hit.
+        if (hit->patch != best_patch) EXPECT_NEAR(hit->distance, best, 1e-5);
+        const dvec3 at = o + d * hit->distance;
+        const auto& p = patches[hit->patch];
+        const dvec3 from_weights = hit->barycentric.x * v[p.vertices[0]] + hit->barycentric.y * v[p.vertices[1]] +
+                                   hit->barycentric.z * v[p.vertices[2]];
+        EXPECT_LT(glm::distance(at, from_weights), 1e-4);
+    }
+    EXPECT_GT(hits, 100);
+}
+
+// Floor 3 m square (albedo 0.5), a 0.5 m box (object) at the centre, a 0.2 m lamp facing down at
+// height 1.5 above x = -1.2.
+std::vector<RadiositySurface> lamp_scene() {
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5)),
+        quad("lamp", SurfaceGroup::LampLight, dvec3(-1.3, 1.5, -0.1), dvec3(0.2, 0, 0), dvec3(0, 0, 0.2), dvec3(0.0)),
+    };
+    s[1].emission = dvec3(100.0);
+    for (auto& f : box("box", SurfaceGroup::Object, dvec3(-0.25, 0, -0.25), dvec3(0.25, 0.5, 0.25), false, dvec3(0.5)))
+        s.push_back(f);
+    return s;
+}
+
+TEST(RadiosityShadow, BoxShadowsTheFloorOnItsFarSide) {
+    const ibl::RadiosityModel model(lamp_scene(), 0.1);
+    const ibl::RadiositySolution with = model.solve();
+    ibl::RadiositySolveOptions without_objects;
+    without_objects.exclude = {SurfaceGroup::Object};
+    const ibl::RadiositySolution without = model.solve(without_objects);
+    EXPECT_TRUE(with.report().converged);
+    EXPECT_LT(without.report().patches, with.report().patches);
+    const dvec3 up(0, 1, 0);
+    auto ratio = [&](double x, double z) {
+        const auto a = with.radiosity_at(dvec3(x, 0, z), up), b = without.radiosity_at(dvec3(x, 0, z), up);
+        EXPECT_TRUE(a && b) << x << ", " << z;
+        return a && b ? a->g / b->g : -1.0;
+    };
+    // The lamp (-1.2, 1.5) over the box's far top edge (0.25, 0.5) reaches the floor at x ≈ 0.98:
+    // the umbra runs from the box to there along the line through the lamp and the box.
+    for (double x : {0.35, 0.5, 0.65}) EXPECT_LT(ratio(x, 0.0), 0.25) << "x = " << x;
+    // Well beyond the shadow's end, and off the line to the side, the floor sees the lamp as
+    // without the box: only the box's reflected light differs (a few %).
+    for (auto [x, z] : {std::pair{1.2, 0.0}, std::pair{0.5, 1.0}, std::pair{0.5, -1.0}, std::pair{-0.8, 1.2}})
+        EXPECT_NEAR(ratio(x, z), 1.0, 0.05) << x << ", " << z;
+    // On the lamp's side the box sends light back: brighter, not darker.
+    EXPECT_GT(ratio(-0.4, 0.0), 1.0);
+    // The box's own patches are dark where they face away from the lamp (its +x face).
+    EXPECT_FALSE(without.radiosity_at(dvec3(0.25, 0.25, 0.0), dvec3(1, 0, 0)).has_value());
+    const auto far_face = with.radiosity_at(dvec3(0.25, 0.25, 0.0), dvec3(1, 0, 0));
+    const auto near_face = with.radiosity_at(dvec3(-0.25, 0.25, 0.0), dvec3(-1, 0, 0));
+    ASSERT_TRUE(far_face && near_face);
+    EXPECT_LT(far_face->g, 0.1 * near_face->g);
+}
+
+ibl::Probe uniform_probe(float radiance) {
+    ibl::Image image(64, 32, 3);
+    for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = radiance;
+    return ibl::Probe(std::move(image), ibl::ProbeLayout::LatLong);
+}
+
+TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {
+    const float l = 0.7f;
+    ibl::DistantHemisphereOptions h;
+    h.subdivision = 3;
+    const RadiositySurface sky = ibl::distant_hemisphere(uniform_probe(l), h);
+    ASSERT_EQ(sky.triangle_emission.size(), 256u);
+    for (const dvec3& e : sky.triangle_emission) EXPECT_NEAR(e.g, pi * l, 1e-5);
+    // With the lamp's E1 at 0, only the distant light reaches the floor.
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(-1, 0, -1), dvec3(0, 0, 2), dvec3(2, 0, 0), dvec3(0.5)),
+        quad("lamp", SurfaceGroup::LampLight, dvec3(-0.1, 1.5, -0.1), dvec3(0.2, 0, 0), dvec3(0, 0, 0.2), dvec3(0.0)),
+        sky};
+    const ibl::RadiosityModel model(s, 0.25);
+    ibl::RadiositySolveOptions options;
+    options.exclude = {SurfaceGroup::LampLight};  // Unoccluded floor: no lamp in the way.
+    const ibl::RadiositySolution solution = model.solve(options);
+    // The hemisphere is 1000 m away; a floor point 1.4 m off its centre sees it within 1e-3 of the
+    // centre's view, and the triangles tile it exactly, so 1% covers the distance effect.
+    for (std::size_t i = 0; i < model.patches().size(); ++i) {
+        if (model.patches()[i].group != SurfaceGroup::Floor) continue;
+        EXPECT_NEAR(solution.irradiance()[i].g, pi * l, 0.01 * pi * l) << "patch " << i;
+    }
+    const auto e = solution.irradiance_at(dvec3(0.3, 0, -0.2), dvec3(0, 1, 0));
+    ASSERT_TRUE(e);
+    EXPECT_NEAR(e->r, pi * l, 0.01 * pi * l);
+}
+
+TEST(RadiosityHemisphere, FloorIrradianceMatchesTheProbe) {
+    // A sky brightening towards the zenith and to +x: the floor's irradiance equals the probe's
+    // own irradiance integral for +Y (irradiance.hpp) within the hemisphere's resolution (2%).
+    ibl::Image image(128, 64, 3);
+    std::fill(image.data(), image.data() + image.pixel_count() * 3, 1.0f);
+    const ibl::Probe shape(ibl::Image(image), ibl::ProbeLayout::LatLong);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 128; ++x) {
+            const dvec3 d = *shape.pixel_direction(x, y);
+            float* p = image.pixel(x, y);
+            p[0] = p[1] = p[2] = float(0.2 + std::max(0.0, d.y) * (1.0 + 0.8 * d.x));
+        }
+    const ibl::Probe probe(std::move(image), ibl::ProbeLayout::LatLong);
+    ibl::DistantHemisphereOptions h;
+    h.subdivision = 4;
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(-0.5, 0, -0.5), dvec3(0, 0, 1), dvec3(1, 0, 0), dvec3(0.3)),
+        ibl::distant_hemisphere(probe, h)};
+    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve();
+    const dvec3 expected = ibl::probe_irradiance(probe, dvec3(0, 1, 0));
+    const auto e = solution.irradiance_at(dvec3(0, 0, 0), dvec3(0, 1, 0));
+    ASSERT_TRUE(e);
+    EXPECT_NEAR(e->g, expected.g, 0.02 * expected.g);
+}
+
+TEST(RadiosityZero, NoEmissionGivesZeroEverywhere) {
+    auto s = lamp_scene();
+    s[1].emission = dvec3(0.0);
+    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve();
+    EXPECT_EQ(solution.report().steps, 0);
+    EXPECT_TRUE(solution.report().converged);
+    for (const dvec3& b : solution.radiosity()) EXPECT_EQ(b, dvec3(0.0));
+    for (const dvec3& b : solution.vertex_irradiance()) EXPECT_EQ(b, dvec3(0.0));
+}
+
+void expect_error_naming(const std::function<void()>& f, const std::string& word) {
+    try {
+        f();
+        ADD_FAILURE() << "no ibl::Error for " << word;
+    } catch (const ibl::Error& e) {
+        EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+    }
+}
+
+TEST(RadiosityBadInput, ErrorsNameTheParameter) {
+    auto scene = lamp_scene();
+    expect_error_naming([&] { ibl::RadiosityModel({}, 0.1); }, "surfaces");
+    expect_error_naming([&] { ibl::RadiosityModel(scene, 0.0); }, "patch_size");
+    expect_error_naming([&] { ibl::RadiosityModel(scene, -1.0); }, "patch_size");
+    expect_error_naming([&] { ibl::RadiosityModel(scene, std::nan("")); }, "patch_size");
+    auto bad = scene;
+    bad[0].albedo = dvec3(0.5, -0.1, 0.5);
+    expect_error_naming([&] { ibl::RadiosityModel(bad, 0.5); }, "'floor': albedo");
+    bad = scene;
+    bad[0].albedo = dvec3(1.0);
+    expect_error_naming([&] { ibl::RadiosityModel(bad, 0.5); }, "albedo");
+    bad = scene;
+    bad[1].emission = dvec3(-1.0);
+    expect_error_naming([&] { ibl::RadiosityModel(bad, 0.5); }, "'lamp': emission");
+    bad = scene;
+    bad[0].indices.push_back(99);
+    expect_error_naming([&] { ibl::RadiosityModel(bad, 0.5); }, "indices");
+    const ibl::RadiosityModel model(scene, 0.5);
+    ibl::RadiositySolveOptions options;
+    options.threshold = 0.0;
+    expect_error_naming([&] { model.solve(options); }, "threshold");
+    options = {};
+    options.max_steps = 0;
+    expect_error_naming([&] { model.solve(options); }, "max_steps");
+    ibl::DistantHemisphereOptions h;
+    h.radius = 0.0;
+    expect_error_naming([&] { ibl::distant_hemisphere(uniform_probe(1.0f), h); }, "radius");
+    h = {};
+    h.subdivision = 9;
+    expect_error_naming([&] { ibl::distant_hemisphere(uniform_probe(1.0f), h); }, "subdivision");
+}
+
+}  // namespace

@@ -1,0 +1,244 @@
+// The GLFW viewer, driven without a person: a few frames under a virtual X server started here,
+// keys typed from a script, the window's last frame written as a PNG and checked (written under
+// /tmp/ibl_test_<name>/ for a person to look at). And the error when there is no display at all.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ibl/demo_scene.hpp"
+#include "ibl/error.hpp"
+#include "ibl/image_io.hpp"
+#include "ibl/log.hpp"
+#include "ibl/viewer.hpp"
+#include "test_data.hpp"
+
+namespace {
+
+bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+
+/// Reads one line from `fd` within `seconds`; empty on timeout or end of file.
+std::string read_line(int fd, int seconds) {
+    std::string line;
+    pollfd p{fd, POLLIN, 0};
+    while (poll(&p, 1, seconds * 1000) > 0) {
+        char c = 0;
+        if (read(fd, &c, 1) != 1 || c == '\n') break;
+        line += c;
+    }
+    return line;
+}
+
+/// An Xvfb server of the tests' own, so windows neither appear on a person's screen nor get
+/// covered by other windows (which would spoil the read-back). `-displayfd` makes Xvfb pick a free
+/// display number itself and tell it, so parallel test runs do not race for one; `-noreset` keeps
+/// it from resetting (and refusing connections a moment) each time the last window closes.
+class VirtualDisplay {
+public:
+    static std::optional<VirtualDisplay> start() {
+        if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) return std::nullopt;
+        int fds[2];
+        if (pipe(fds) != 0) return std::nullopt;
+        const pid_t pid = fork();
+        if (pid == 0) {
+            close(fds[0]);
+            const int null = open("/dev/null", O_RDWR);
+            dup2(null, STDOUT_FILENO);
+            dup2(null, STDERR_FILENO);
+            const std::string fd = std::to_string(fds[1]);
+            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset",
+                   static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        close(fds[1]);
+        const std::string number = pid > 0 ? read_line(fds[0], 30) : std::string();
+        close(fds[0]);
+        VirtualDisplay display;
+        display.pid_ = pid;
+        display.name_ = number.empty() ? std::string() : ":" + number;
+        return display;
+    }
+    VirtualDisplay() = default;
+    VirtualDisplay(VirtualDisplay&& o) noexcept : pid_(std::exchange(o.pid_, -1)), name_(std::move(o.name_)) {}
+    ~VirtualDisplay() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            waitpid(pid_, nullptr, 0);
+        }
+    }
+    const std::string& name() const noexcept { return name_; }  ///< ":N", empty when it failed
+
+private:
+    pid_t pid_ = -1;
+    std::string name_;
+};
+
+class ViewerTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        server_ = new std::optional<VirtualDisplay>(VirtualDisplay::start());
+        if (*server_ && !(*server_)->name().empty()) setenv("DISPLAY", (*server_)->name().c_str(), 1);
+    }
+    static void TearDownTestSuite() {
+        delete server_;
+        server_ = nullptr;
+    }
+    void SetUp() override {
+        if (*server_) {
+            ASSERT_FALSE((*server_)->name().empty()) << "Xvfb is installed but did not start";
+            return;
+        }
+        if (in_ci()) FAIL() << "Xvfb missing in CI";
+        GTEST_SKIP() << "Xvfb missing";
+    }
+
+    static ibl::Probe sky() {
+        ibl::SkyOptions o;
+        o.width = 256;
+        return ibl::make_sky_probe(o);
+    }
+
+    static std::optional<VirtualDisplay>* server_;
+};
+std::optional<VirtualDisplay>* ViewerTest::server_ = nullptr;
+
+/// Mean display value (linearised from the PNG's sRGB) over rows [top, bottom), one channel or all.
+double mean_rows(const ibl::Image& image, int top, int bottom, int channel = -1) {
+    double sum = 0.0;
+    for (int y = top; y < bottom; ++y)
+        for (int x = 0; x < image.width(); ++x)
+            for (int c = 0; c < 3; ++c)
+                if (channel < 0 || c == channel) sum += image.pixel(x, y)[c];
+    return sum / (double(bottom - top) * image.width() * (channel < 0 ? 3 : 1));
+}
+
+ibl::Image read_png(const std::filesystem::path& path) {
+    ibl::set_warning_handler([](const std::string&) {});  // "8-bit image read as sRGB": expected here
+    ibl::Image image = ibl::read_image(path).image;
+    ibl::set_warning_handler({});
+    return image;
+}
+
+ibl::ViewerOptions small_window(const std::filesystem::path& screenshot, int frames) {
+    ibl::ViewerOptions o;
+    o.width = 320;
+    o.height = 240;
+    o.msaa_samples = 1;  // llvmpipe shades every sample: the tests' frames stay quick without it
+    o.max_frames = frames;
+    o.screenshot = screenshot;
+    return o;
+}
+
+TEST_F(ViewerTest, ShowsTheDemoUnderItsSkyAndReportsTheFrameTime) {
+    const auto out = ibl::test::scratch_dir("viewer_demo") / "viewer.png";
+    const ibl::Scene scene = ibl::make_demo_scene();
+    ibl::ViewerOptions o = small_window(out, 2);
+    // From the three-quarter view's place, looking nearly level: sky above, cloister below.
+    ibl::Camera camera = ibl::Camera::framing(scene.bounds());
+    camera.target = camera.position + glm::dvec3(-std::sin(0.61), -0.15, -std::cos(0.61));
+    o.camera = camera;
+    const ibl::ViewerSummary summary = ibl::run_viewer(scene, {sky()}, o);
+    EXPECT_EQ(summary.frames, 2);
+    EXPECT_GT(summary.last_frame_ms, 0.0);
+    EXPECT_EQ(summary.title.rfind("libibl — 64 median-cut lights, shadows on — ", 0), 0u) << summary.title;
+    EXPECT_EQ(summary.title.substr(summary.title.size() - 9), " ms/frame") << summary.title;
+
+    const ibl::Image shot = read_png(out);
+    ASSERT_EQ(shot.width(), 320);
+    ASSERT_EQ(shot.height(), 240);
+    const double top = mean_rows(shot, 0, 24), bottom = mean_rows(shot, 216, 240);
+    EXPECT_GT(bottom, 0.02) << "the cloister is lit";
+    EXPECT_GT(top, 1.5 * bottom) << "the sky is the brightest part";
+    EXPECT_GT(mean_rows(shot, 0, 24, 2), mean_rows(shot, 0, 24, 0)) << "and blue";
+}
+
+TEST_F(ViewerTest, KeysSwitchMethodCountShadowsBackgroundAndProbe) {
+    const auto out = ibl::test::scratch_dir("viewer_keys") / "viewer.png";
+    ibl::Image grey(64, 32, 3);
+    for (float* v = grey.data(); v != grey.data() + 64 * 32 * 3; ++v) *v = 0.5f;
+    const std::vector<ibl::Probe> probes{sky(), ibl::Probe(grey, ibl::ProbeLayout::LatLong, 0.0, "overcast")};
+    ibl::ViewerOptions o = small_window(out, 6);
+    o.key_script = "m+sbp";  // one key after each frame: the sixth frame shows them all
+    const ibl::ViewerSummary summary = ibl::run_viewer(ibl::make_demo_scene(), probes, o);
+    EXPECT_EQ(summary.frames, 6);
+    EXPECT_EQ(summary.title.rfind("libibl — overcast — 128 lloyd lights, shadows off — ", 0), 0u) << summary.title;
+    // Without the background the corners, where the default view sees past the model, are black.
+    const ibl::Image shot = read_png(out);
+    EXPECT_EQ(shot.pixel(0, 0)[0] + shot.pixel(0, 0)[1] + shot.pixel(0, 0)[2], 0.0f);
+    EXPECT_GT(mean_rows(shot, 100, 140), 0.02);
+}
+
+TEST_F(ViewerTest, ExposureKeysChangeTheDisplayedFrame) {
+    const auto dir = ibl::test::scratch_dir("viewer_exposure");
+    const ibl::Scene scene = ibl::make_demo_scene();
+    ibl::run_viewer(scene, {sky()}, small_window(dir / "plain.png", 1));
+    ibl::ViewerOptions o = small_window(dir / "brighter.png", 2);
+    o.key_script = "]";
+    ibl::run_viewer(scene, {sky()}, o);
+    EXPECT_GT(mean_rows(read_png(dir / "brighter.png"), 0, 240), 1.2 * mean_rows(read_png(dir / "plain.png"), 0, 240));
+}
+
+TEST_F(ViewerTest, RefusesBadOptionsBeforeOpeningAWindow) {
+    const ibl::Scene scene = ibl::make_demo_scene();
+    EXPECT_THROW(ibl::run_viewer(scene, {}, {}), ibl::Error);
+    ibl::ViewerOptions o;
+    o.gamma = 0.0;
+    EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
+    o = {};
+    o.width = 0;
+    EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
+}
+
+// In a child process, so the test can also tell a hang from an answer.
+TEST(Viewer, WithoutADisplayRefusesClearly) {
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        close(fds[0]);
+        unsetenv("DISPLAY");
+        unsetenv("WAYLAND_DISPLAY");
+        std::string answer = "no error";
+        try {
+            ibl::Scene scene;
+            ibl::Mesh triangle;
+            triangle.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+            triangle.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+            triangle.indices = {0, 1, 2};
+            scene.meshes = {triangle};
+            scene.materials = {ibl::Material{}};
+            ibl::Image grey(8, 4, 3);
+            for (float* v = grey.data(); v != grey.data() + 8 * 4 * 3; ++v) *v = 1.0f;
+            ibl::run_viewer(scene, {ibl::Probe(grey, ibl::ProbeLayout::LatLong)}, {});
+        } catch (const ibl::Error& e) {
+            answer = e.what();
+        }
+        answer += '\n';
+        ssize_t written = write(fds[1], answer.data(), answer.size());
+        _exit(written == ssize_t(answer.size()) ? 0 : 1);
+    }
+    close(fds[1]);
+    const std::string answer = read_line(fds[0], 60);
+    close(fds[0]);
+    if (answer.empty()) kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_FALSE(answer.empty()) << "the viewer hung or crashed without a display (status " << status << ")";
+    EXPECT_EQ(answer.rfind("cannot open a window: no display (set DISPLAY or run under Xvfb)", 0), 0u) << answer;
+}
+
+}  // namespace

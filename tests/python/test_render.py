@@ -1,0 +1,335 @@
+"""The renderer from Python and `python3 -m ibl render` / `demo`: the known answer of a plane under
+a uniform probe, the context's lifetime and thread rules, the command line end to end on the demo
+and on a real model, and its bad input. Images are written under pytest's tmp_path; a person can
+look at them there."""
+
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import threading
+import warnings
+
+import numpy as np
+import pytest
+
+import ibl
+
+CORNELL = "models/cornellbox_obj/CornellBox-Original.obj"
+
+
+@pytest.fixture(scope="module")
+def gl():
+    """One headless context for the module (llvmpipe here); the tests need one, so none fails."""
+    context = ibl.HeadlessGLContext.create()
+    yield context
+    context.close()
+
+
+@pytest.fixture
+def current(gl):
+    gl.make_current()
+    return gl
+
+
+def quad(half: float = 2.0) -> ibl.Mesh:
+    """A square in the z = 0 plane facing +Z, spanning +-half."""
+    mesh = ibl.Mesh()
+    mesh.name = "plane"
+    mesh.positions = [[-half, -half, 0], [half, -half, 0], [half, half, 0], [-half, half, 0]]
+    mesh.normals = [[0, 0, 1]] * 4
+    mesh.uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    mesh.indices = [[0, 1, 2], [0, 2, 3]]
+    return mesh
+
+
+def plane_scene(albedo) -> ibl.Scene:
+    material = ibl.Material()
+    material.diffuse = albedo
+    material.specular = (0, 0, 0)
+    scene = ibl.Scene()
+    scene.meshes.append(quad())
+    scene.materials.append(material)
+    return scene
+
+
+def uniform_rig(radiance) -> ibl.LightRig:
+    """A rig with no lights and the ambient of a uniform probe of `radiance` (irradiance pi L)."""
+    probe = ibl.Probe.from_array(np.broadcast_to(np.float32(radiance), (32, 64, 3)), "latlong")
+    rig = ibl.LightRig()
+    rig.ambient = ibl.project_probe(probe)
+    return rig
+
+
+def luminance(rgb: np.ndarray) -> np.ndarray:
+    return rgb @ np.array([0.2126, 0.7152, 0.0722])
+
+
+# --- the renderer from Python --------------------------------------------------------------------
+
+
+def test_uniform_probe_renders_radiance_times_albedo(current):
+    radiance, albedo = np.array([0.5, 1.0, 2.0]), np.array([0.8, 0.5, 0.25])
+    renderer = ibl.Renderer(ibl.RenderOptions(width=64, height=48))
+    renderer.set_scene(plane_scene(albedo))
+    renderer.set_lights(uniform_rig(radiance))
+    image = renderer.render(ibl.Camera(position=(0, 0, 3), target=(0, 0, 0)))
+    assert isinstance(image, ibl.Image) and (image.width, image.height, image.channels) == (64, 48, 3)
+    pixels = image.array
+    assert pixels.shape == (48, 64, 3) and pixels.dtype == np.float32
+    relative = np.abs(pixels / (radiance * albedo) - 1.0)
+    assert relative.max() < 0.02, relative.max()
+
+
+def test_one_directional_light_follows_the_cosine_law(current):
+    albedo, irradiance, theta = 0.6, 3.0, math.radians(60)
+    rig = ibl.LightRig()
+    light = ibl.PlacedLight()
+    light.direction = (math.sin(theta), 0.0, math.cos(theta))
+    light.intensity = (irradiance,) * 3
+    rig.lights = [light]
+    renderer = ibl.Renderer(ibl.RenderOptions(width=32, height=32, shadowed_lights=0))
+    renderer.set_scene(plane_scene((albedo,) * 3))
+    renderer.set_lights(rig)
+    pixels = renderer.render(ibl.Camera(position=(0, 0, 3), target=(0, 0, 0))).array
+    np.testing.assert_allclose(pixels, albedo / math.pi * irradiance * math.cos(theta), rtol=0.01)
+
+
+def test_options_can_change_between_renders(current):
+    renderer = ibl.Renderer(ibl.RenderOptions(width=32, height=16))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    camera = ibl.Camera(position=(0, 0, 3), target=(0, 0, 0))
+    assert renderer.render(camera).array.shape == (16, 32, 3)
+    renderer.options = ibl.RenderOptions(width=20, height=10, msaa_samples=1)
+    assert renderer.options.width == 20
+    assert renderer.render(camera).array.shape == (10, 20, 3)
+
+
+def test_background_shows_the_probe(current):
+    # Looking straight up past a plane far below: every pixel is the sky's radiance there.
+    sky = ibl.make_sky_probe(ibl.SkyOptions(width=256))
+    renderer = ibl.Renderer(ibl.RenderOptions(width=16, height=16, background=True))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    renderer.set_probe(sky)
+    camera = ibl.Camera(position=(0, 0, 100), target=(0, 1, 100), up=(0, 0, -1), vertical_fov_degrees=10)
+    centre = renderer.render(camera).array[8, 8]
+    np.testing.assert_allclose(centre, sky.radiance_at((0, 1, 0)), rtol=0.05)
+
+
+def test_bad_options_are_errors(current):
+    for options, pattern in ((ibl.RenderOptions(width=0, height=10), "render size 0x10"),
+                             (ibl.RenderOptions(width=100000, height=10), "render size 100000x10"),
+                             (ibl.RenderOptions(msaa_samples=0), "msaa_samples")):
+        with pytest.raises(ibl.Error, match=pattern):
+            ibl.Renderer(options)
+    renderer = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+    with pytest.raises(ibl.Error, match="no scene"):
+        renderer.render(ibl.Camera())
+    with pytest.raises(ibl.Error, match="no vertices|no faces|empty"):
+        renderer.set_scene(ibl.Scene())
+
+
+def test_no_current_context_is_an_error():
+    # A fresh thread has no context current; the renderer says what to do.
+    errors = []
+
+    def make():
+        try:
+            ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+        except ibl.Error as error:
+            errors.append(str(error))
+
+    thread = threading.Thread(target=make)
+    thread.start()
+    thread.join()
+    assert errors and "no OpenGL context is current" in errors[0] and "HeadlessGLContext" in errors[0]
+
+
+def test_a_renderer_is_bound_to_its_contexts_thread(current):
+    renderer = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    errors = []
+
+    def render_elsewhere():
+        try:
+            renderer.render(ibl.Camera())
+        except ibl.Error as error:
+            errors.append(str(error))
+
+    thread = threading.Thread(target=render_elsewhere)
+    thread.start()
+    thread.join()
+    assert errors and "one thread at a time" in errors[0]
+    renderer.render(ibl.Camera(position=(0, 0, 3)))  # still fine here
+
+
+def test_context_manager_closes_the_context_and_its_renderers():
+    with ibl.HeadlessGLContext.create() as context:
+        assert context.description and not context.closed
+        renderer = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+        renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+        renderer.render(ibl.Camera(position=(0, 0, 3)))
+    assert context.closed
+    with pytest.raises(ibl.Error, match="closed"):
+        renderer.render(ibl.Camera(position=(0, 0, 3)))
+    with pytest.raises(ibl.Error, match="closed"):
+        context.make_current()
+    context.close()  # twice: nothing
+
+
+def test_two_contexts_keep_their_renderers_apart(current):
+    # A renderer made in one context keeps drawing there after another one was made current.
+    first = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+    first.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    first.set_lights(uniform_rig((1, 1, 1)))
+    with ibl.HeadlessGLContext.create():
+        second = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+        second.set_scene(plane_scene((0.2, 0.2, 0.2)))
+        second.set_lights(uniform_rig((1, 1, 1)))
+        camera = ibl.Camera(position=(0, 0, 3))
+        np.testing.assert_allclose(first.render(camera).array, 0.5, rtol=0.02)
+        np.testing.assert_allclose(second.render(camera).array, 0.2, rtol=0.02)
+        del second
+
+
+def test_many_renders_keep_memory_flat(current):
+    renderer = ibl.Renderer(ibl.RenderOptions(width=32, height=32, msaa_samples=1))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    camera = ibl.Camera(position=(0, 0, 3))
+
+    def rss_kib() -> int:
+        with open("/proc/self/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmRSS:"))
+
+    for _ in range(20):
+        renderer.render(camera)
+    before = rss_kib()
+    for _ in range(200):
+        renderer.render(camera)
+    assert rss_kib() - before < 20_000
+
+
+# --- the command line ----------------------------------------------------------------------------
+
+
+def read(path: pathlib.Path) -> np.ndarray:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ibl.IblWarning)  # an 8-bit PNG is linearised from sRGB
+        return ibl.read_image(path).image.array
+
+
+def test_render_demo_end_to_end(run_cli, tmp_path):
+    png, exr = tmp_path / "render.png", tmp_path / "render.exr"
+    result = run_cli("render", "--size", "320x180", "--out", png, "--exr", exr)
+    assert result.returncode == 0, result.stderr
+    for stage in ("building the demo cloister", "making the sky", "extracting 64 lights", "creating the OpenGL context",
+                  "uploading", "rendering 320 x 180", "tone mapping (aces)", "writing"):
+        assert stage in result.stderr, stage
+    assert "llvmpipe" in result.stderr or "OpenGL" in result.stderr or "Core Profile" in result.stderr
+    assert f"wrote {png}" in result.stdout and f"wrote {exr}" in result.stdout
+    display, hdr = read(png), read(exr)
+    assert display.shape == (180, 320, 3) and hdr.shape == (180, 320, 3)
+    assert np.isfinite(hdr).all() and (hdr >= 0).all()
+    # The overview camera looks down on the cloister: the probe's horizon behind it at the top
+    # (the background is on for the built-in sky), the grass and the outer wall at the bottom.
+    top, bottom = hdr[:10].reshape(-1, 3), hdr[-10:].reshape(-1, 3)
+    assert luminance(top).min() > 1.0  # never the black of an empty background
+    assert np.ptp(top, axis=0).max() < 0.2 * top.mean()  # smooth sky, no geometry
+    background = np.abs(bottom - top.mean(axis=0)).max(axis=1) < 0.01
+    assert background.mean() < 0.2  # the ground square ends only in the very corners
+    green = (bottom[:, 1] > bottom[:, 0]) & (bottom[:, 1] > bottom[:, 2])
+    assert green.mean() > 0.3
+    # Well exposed: the display image is neither dark nor blown out.
+    assert 0.15 < luminance(display).mean() < 0.7
+    assert (display.max(axis=2) > 0.99).mean() < 0.02
+
+
+def test_render_demo_courtyard_has_the_sky_up(run_cli, tmp_path):
+    png = tmp_path / "courtyard.png"
+    result = run_cli("render", "--camera", "courtyard", "--size", "160x90", "--shadow-map", "1024", "--out", png)
+    assert result.returncode == 0, result.stderr
+    image = read(png)
+    sky, ground = image[:8].reshape(-1, 3), image[-8:].reshape(-1, 3)
+    assert (sky[:, 2] > sky[:, 0]).all()  # blue above
+    assert luminance(sky).mean() > luminance(ground).mean() * 0.8
+    assert (ground[:, 1] > ground[:, 2]).mean() > 0.5  # grass and paving below, not sky
+
+
+def test_render_real_model_with_a_probe(run_cli, data_file, blender_probe, tmp_path):
+    png, exr = tmp_path / "cornell.png", tmp_path / "cornell.exr"
+    result = run_cli("render", data_file(CORNELL), "--probe", blender_probe("sunrise"), "--size", "160x120",
+                     "--lights", "16", "--shadows", "4", "--shadow-map", "512", "--msaa", "1",
+                     "--tonemap", "gamma", "--out", png, "--exr", exr)
+    assert result.returncode == 0, result.stderr
+    assert "loading model" in result.stderr and "36 triangles" in result.stderr
+    assert "three-quarter view" in result.stdout  # the file has no camera: framed from its bounds
+    hdr = read(exr)
+    covered = luminance(hdr) > 0
+    # No background for a probe unless asked: the box covers the middle, the corners are empty.
+    assert covered[60, 80] and not covered[0, 0]
+    assert 0.2 < covered.mean() < 0.95
+    assert read(png).shape == (120, 160, 3)
+
+
+def test_render_with_a_camera_view(run_cli, data_file, blender_probe, tmp_path):
+    # Looking into the box's open front: the room fills the view, red wall left, green right.
+    png, exr = tmp_path / "front.png", tmp_path / "front.exr"
+    result = run_cli("render", data_file(CORNELL), "--probe", blender_probe("sunrise"), "--camera",
+                     "0,1,3.5:0,1,0:40", "--size", "64x64", "--lights", "8", "--shadows", "0", "--out", png,
+                     "--exr", exr)
+    assert result.returncode == 0, result.stderr
+    assert "camera 'command line'" in result.stdout
+    hdr = read(exr)
+    assert (luminance(hdr) > 0).all()  # the room fills the view
+    left, right = hdr[32, 4], hdr[32, 59]
+    assert left[0] > 2 * left[1]  # the red wall on the left
+    assert right[1] > 2 * right[0]  # the green wall on the right
+
+
+def assert_user_error(result, *fragments):
+    assert result.returncode == 2, (result.returncode, result.stderr)
+    assert "ibl: error:" in result.stderr
+    for fragment in fragments:
+        assert fragment in result.stderr, (fragment, result.stderr)
+    assert "Traceback" not in result.stderr
+
+
+def test_render_bad_input_exits_2_with_clear_messages(run_cli, tmp_path):
+    out = tmp_path / "x.png"
+    assert_user_error(run_cli("render", tmp_path / "missing.obj", "--out", out), "missing.obj")
+    assert_user_error(run_cli("render", "--size", "0x0", "--out", out), "--size 0x0", "1 to 16384")
+    assert_user_error(run_cli("render", "--size", "100000x10", "--out", out), "--size 100000x10")
+    assert_user_error(run_cli("render", "--size", "big", "--out", out), "WIDTHxHEIGHT")
+    assert_user_error(run_cli("render", "--camera", "1,2:3", "--out", out),
+                      "px,py,pz:tx,ty,tz[:fov]", "overview, courtyard")
+    assert_user_error(run_cli("render", "--lights", "49", "--out", out), "--lights 49", "32 or 64")
+    assert_user_error(run_cli("render", "--out", tmp_path / "x.exr"), "display image")
+    assert_user_error(run_cli("render", "--out", tmp_path / "no" / "x.png"), "does not exist")
+    assert_user_error(run_cli("render", "--sky-date", "21.6.2026", "--out", out), "YYYY-MM-DD")
+    assert not out.exists()
+
+
+def test_render_without_a_gl_driver_says_so(tmp_path):
+    # GLVND finds no vendor library: the context's own message, exit status 2.
+    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
+    env = {**os.environ, "__EGL_VENDOR_LIBRARY_FILENAMES": "/nonexistent.json",
+           "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
+    result = subprocess.run([sys.executable, "-m", "ibl", "render", "--size", "32x18", "--out", tmp_path / "x.png"],
+                            capture_output=True, text=True, env=env, timeout=600)
+    assert_user_error(result, "no EGL display")
+
+
+def test_demo_renders_the_cloister(run_cli, tmp_path):
+    out = tmp_path / "demo"
+    result = run_cli("demo", "--out", out, "--size", "160x90")
+    assert result.returncode == 0, result.stderr
+    for name in ("render.png", "render.exr", "lights.json", "lights.png"):
+        assert (out / name).stat().st_size > 0, name
+        assert str(out / name) in result.stdout
+    lights = ibl.LightSet.load(out / "lights.json")
+    assert lights.method == "median-cut" and len(lights) == 64
+    assert read(out / "render.png").shape == (90, 160, 3)

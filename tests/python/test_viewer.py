@@ -1,0 +1,94 @@
+"""`python -m ibl view` end to end: the GLFW viewer run for a few frames under xvfb-run, driven by
+scripted keys, its last frame written as a PNG and checked; and the error without a display."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ibl
+
+MODELS = pathlib.Path("/usr/share/assimp/models")
+# The virtual server's screen is larger than any window here, so nothing is clipped or covered.
+XVFB_RUN = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
+
+
+def _require(path: pathlib.Path) -> pathlib.Path:
+    if path.exists():
+        return path
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"missing in CI: {path}")
+    pytest.skip(f"missing: {path}")
+
+
+@pytest.fixture
+def view():
+    """view(*args): `python -m ibl view ARGS` under xvfb-run, the CompletedProcess."""
+    if shutil.which("xvfb-run") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("xvfb-run missing in CI")
+        pytest.skip("xvfb-run missing")
+    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
+    env.pop("DISPLAY", None)
+
+    def run(*args):
+        return subprocess.run([*XVFB_RUN, sys.executable, "-m", "ibl", "view", *map(str, args)],
+                              capture_output=True, text=True, env=env, timeout=600)
+
+    return run
+
+
+def display_image(path) -> np.ndarray:
+    """The PNG as (h, w, 3) linear values (read_image decodes its sRGB tag, with a warning)."""
+    with pytest.warns(ibl.IblWarning, match="sRGB"):
+        return np.array(ibl.read_image(path).image.array)
+
+
+def test_views_a_model_under_a_probe_and_writes_the_last_frame(view, blender_probe, tmp_path):
+    model = _require(MODELS / "OBJ" / "spider.obj")
+    out = tmp_path / "view.png"
+    done = view(model, "--probe", blender_probe("courtyard"), "--frames", "3", "--size", "320x240",
+                "--screenshot", out)
+    assert done.returncode == 0, done.stderr
+    assert "3 frames; libibl — 64 median-cut lights, shadows on — " in done.stdout
+    assert done.stdout.splitlines()[0].endswith(" ms/frame")
+    image = display_image(out)
+    assert image.shape == (240, 320, 3)
+    assert image.mean() > 0.1  # not black: the courtyard behind, the spider in front
+    centre = image[80:160, 100:220].mean(axis=(0, 1))
+    corner = image[:40, :40].mean(axis=(0, 1))
+    assert np.abs(centre - corner).max() > 0.02  # a model stands in front of the background
+
+
+def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, tmp_path):
+    model = _require(MODELS / "OBJ" / "spider.obj")
+    out = tmp_path / "view.png"
+    done = view(model, "--probe", blender_probe("courtyard"), "--probe", blender_probe("sunset"),
+                "--frames", "5", "--size", "160x120", "--keys", "pm-s", "--no-background", "--screenshot", out)
+    assert done.returncode == 0, done.stderr
+    assert "5 frames; libibl — sunset.exr — 32 lloyd lights, shadows off — " in done.stdout
+    image = display_image(out)
+    assert image[:8, :8].max() == 0.0  # no background: black where the model is not
+    assert image.max() > 0.1
+
+
+def test_without_a_display_it_says_so(tmp_path):
+    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["PYTHONPATH"] = os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])
+    done = subprocess.run([sys.executable, "-m", "ibl", "view", "--frames", "1"], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert done.returncode == 2
+    assert "ibl: error: cannot open a window: no display (set DISPLAY or run under Xvfb)" in done.stderr
+
+
+def test_bad_options_fail_before_any_window(view):
+    done = view("--size", "0x10", "--frames", "1")
+    assert done.returncode == 2 and "--size 0x10" in done.stderr
+    done = view("--gamma", "0", "--frames", "1")
+    assert done.returncode == 2 and "gamma" in done.stderr
