@@ -170,6 +170,14 @@ private:
         out.diffuse_texture = texture(m, diffuse_type, TextureKind::Color, out.name);
         out.specular_texture = texture(m, aiTextureType_SPECULAR, TextureKind::Color, out.name);
         out.bump_texture = texture(m, aiTextureType_HEIGHT, TextureKind::Height, out.name);
+        if (out.bump_texture >= 0) {
+            // A file's height map has no physical relief: take its full range as one texel of
+            // height, so a black-to-white step tilts the normal by 45° (times the file's bump
+            // amount) at any texture resolution. Read as height per texture unit, a 512-texel map
+            // would otherwise tilt every normal nearly flat (Sibenik's stone looked like foil).
+            const Image& height = scene_.textures[std::size_t(out.bump_texture)].image;
+            out.bump_scale /= float(std::max(height.width(), height.height()));
+        }
         out.normal_texture = texture(m, aiTextureType_NORMALS, TextureKind::Normal, out.name);
         // 3DS blends its map over the colour by the map's amount (replacing it at 100%); the
         // renderer multiplies, so the colour becomes what makes the product the file's intent.

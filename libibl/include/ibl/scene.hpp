@@ -46,7 +46,10 @@ struct IBL_API Material {
     int diffuse_texture = -1;    ///< Index into Scene::textures, -1 for none.
     int specular_texture = -1;
     int bump_texture = -1;       ///< TextureKind::Height.
-    float bump_scale = 1.0f;     ///< Height units per texture unit for the bump map's gradient.
+    /// Height per texture unit for the bump map's gradient (height values times this are in uv
+    /// units). Made in code, a physical relief over the texture's period; imported, the file's
+    /// bump amount over the map's size in texels (docs/scene-import.md).
+    float bump_scale = 1.0f;
     int normal_texture = -1;     ///< TextureKind::Normal.
     glm::mat3 uv_transform{1.0f};  ///< Applied to texture coordinates (homogeneous 2D).
 };
