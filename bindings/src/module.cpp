@@ -24,6 +24,7 @@
 #include "ibl/gl_context.hpp"
 #include "ibl/renderer.hpp"
 #include "ibl/scene.hpp"
+#include "ibl/gpu_tone_mapper.hpp"
 #include "ibl/viewer.hpp"
 
 namespace py = pybind11;
@@ -786,6 +787,10 @@ ibl::Image to_image(const ImageOrArray& value) {
     return image_from_array(std::get<1>(value));
 }
 
+struct PyGLContext;
+/// tone_map's GLSL pass (GpuToneMapper) in a Python-owned context; defined with the contexts below.
+ibl::Image gpu_tone_map(PyGLContext& context, const ibl::Image& hdr, const ibl::ToneMapOptions& options);
+
 void bind_tone_mapping(py::module_& m) {
     py::enum_<ibl::ToneOperator>(m, "ToneOperator", "Tone mapping operators (docs/tone-mapping.md).")
         .value("Gamma", ibl::ToneOperator::Gamma, "The first paper's global operator: scale, gamma 1.8, clamp.")
@@ -828,7 +833,7 @@ void bind_tone_mapping(py::module_& m) {
         "tonemap",
         [](const ImageOrArray& image, const EnumOrName<ibl::ToneOperator>& op, double exposure, bool auto_exposure,
            double key, bool auto_key, std::optional<double> white, double phi, double epsilon, int scales,
-           double bias, double gamma, double saturation) {
+           double bias, double gamma, double saturation, const std::shared_ptr<PyGLContext>& gpu) {
             ibl::ToneMapOptions o;
             o.op = resolve(op, ibl::parse_tone_operator);
             o.exposure = exposure;
@@ -846,16 +851,19 @@ void bind_tone_mapping(py::module_& m) {
             ibl::Image out;
             {
                 py::gil_scoped_release release;
-                out = ibl::tone_map(hdr, o);
+                out = gpu ? gpu_tone_map(*gpu, hdr, o) : ibl::tone_map(hdr, o);
             }
             return owning_array(std::move(out));
         },
         "image"_a, "op"_a = "reinhard", py::kw_only(), "exposure"_a = d.exposure, "auto_exposure"_a = d.auto_exposure,
         "key"_a = d.key, "auto_key"_a = d.auto_key, "white"_a = py::none(), "phi"_a = d.phi, "epsilon"_a = d.epsilon,
-        "scales"_a = d.scales, "bias"_a = d.bias, "gamma"_a = d.gamma, "saturation"_a = d.saturation, R"doc(
+        "scales"_a = d.scales, "bias"_a = d.bias, "gamma"_a = d.gamma, "saturation"_a = d.saturation,
+        "gpu"_a = py::none(), R"doc(
 Tone maps a linear HDR Image or (h, w[, c]) array and returns a (h, w, 3) float32 array of display
 values in [0, 1] (sRGB-encoded; encoded with `gamma` for op="gamma"). Write it to a PNG with
-ibl.write_image(result, "out.png") (8-bit, sRGB-tagged).
+ibl.write_image(result, "out.png", ibl.ImageEncoding.Encoded) (8-bit as it is, sRGB-tagged).
+gpu: a HeadlessGLContext to run the GLSL pass in instead of the CPU (the same 8-bit result within
+one code value; docs/tone-mapping.md).
 
 op: "gamma", "exposure", "reinhard", "reinhard-local", "drago", "aces", "neutral" (or a ToneOperator).
 exposure: stops (gamma, exposure, aces, neutral, drago). auto_exposure: first scale the log-average
@@ -1282,6 +1290,12 @@ struct PyRenderer {
     }
 };
 
+ibl::Image gpu_tone_map(PyGLContext& context, const ibl::Image& hdr, const ibl::ToneMapOptions& options) {
+    context.make_current();
+    ibl::GpuToneMapper mapper;
+    return mapper.apply(hdr, options);
+}
+
 void PyGLContext::make_current() {
     check();
     try {
@@ -1462,6 +1476,52 @@ on, and never from two threads at once.
         });
 }
 
+// --- near-light compositing (compositor.hpp, issue 5) -----------------------------------------
+
+void bind_compositing(py::module_& m) {
+    m.def(
+        "composite_job",
+        [](const std::filesystem::path& job_path, const std::optional<std::filesystem::path>& png,
+           const std::optional<std::filesystem::path>& exr) {
+            ibl::CompositeResult r;
+            {
+                py::gil_scoped_release release;
+                r = ibl::composite(ibl::load_composite_job(job_path));
+                if (exr) ibl::write_composite_exr(r, *exr);
+                if (png) ibl::write_image(ibl::tone_map(r.composite), *png, ibl::ImageEncoding::Encoded);
+            }
+            py::dict facts;
+            facts["near_weight"] = r.near_weight;
+            facts["distant_weight"] = r.distant_weight;
+            facts["floor_albedo"] = py::make_tuple(r.floor_albedo.r, r.floor_albedo.g, r.floor_albedo.b);
+            facts["floor_albedo_estimated"] = r.floor_albedo_estimated;
+            for (const auto& [name, report] : {std::pair{"with", &r.with}, std::pair{"without", &r.without}}) {
+                py::dict d;
+                d["patches"] = report->patches;
+                d["steps"] = report->steps;
+                d["unshot_share"] = report->unshot_share;
+                d["converged"] = report->converged;
+                d["seconds"] = report->seconds;
+                facts[name] = d;
+            }
+            py::dict layers;
+            layers["composite"] = py::cast(std::move(r.composite));
+            layers["mask"] = py::cast(std::move(r.mask));
+            layers["e2_with"] = py::cast(std::move(r.e2_with));
+            layers["e2_without"] = py::cast(std::move(r.e2_without));
+            layers["object"] = py::cast(std::move(r.object));
+            facts["layers"] = layers;
+            return facts;
+        },
+        "job"_a, "png"_a = py::none(), "exr"_a = py::none(),
+        R"doc(
+Runs a compositing job file (docs/compositing.md): solves the near-light radiosity with and without
+the virtual objects, composes, and writes the tone-mapped composite (png, Reinhard) and the layered
+EXR (exr: composite, mask, e2_with, e2_without, object). Returns a dict: the weights and floor
+albedo used, both solves' reports ("with", "without") and the layers as ibl.Image ("layers").
+Raises ibl.Error naming the job file and field.)doc");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_ibl, m) {
@@ -1476,6 +1536,7 @@ PYBIND11_MODULE(_ibl, m) {
     bind_tone_mapping(m);
     bind_scene(m);
     bind_rendering(m);
+    bind_compositing(m);
 
     // --- the GLFW viewer (viewer.hpp) ---------------------------------------------------------
     py::class_<ibl::ViewerSummary>(m, "ViewerSummary", "What a viewer session did (ibl.run_viewer's result).")

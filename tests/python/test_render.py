@@ -227,7 +227,7 @@ def test_render_demo_end_to_end(run_cli, tmp_path):
     result = run_cli("render", "--size", "320x180", "--out", png, "--exr", exr)
     assert result.returncode == 0, result.stderr
     for stage in ("building the demo cloister", "making the sky", "extracting 64 lights", "creating the OpenGL context",
-                  "uploading", "rendering 320 x 180", "tone mapping (aces)", "writing"):
+                  "uploading", "rendering 320 x 180", "tone mapping (aces, on the GPU)", "writing"):
         assert stage in result.stderr, stage
     assert "llvmpipe" in result.stderr or "OpenGL" in result.stderr or "Core Profile" in result.stderr
     assert f"wrote {png}" in result.stdout and f"wrote {exr}" in result.stdout

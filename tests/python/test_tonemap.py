@@ -247,3 +247,12 @@ def test_pfstmo_depends_on_units_and_we_do_not(data_file, tmp_path):
     theirs_normalised = run_peer(normalised, ["pfstmo_drago03"], tmp_path)
     shift = np.median(displayed_luminance_difference(srgb(np.clip(theirs_raw, 0, 1)), theirs_normalised, raw))
     assert shift > 2.0  # code values
+
+
+def test_gpu_pass_matches_the_cpu_within_one_code_value(data_file):
+    hdr = ibl.Probe.load(data_file("probes/stpeters_cross.hdr")).resampled("latlong", 256, 128).radiance
+    with ibl.HeadlessGLContext.create() as gl:
+        for op in ("reinhard", "reinhard-local", "drago", "aces"):
+            cpu = np.round(ibl.tonemap(hdr, op) * 255)
+            gpu = np.round(ibl.tonemap(hdr, op, gpu=gl) * 255)
+            assert np.max(np.abs(cpu - gpu)) <= 1, op

@@ -330,7 +330,8 @@ def estimate_key(stats: LuminanceStatistics) -> float: ...
 def tonemap(image: Image | ArrayLike, op: ToneOperatorLike = "reinhard", *, exposure: float = 0.0,
             auto_exposure: bool = False, key: float = 0.18, auto_key: bool = False,
             white: float | None = None, phi: float = 8.0, epsilon: float = 0.05, scales: int = 8,
-            bias: float = 0.85, gamma: float = 1.8, saturation: float = 1.0) -> FloatArray: ...
+            bias: float = 0.85, gamma: float = 1.8, saturation: float = 1.0,
+            gpu: HeadlessGLContext | None = None) -> FloatArray: ...
 
 # --- scenes, cameras, the renderer, the demo (issue 3) ---
 
@@ -514,3 +515,7 @@ def run_viewer(scene: Scene, probes: list[Probe], *, width: int = 1280, height: 
                shadows: bool = True, shadowed_lights: int = 16, background: bool = True, msaa_samples: int = 4,
                exposure: float = 0.0, gamma: float = 1.8, camera: Camera | None = None, frames: int = 0,
                screenshot: PathLike | None = None, keys: str = "") -> ViewerSummary: ...
+
+# --- near-light compositing ---
+
+def composite_job(job: PathLike, png: PathLike | None = None, exr: PathLike | None = None) -> dict[str, object]: ...

@@ -8,6 +8,7 @@ Commands:
   resample  convert a probe to another layout and size
   tonemap   tone map an HDR image to a display image (PNG, JPEG, TIFF)
   view      look at a model lit by probes in a window (orbit, pan, zoom; keys switch probe and lights)
+  composite put virtual objects into an HDR photograph lit by a probe and near lamps (a job file)
 
 Directions are world vectors (right-handed, +Y up). Azimuth is measured about +Y from -Z (the
 centre of a lat-long probe) towards +X, elevation from the horizon towards +Y, both in degrees.
@@ -501,11 +502,11 @@ def render_job(args: argparse.Namespace) -> dict:
                       f"{args.shadow_map}^2, {args.msaa}x MSAA{', background' if args.background else ''})")
         hdr = renderer.render(camera)
         render_seconds = clock.done()
-    stats = ibl.luminance_statistics(hdr)
-
-    clock = Clock(f"tone mapping ({args.tonemap})")
-    display = ibl.tonemap(hdr, args.tonemap, **tone)
-    clock.done(f"log-average luminance {stats.log_average:.3g}, 99th percentile {stats.high:.3g}")
+        # The renderer's own GLSL pass, in the context the frame was drawn in.
+        clock = Clock(f"tone mapping ({args.tonemap}, on the GPU)")
+        display = ibl.tonemap(hdr, args.tonemap, gpu=gl, **tone)
+        stats = ibl.luminance_statistics(hdr)
+        clock.done(f"log-average luminance {stats.log_average:.3g}, 99th percentile {stats.high:.3g}")
 
     clock = Clock("writing")
     ibl.write_image(display, args.out, ibl.ImageEncoding.Encoded)
@@ -626,6 +627,31 @@ def cmd_view(args: argparse.Namespace) -> int:
     print(f"{summary.frames} frames; {summary.title}")
     if args.screenshot:
         print(f"wrote {args.screenshot}")
+    return 0
+
+
+# --- composite -------------------------------------------------------------------------------------
+
+
+def cmd_composite(args: argparse.Namespace) -> int:
+    """Puts virtual objects into a real HDR photograph lit by a distant probe and near lamps (the
+    second paper; the job file's fields are in docs/compositing.md)."""
+    if args.out:
+        check_output(args.out, DISPLAY_EXTENSIONS, "--out")
+    if args.exr:
+        check_output(args.exr, (".exr",), "--exr")
+    stage(f"compositing {args.job}")
+    started = time.perf_counter()
+    facts = ibl.composite_job(args.job, png=args.out, exr=args.exr)
+    albedo = format_rgb(facts["floor_albedo"]) + (" (estimated)" if facts["floor_albedo_estimated"] else "")
+    print(f"weights: near {facts['near_weight']:.4g}, distant {facts['distant_weight']:.4g}")
+    print(f"floor albedo: {albedo}")
+    for name in ("with", "without"):
+        r = facts[name]
+        state = "converged" if r["converged"] else "NOT converged"
+        print(f"radiosity {name} objects: {r['patches']} patches, {r['steps']} steps, unshot "
+              f"{r['unshot_share']:.2e} ({state}), {r['seconds']:.2f} s")
+    print(f"done in {time.perf_counter() - started:.2f} s: " + ", ".join(p for p in (args.out, args.exr) if p))
     return 0
 
 
@@ -783,6 +809,14 @@ def build_parser() -> argparse.ArgumentParser:
     view.add_argument("--keys", default="", metavar="KEYS",
                       help="keys typed one after each frame, e.g. 'm+s' (scripted runs without a person)")
     view.set_defaults(run=cmd_view)
+
+    composite = commands.add_parser("composite", help="put virtual objects into an HDR photograph (job file)",
+                                    description=cmd_composite.__doc__)
+    composite.add_argument("job", metavar="JOB", help="job file (.json), see docs/compositing.md")
+    composite.add_argument("--out", metavar="FILE", help="tone-mapped composite (.png, .jpg, .tif)")
+    composite.add_argument("--exr", metavar="FILE",
+                           help="layered EXR: composite, mask, e2_with, e2_without, object")
+    composite.set_defaults(run=cmd_composite)
     return parser
 
 
