@@ -126,6 +126,11 @@ target_sources(ibl PRIVATE
   src/radiosity_solver.cpp
   src/distant_hemisphere.cpp
 )
+# Compositing (issue 5).
+target_sources(ibl PRIVATE
+  src/composite_job.cpp
+  src/compositor.cpp
+)
 set_source_files_properties(${IBL_SHADER_SOURCE} PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(ibl::ibl ALIAS ibl)
 set_target_properties(ibl PROPERTIES

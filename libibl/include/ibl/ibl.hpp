@@ -2,6 +2,7 @@
 // The whole public API of libibl.
 #include "ibl/camera.hpp"
 #include "ibl/color.hpp"
+#include "ibl/compositor.hpp"
 #include "ibl/demo_scene.hpp"
 #include "ibl/error.hpp"
 #include "ibl/file_hash.hpp"

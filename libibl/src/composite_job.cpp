@@ -1,0 +1,237 @@
+// The compositing job file (docs/compositing.md): JSON naming the local image, its camera, the
+// distant probe, the objects, the lamps, the floor, the weights and the radiosity options. Every
+// error names the file and the field, e.g. "job.json: lamps[0].model: ...", because a job is
+// written by hand and its author needs to find the line.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <glm/trigonometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ibl/compositor.hpp"
+#include "ibl/error.hpp"
+#include "ibl/image_io.hpp"
+#include "ibl/probe_layout.hpp"
+
+namespace ibl {
+namespace {
+
+using Json = nlohmann::json;
+
+/// One JSON value and the path that led to it, so that any complaint can say where it is.
+class Field {
+public:
+    Field(const std::string& file, const Json& value, std::string path) : file_(file), value_(value), path_(std::move(path)) {}
+
+    [[noreturn]] void fail(const std::string& problem) const { throw Error(file_ + ": " + path_ + ": " + problem); }
+
+    const std::string& path() const noexcept { return path_; }
+    const Json& json() const noexcept { return value_; }
+    bool is_string() const noexcept { return value_.is_string(); }
+
+    bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
+    Field operator[](const char* key) const {
+        if (!value_.is_object()) fail("expected an object");
+        if (!value_.contains(key)) Field(file_, value_, join(key)).fail("missing");
+        return Field(file_, value_.at(key), join(key));
+    }
+    Field operator[](std::size_t i) const { return Field(file_, value_.at(i), path_ + "[" + std::to_string(i) + "]"); }
+    std::size_t size() const {
+        if (!value_.is_array()) fail("expected an array");
+        return value_.size();
+    }
+
+    double number() const {
+        if (!value_.is_number()) fail(std::string("expected a number, got ") + value_.type_name());
+        const double x = value_.get<double>();
+        if (!std::isfinite(x)) fail("not a finite number");
+        return x;
+    }
+    double positive() const {
+        const double x = number();
+        if (!(x > 0.0)) fail("must be positive, got " + value_.dump());
+        return x;
+    }
+    int integer(int lo, int hi) const {
+        if (!value_.is_number_integer() || value_.get<long long>() < lo || value_.get<long long>() > hi)
+            fail("expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + value_.dump());
+        return value_.get<int>();
+    }
+    std::string string() const {
+        if (!value_.is_string()) fail(std::string("expected a string, got ") + value_.type_name());
+        return value_.get<std::string>();
+    }
+    template <int N>
+    glm::vec<N, double> vec() const {
+        if (!value_.is_array() || value_.size() != N) fail("expected " + std::to_string(N) + " numbers");
+        glm::vec<N, double> v;
+        for (int k = 0; k < N; ++k) v[k] = (*this)[std::size_t(k)].number();
+        return v;
+    }
+    std::vector<std::string> strings() const {
+        std::vector<std::string> out;
+        for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());
+        return out;
+    }
+    /// A weight: a number ≥ 0 or "auto" (empty).
+    std::optional<double> weight() const {
+        if (value_.is_string()) {
+            if (value_.get<std::string>() != "auto") fail("expected a number or \"auto\", got " + value_.dump());
+            return std::nullopt;
+        }
+        const double x = number();
+        if (x < 0.0) fail("must not be negative");
+        return x;
+    }
+
+private:
+    std::string join(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
+
+    const std::string& file_;
+    const Json& value_;
+    std::string path_;
+};
+
+/// Runs a loader and puts the field in front of its error (the loaders name only the file).
+template <typename F>
+auto naming(const Field& field, F&& load) {
+    try {
+        return load();
+    } catch (const Error& e) {
+        field.fail(e.what());
+    }
+}
+
+Placement read_placement(const Field& f) {
+    Placement p;
+    if (f.has("translation")) p.translation = f["translation"].vec<3>();
+    if (f.has("rotation_y_degrees")) p.rotation_y_degrees = f["rotation_y_degrees"].number();
+    if (f.has("scale")) p.scale = f["scale"].positive();
+    return p;
+}
+
+Scene read_model(const Field& f, const std::filesystem::path& folder, std::string& source) {
+    const std::filesystem::path path = folder / f.string();
+    source = path.filename().string();
+    return naming(f, [&] { return load_scene(path); });
+}
+
+}  // namespace
+
+CompositeJob load_composite_job(const std::filesystem::path& path) {
+    const std::string file = path.filename().string();
+    std::ifstream in(path);
+    if (!in) throw Error(path.string() + ": cannot open the job file");
+    std::stringstream text;
+    text << in.rdbuf();
+    Json doc;
+    try {
+        doc = Json::parse(text.str());
+    } catch (const Json::parse_error& e) {
+        throw Error(file + ": not valid JSON: " + e.what());
+    }
+    const Field root(file, doc, "");
+    const std::filesystem::path folder = path.parent_path();
+
+    CompositeJob job;
+    job.name = file;
+    const Field local = root["local_image"];
+    job.local = naming(local, [&] { return read_image(folder / local.string()).image; });
+
+    const Field camera = root["camera"];
+    job.camera.position = camera["position"].vec<3>();
+    job.camera.target = camera["target"].vec<3>();
+    if (camera.has("up")) job.camera.up = camera["up"].vec<3>();
+    if (camera.has("image_size")) {
+        const Field size = camera["image_size"];
+        if (size.size() != 2) size.fail("expected [width, height]");
+        job.image_size = glm::ivec2(size[std::size_t(0)].integer(1, 1 << 16), size[std::size_t(1)].integer(1, 1 << 16));
+    }
+    if (camera.has("vertical_fov_degrees") == camera.has("focal_length_px"))
+        camera.fail("give one of vertical_fov_degrees and focal_length_px");
+    if (camera.has("vertical_fov_degrees")) {
+        const Field fov = camera["vertical_fov_degrees"];
+        job.camera.vertical_fov_degrees = fov.positive();
+        if (job.camera.vertical_fov_degrees >= 180.0) fov.fail("must be below 180");
+    } else {
+        // A pinhole of focal length f pixels sees half the image height under atan(h / 2f).
+        const double f = camera["focal_length_px"].positive();
+        const double h = job.image_size ? job.image_size->y : job.local.height();
+        job.camera.vertical_fov_degrees = 2.0 * glm::degrees(std::atan(0.5 * h / f));
+    }
+
+    if (root.has("distant")) {
+        const Field distant = root["distant"];
+        ProbeLoadOptions options;
+        if (distant.has("rotation_degrees")) options.rotation_degrees = distant["rotation_degrees"].number();
+        if (distant.has("layout")) {
+            const Field layout = distant["layout"];
+            options.layout = naming(layout, [&] { return parse_layout(layout.string()); });
+            // A layout the image cannot hold is the layout field's fault, not the image's.
+            const Field image = distant["image"];
+            const ImageFile probe_file = naming(image, [&] { return read_image(folder / image.string()); });
+            naming(layout, [&] {
+                check_layout_size(*options.layout, probe_file.image.width(), probe_file.image.height(), image.string());
+                return 0;
+            });
+        }
+        const Field image = distant["image"];
+        job.distant = naming(image, [&] { return Probe::load(folder / image.string(), options); });
+        if (distant.has("position")) job.probe_position = distant["position"].vec<3>();
+    }
+
+    if (root.has("objects")) {
+        const Field objects = root["objects"];
+        for (std::size_t i = 0; i < objects.size(); ++i) {
+            CompositeObject object;
+            object.model = read_model(objects[i]["model"], folder, object.source);
+            object.placement = read_placement(objects[i]);
+            job.objects.push_back(std::move(object));
+        }
+    }
+    if (root.has("lamps")) {
+        const Field lamps = root["lamps"];
+        for (std::size_t i = 0; i < lamps.size(); ++i) {
+            CompositeLamp lamp;
+            lamp.model = read_model(lamps[i]["model"], folder, lamp.source);
+            lamp.placement = read_placement(lamps[i]);
+            if (lamps[i].has("light_materials")) lamp.light_materials = lamps[i]["light_materials"].strings();
+            if (lamps[i].has("light_objects")) lamp.light_objects = lamps[i]["light_objects"].strings();
+            job.lamps.push_back(std::move(lamp));
+        }
+    }
+    if (root.has("floor")) {
+        const Field floor = root["floor"];
+        if (floor.has("height")) job.floor.height = floor["height"].number();
+        if (floor.has("center")) job.floor.center = floor["center"].vec<2>();
+        if (floor.has("size")) {
+            job.floor.size = floor["size"].vec<2>();
+            if (!(job.floor.size.x > 0.0 && job.floor.size.y > 0.0)) floor["size"].fail("must be positive");
+        }
+        if (floor.has("albedo")) {
+            const Field albedo = floor["albedo"];
+            job.floor.albedo = albedo.vec<3>();
+            for (int c = 0; c < 3; ++c)
+                if ((*job.floor.albedo)[c] < 0.0 || (*job.floor.albedo)[c] >= 1.0) albedo.fail("each channel must lie in [0, 1)");
+        }
+    }
+    if (root.has("weights")) {
+        const Field weights = root["weights"];
+        if (weights.has("near")) job.near_weight = weights["near"].weight();
+        if (weights.has("distant")) job.distant_weight = weights["distant"].weight();
+    }
+    if (root.has("radiosity")) {
+        const Field radiosity = root["radiosity"];
+        if (radiosity.has("patch_size")) job.patch_size = radiosity["patch_size"].positive();
+        if (radiosity.has("threshold")) {
+            job.threshold = radiosity["threshold"].positive();
+            if (job.threshold >= 1.0) radiosity["threshold"].fail("must lie in (0, 1)");
+        }
+        if (radiosity.has("hemisphere_subdivision")) job.hemisphere_subdivision = radiosity["hemisphere_subdivision"].integer(0, 7);
+    }
+    if (root.has("supersampling")) job.supersampling = root["supersampling"].integer(1, 16);
+    return job;
+}
+
+}  // namespace ibl
