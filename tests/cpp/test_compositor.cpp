@@ -14,6 +14,9 @@
 #include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
+#include "test_support.hpp"
+
+using ibl::test::uniform_image;
 
 namespace {
 
@@ -67,12 +70,6 @@ ibl::Scene lamp_model() {
     add_quad(shade, dvec3(0.0, 1.55, 0.0), dvec3(0.15, 0, 0), dvec3(0, 0, 0.15), dvec3(0, 1, 0));
     scene.meshes = {bulb, shade};
     return scene;
-}
-
-ibl::Image uniform_image(int width, int height, float value) {
-    ibl::Image image(width, height, 3);
-    for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = value;
-    return image;
 }
 
 /// A grey photograph of a 3 m floor seen from above and in front; the lamp stands at x = -1.2.

@@ -27,6 +27,10 @@
 #include <ibl/tone_mapping.hpp>
 
 #include "test_data.hpp"
+#include "test_support.hpp"
+
+using ibl::test::error_of;
+using ibl::test::CapturedWarnings;
 
 namespace {
 
@@ -132,24 +136,6 @@ ibl::Image latlong(const std::filesystem::path& path, int width) {
     return ibl::Probe::load(path).resampled(ibl::ProbeLayout::LatLong, width, width / 2, 2).radiance();
 }
 
-struct WarningCatcher {
-    std::vector<std::string> messages;
-    ibl::WarningHandler previous;
-    WarningCatcher() {
-        previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
-    }
-    ~WarningCatcher() { ibl::set_warning_handler(previous); }
-};
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ibl::Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 }  // namespace
 
 TEST_F(GpuToneMapping, MatchesTheCpuOnStPetersCross) {
@@ -169,7 +155,7 @@ TEST_F(GpuToneMapping, MatchesTheCpuOnGraceLatLong) {
 
 TEST_F(GpuToneMapping, MatchesTheCpuOnBlenderCourtyardWithItsNegativePixels) {
     IBL_REQUIRE_FILE(path, ibl::test::blender_probe("courtyard"));
-    WarningCatcher warnings;  // a few negative pixels, read as zero by both
+    CapturedWarnings warnings;  // a few negative pixels, read as zero by both
     expect_agreement(*mapper_, ibl::read_image(path).image, "blender courtyard.exr 1024x512");
 }
 
@@ -291,7 +277,7 @@ TEST_F(GpuToneMapping, BadInputGivesTheCpuErrorsAndWarnings) {
             for (int c = 0; c < 3; ++c) negative.pixel(x, y)[c] = x == 0 ? -2.0f : 1.0f;
     ibl::ToneMapOptions drago;
     drago.op = ToneOperator::Drago;
-    WarningCatcher warnings;
+    CapturedWarnings warnings;
     const ibl::Image cpu = ibl::tone_map(negative, drago);
     const ibl::Image gpu = mapper_->apply(negative, drago);
     ASSERT_EQ(warnings.messages.size(), 2u);

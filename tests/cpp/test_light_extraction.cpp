@@ -20,6 +20,9 @@
 #include "test_data.hpp"
 // Internal and header-only: the exact search Lloyd relaxation runs, checked against a linear scan.
 #include "../../libibl/src/nearest_site.hpp"
+#include "test_support.hpp"
+
+using ibl::test::uniform_image;
 
 namespace {
 
@@ -28,12 +31,6 @@ using std::numbers::pi;
 
 const ibl::LightMethod all_methods[] = {ibl::LightMethod::Brightest, ibl::LightMethod::MedianCut,
                                         ibl::LightMethod::Lloyd};
-
-ibl::Image uniform_image(int width, int height, float value) {
-    ibl::Image image(width, height, 3);
-    for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = value;
-    return image;
-}
 
 double degrees_between(const dvec3& a, const dvec3& b) {
     return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * 180.0 / pi;

@@ -16,6 +16,11 @@
 #include "ibl/log.hpp"
 #include "ibl/probe.hpp"
 #include "test_data.hpp"
+#include "test_support.hpp"
+
+using ibl::test::error_of;
+using ibl::test::CapturedWarnings;
+using ibl::test::filled_image;
 
 using glm::dvec3;
 using ibl::Image;
@@ -28,34 +33,6 @@ namespace {
 double degrees_between(const dvec3& a, const dvec3& b) {
     return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * 180.0 / pi;
 }
-
-Image filled(int w, int h, float r, float g, float b) {
-    Image img(w, h, 3);
-    for (std::size_t i = 0; i < img.pixel_count(); ++i) {
-        img.data()[3 * i] = r;
-        img.data()[3 * i + 1] = g;
-        img.data()[3 * i + 2] = b;
-    }
-    return img;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ibl::Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-struct CapturedWarnings {
-    std::vector<std::string> messages;
-    ibl::WarningHandler previous;
-    CapturedWarnings() {
-        previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
-    }
-    ~CapturedWarnings() { ibl::set_warning_handler(previous); }
-};
 
 std::vector<dvec3> fibonacci_directions(int count) {
     std::vector<dvec3> v;
@@ -102,7 +79,7 @@ double log_luminance_correlation(const Probe& a, const Probe& b, int samples = 6
 TEST(Probe, UniformProbeTotalPowerIsFourPiL) {
     for (ProbeLayout layout : ibl::all_layouts()) {
         const auto a = ibl::layout_aspect(layout);
-        const Probe probe(filled(a.width * 60, a.height * 60, 2.0f, 1.0f, 0.5f), layout);
+        const Probe probe(filled_image(a.width * 60, a.height * 60, 2.0f, 1.0f, 0.5f), layout);
         const dvec3 power = probe.total_power();
         EXPECT_NEAR(power.r / (4 * pi * 2.0), 1.0, 1e-3) << ibl::layout_name(layout);
         EXPECT_NEAR(power.b / (4 * pi * 0.5), 1.0, 1e-3) << ibl::layout_name(layout);
@@ -124,21 +101,21 @@ TEST(Probe, RotationTurnsCounterClockwiseSeenFromAbove) {
 }
 
 TEST(Probe, NaNInfiniteAndBlackProbesAreRefusedNegativesClamped) {
-    Image nan_image = filled(64, 32, 1, 1, 1);
+    Image nan_image = filled_image(64, 32, 1, 1, 1);
     nan_image.pixel(3, 7)[1] = std::numeric_limits<float>::quiet_NaN();
     const std::string nan_error = error_of([&] { Probe(nan_image, ProbeLayout::LatLong, 0.0, "nan.exr"); });
     EXPECT_NE(nan_error.find("nan.exr"), std::string::npos) << nan_error;
     EXPECT_NE(nan_error.find("NaN"), std::string::npos) << nan_error;
     EXPECT_NE(nan_error.find("x=3, y=7"), std::string::npos) << nan_error;
 
-    Image inf_image = filled(64, 32, 1, 1, 1);
+    Image inf_image = filled_image(64, 32, 1, 1, 1);
     inf_image.pixel(0, 0)[0] = std::numeric_limits<float>::infinity();
     EXPECT_NE(error_of([&] { Probe(inf_image, ProbeLayout::LatLong); }).find("infinite"), std::string::npos);
 
     EXPECT_NE(error_of([&] { Probe(Image(64, 32, 3), ProbeLayout::LatLong, 0.0, "black.hdr"); }).find("black"),
               std::string::npos);
 
-    Image negative = filled(64, 32, 1, 1, 1);
+    Image negative = filled_image(64, 32, 1, 1, 1);
     negative.pixel(5, 5)[2] = -0.25f;
     CapturedWarnings warnings;
     const Probe probe(negative, ProbeLayout::LatLong);
@@ -146,7 +123,7 @@ TEST(Probe, NaNInfiniteAndBlackProbesAreRefusedNegativesClamped) {
     ASSERT_EQ(warnings.messages.size(), 1u);
     EXPECT_NE(warnings.messages[0].find("1 negative"), std::string::npos);
 
-    EXPECT_NE(error_of([&] { Probe(filled(64, 64, 1, 1, 1), ProbeLayout::LatLong, 0.0, "square.hdr"); }).find("2:1"),
+    EXPECT_NE(error_of([&] { Probe(filled_image(64, 64, 1, 1, 1), ProbeLayout::LatLong, 0.0, "square.hdr"); }).find("2:1"),
               std::string::npos);
 }
 
@@ -176,7 +153,7 @@ TEST(Probe, BadFilesGiveErrorsNamingTheFile) {
 
 TEST(Probe, LdrImagesAreLinearisedWithAWarning) {
     const auto dir = ibl::test::scratch_dir("ldr_probe");
-    Image img = filled(64, 32, 0.5f, 0.5f, 0.5f);
+    Image img = filled_image(64, 32, 0.5f, 0.5f, 0.5f);
     ibl::write_image(img, dir / "sky.png", ibl::ImageEncoding::Encoded);  // 8-bit 128, tagged sRGB
     CapturedWarnings warnings;
     const Probe probe = Probe::load(dir / "sky.png");

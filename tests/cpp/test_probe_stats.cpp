@@ -10,17 +10,14 @@
 #include "ibl/probe.hpp"
 #include "ibl/probe_stats.hpp"
 #include "test_data.hpp"
+#include "test_support.hpp"
+
+using ibl::test::uniform_image;
 
 namespace {
 
 using glm::dvec3;
 using std::numbers::pi;
-
-ibl::Image uniform_image(int width, int height, float value) {
-    ibl::Image image(width, height, 3);
-    for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = value;
-    return image;
-}
 
 void set_pixel(ibl::Image& image, int x, int y, float value) {
     for (int c = 0; c < 3; ++c) image.pixel(x, y)[c] = value;

@@ -11,17 +11,14 @@
 #include "ibl/irradiance.hpp"
 #include "ibl/probe.hpp"
 #include "ibl/spherical_harmonics.hpp"
+#include "test_support.hpp"
+
+using ibl::test::uniform_image;
 
 namespace {
 
 using glm::dvec3;
 using std::numbers::pi;
-
-ibl::Image uniform_image(int width, int height, float value) {
-    ibl::Image image(width, height, 3);
-    for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = value;
-    return image;
-}
 
 /// Midpoint quadrature over the sphere in (θ, φ): calls f(d, dω).
 template <class F>

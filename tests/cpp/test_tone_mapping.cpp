@@ -19,6 +19,10 @@
 #include <ibl/tone_mapping.hpp>
 
 #include "test_data.hpp"
+#include "test_support.hpp"
+
+using ibl::test::error_of;
+using ibl::test::CapturedWarnings;
 
 namespace {
 
@@ -37,25 +41,6 @@ ibl::ToneMapOptions with(ToneOperator op) {
     ibl::ToneMapOptions o;
     o.op = op;
     return o;
-}
-
-/// Catches the library's warnings for the life of the object.
-struct WarningCatcher {
-    std::vector<std::string> messages;
-    ibl::WarningHandler previous;
-    WarningCatcher() {
-        previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
-    }
-    ~WarningCatcher() { ibl::set_warning_handler(previous); }
-};
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ibl::Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 /// Two grey pixels, values a and b: log average sqrt(a b), maximum max(a, b).
@@ -301,7 +286,7 @@ TEST(ToneMapping, BadPixelsAreErrorsOrWarnedAbout) {
     EXPECT_NE(error_of([] { ibl::tone_map(ibl::Image(), {}); }).find("empty"), std::string::npos);
 
     ibl::Image negative = grey_image(4, 4, [](int x, int) { return x == 0 ? -2.0 : 1.0; });
-    WarningCatcher warnings;
+    CapturedWarnings warnings;
     const ibl::Image out = ibl::tone_map(negative, with(ToneOperator::Drago));
     ASSERT_EQ(warnings.messages.size(), 1u);
     EXPECT_NE(warnings.messages[0].find("4 pixels have negative values"), std::string::npos) << warnings.messages[0];
@@ -355,7 +340,7 @@ TEST(ToneMapping, ResultDoesNotDependOnUnitsOrThreads) {
 TEST(ToneMapping, RealProbeGivesDisplayValuesWithEveryOperator) {
     IBL_REQUIRE_FILE(path, ibl::test::blender_probe("courtyard"));
     const ibl::Image probe = ibl::read_image(path).image;
-    WarningCatcher warnings;  // the probe has a few negative pixels
+    CapturedWarnings warnings;  // the probe has a few negative pixels
     for (ToneOperator op : ibl::all_tone_operators()) {
         ibl::ToneMapOptions o = with(op);
         o.auto_exposure = true;
