@@ -8,7 +8,12 @@ target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main PkgConfig::ep
 target_include_directories(ibl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_definitions(ibl_tests PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
-gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+if(IBL_SANITIZE)
+  set(IBL_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_suppressions.txt")
+else()
+  set(IBL_TEST_ENVIRONMENT "")
+endif()
+gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_TEST_ENVIRONMENT}")
 
 if(IBL_BUILD_PYTHON)
   # The Python suite runs against the freshly built package in the build tree.
@@ -19,8 +24,11 @@ if(IBL_BUILD_PYTHON)
     TIMEOUT 1200)
 endif()
 
-# find_package(ibl) from an installed copy, in a project of its own.
+# find_package(ibl) from an installed copy, in a project of its own (a plain build: the consumer
+# is compiled without the sanitizers a sanitizer build's library needs).
+if(NOT IBL_SANITIZE)
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 300)
+endif()

@@ -521,6 +521,11 @@ long resident_pages() {
 }
 
 TEST_F(Render, ThousandRendersKeepMemoryFlat) {
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer holds freed memory in quarantine, so resident size grows by design; in
+    // that build LeakSanitizer checks for leaks instead.
+    GTEST_SKIP() << "resident memory is not meaningful under AddressSanitizer";
+#endif
     const ibl::Scene scene = scene_of({quad({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 3, 3), box({-0.5f, 0, -0.5f}, {0.5f, 1, 0.5f}),
                                        sphere({1.5f, 0.5f, 0}, 0.5f, 32, 16)},
                                       {lambertian(glm::vec3(0.6f))});

@@ -1,6 +1,9 @@
 // The GLFW viewer, driven without a person: a few frames under a virtual X server started here,
 // keys typed from a script, the window's last frame written as a PNG and checked (written under
 // /tmp/ibl_test_<name>/ for a person to look at). And the error when there is no display at all.
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -88,6 +91,12 @@ private:
 
 class ViewerTest : public ::testing::Test {
 protected:
+#if defined(__SANITIZE_ADDRESS__)
+    // Xlib's client libraries (under GLFW) keep a few blocks until exit, and without frame
+    // pointers their stacks cannot be matched by a suppression: LeakSanitizer ignores what these
+    // tests allocate. The renderer's own GL resources are RAII and checked by its tests.
+    __lsan::ScopedDisabler ignore_x11_allocations_;
+#endif
     static void SetUpTestSuite() {
         server_ = new std::optional<VirtualDisplay>(VirtualDisplay::start());
         if (*server_ && !(*server_)->name().empty()) setenv("DISPLAY", (*server_)->name().c_str(), 1);
