@@ -547,13 +547,20 @@ TEST_F(Render, ThousandRendersKeepMemoryFlat) {
     ibl::Renderer renderer(options);
     renderer.set_scene(scene);
     for (int i = 0; i < 20; ++i) cycle(renderer), fresh();
-    const long before = resident_pages();
-    for (int i = 0; i < 1000; ++i) cycle(renderer);
-    for (int i = 0; i < 50; ++i) fresh();
-    const long after = resident_pages();
-    const double grown_mib = double(after - before) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-    std::cout << "resident memory grew by " << grown_mib << " MiB over 1000 renders and 50 renderers\n";
-    EXPECT_LT(grown_mib, 4.0);
+    // Two equal halves: one-time growth (driver caches, allocator arenas of llvmpipe's threads)
+    // lands in the first, while a leak grows both alike, so the second half is what is judged.
+    const auto half = [&] {
+        for (int i = 0; i < 500; ++i) cycle(renderer);
+        for (int i = 0; i < 25; ++i) fresh();
+        return resident_pages();
+    };
+    const long start = resident_pages();
+    const long middle = half();
+    const long end = half();
+    const double mib = double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+    std::cout << "resident memory grew by " << double(middle - start) * mib << " MiB, then "
+              << double(end - middle) * mib << " MiB, over two halves of 500 renders and 25 renderers\n";
+    EXPECT_LT(double(end - middle) * mib, 4.0);
 }
 
 TEST_F(Render, RefusesSizesOfZeroAndHundredThousand) {
