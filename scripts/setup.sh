@@ -12,6 +12,7 @@ PACKAGES="
   libgtest-dev
   libassimp-dev assimp-testmodels
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
+  libvtk9-dev python3-vtk9
   blender-data pfstools pfstmo
   xvfb
 "

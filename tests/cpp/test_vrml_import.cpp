@@ -1,5 +1,7 @@
 // VRML 2.0 through VTK's importer, on the second paper's format's real files.
+#include <cstdlib>
 #include <fstream>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -11,13 +13,22 @@
 
 namespace {
 
+bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+
+// True when this build reads VRML (it has VTK). CI installs VTK, so there a build without it is a
+// failure, not a reason to skip.
 bool vrml_supported() {
     const auto dir = ibl::test::scratch_dir("vrml_probe_support");
     std::ofstream(dir / "empty.wrl") << "#VRML V2.0 utf8\n";
     try {
         ibl::load_scene(dir / "empty.wrl");
     } catch (const ibl::Error& e) {
-        return std::string(e.what()).find("no VTK") == std::string::npos;
+        const bool supported = std::string(e.what()).find("no VTK") == std::string::npos;
+        if (!supported && in_ci()) ADD_FAILURE() << "this build has no VTK, and CI installs it";
+        return supported;
     }
     return true;
 }
