@@ -288,16 +288,6 @@ TEST(SkyProbe, LowSunIsRedderAndNightIsRefused) {
     EXPECT_THROW(ibl::make_sky_probe(hazy), ibl::Error);
 }
 
-TEST(SkyProbe, WritesAnImageToLookAt) {
-    // For a person to look at: IBL_DEMO_OUT=/tmp writes the default sky there.
-    const char* out = std::getenv("IBL_DEMO_OUT");
-    if (!out) GTEST_SKIP() << "set IBL_DEMO_OUT to write the sky probe";
-    ibl::write_image(ibl::make_sky_probe().radiance(), std::string(out) + "/sky.exr");
-    ibl::SkyOptions low;
-    low.hour_utc = 18.2;
-    ibl::write_image(ibl::make_sky_probe(low).radiance(), std::string(out) + "/sky_low.exr");
-}
-
 }  // namespace
 
 // --- Demo scene --------------------------------------------------------------------------------
@@ -424,68 +414,4 @@ TEST(DemoScene, TexturesAreSeamlessAndInRange) {
         for (std::size_t i = 0; i < im.pixel_count() * std::size_t(im.channels()); ++i)
             ASSERT_TRUE(im.data()[i] >= 0.0f && im.data()[i] <= 1.0f);
     }
-}
-
-// An orthographic, textured view of the scene, lit by the default sun with a Lambert term: for
-// people to look at. `right`, `up` and `toward_viewer` are world axes; triangles with a vertex
-// nearer the viewer than `near` (along toward_viewer) are left out, to look inside.
-ibl::Image orthographic_view(const ibl::Scene& scene, glm::vec3 right, glm::vec3 up, glm::vec3 toward_viewer,
-                             glm::vec2 centre, float half_extent, float near, int size) {
-    const glm::vec3 sun(ibl::sun_direction(ibl::SkyOptions{}));
-    ibl::Image colour(size, size, 3);
-    std::vector<float> depth(std::size_t(size) * size, -1e9f);
-    for (const ibl::Mesh& m : scene.meshes) {
-        const ibl::Material& material = scene.materials[std::size_t(m.material)];
-        for (std::size_t t = 0; t < m.indices.size(); t += 3) {
-            const std::uint32_t i[3] = {m.indices[t], m.indices[t + 1], m.indices[t + 2]};
-            glm::vec2 p[3];  // Pixel coordinates, row 0 at the top.
-            float z[3];
-            for (int k = 0; k < 3; ++k) {
-                const glm::vec3& q = m.positions[i[k]];
-                p[k] = {(glm::dot(q, right) - centre.x + half_extent) / (2 * half_extent) * size,
-                        (centre.y + half_extent - glm::dot(q, up)) / (2 * half_extent) * size};
-                z[k] = glm::dot(q, toward_viewer);
-            }
-            if (std::max({z[0], z[1], z[2]}) > near) continue;
-            const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
-            if (std::abs(area) < 1e-9f) continue;
-            const int x0 = std::max(0, int(std::min({p[0].x, p[1].x, p[2].x}))), x1 = std::min(size - 1, int(std::max({p[0].x, p[1].x, p[2].x})));
-            const int y0 = std::max(0, int(std::min({p[0].y, p[1].y, p[2].y}))), y1 = std::min(size - 1, int(std::max({p[0].y, p[1].y, p[2].y})));
-            for (int y = y0; y <= y1; ++y)
-                for (int x = x0; x <= x1; ++x) {
-                    const glm::vec2 q(x + 0.5f, y + 0.5f);
-                    const float w1 = ((q.x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (q.y - p[0].y)) / area;
-                    const float w2 = ((p[1].x - p[0].x) * (q.y - p[0].y) - (q.x - p[0].x) * (p[1].y - p[0].y)) / area;
-                    const float w0 = 1.0f - w1 - w2;
-                    if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-                    const float h = w0 * z[0] + w1 * z[1] + w2 * z[2];
-                    float& d = depth[std::size_t(y) * size + x];
-                    if (h <= d) continue;
-                    d = h;
-                    const glm::vec3 n = glm::normalize(w0 * m.normals[i[0]] + w1 * m.normals[i[1]] + w2 * m.normals[i[2]]);
-                    glm::vec3 albedo = material.diffuse;
-                    if (material.diffuse_texture >= 0) {
-                        const glm::vec2 uv = w0 * m.uvs[i[0]] + w1 * m.uvs[i[1]] + w2 * m.uvs[i[2]];
-                        const glm::vec3 tuv = material.uv_transform * glm::vec3(uv, 1.0f);
-                        const float* c = texel(scene.textures[std::size_t(material.diffuse_texture)].image, glm::vec2(tuv));
-                        albedo *= glm::vec3(c[0], c[1], c[2]);
-                    }
-                    const glm::vec3 lit = albedo * (0.25f + 0.75f * std::max(0.0f, glm::dot(n, sun)));
-                    for (int c = 0; c < 3; ++c) colour.pixel(x, y)[c] = lit[c];
-                }
-        }
-    }
-    return colour;
-}
-
-TEST(DemoScene, ViewsToLookAt) {
-    // For a person to look at: IBL_DEMO_OUT=/tmp writes a top view and the west arcade seen
-    // from the courtyard (the east half of the scene cut away).
-    const char* out = std::getenv("IBL_DEMO_OUT");
-    if (!out) GTEST_SKIP() << "set IBL_DEMO_OUT to write the views";
-    const ibl::Scene& scene = demo_scene();
-    ibl::write_image(orthographic_view(scene, {1, 0, 0}, {0, 0, -1}, {0, 1, 0}, {0, 0}, 20.0f, 100.0f, 1024),
-                     std::string(out) + "/demo_top.png", ibl::ImageEncoding::Srgb);
-    ibl::write_image(orthographic_view(scene, {0, 0, -1}, {0, 1, 0}, {1, 0, 0}, {0, 4}, 7.0f, -8.0f, 1024),
-                     std::string(out) + "/demo_west_arcade.png", ibl::ImageEncoding::Srgb);
 }
