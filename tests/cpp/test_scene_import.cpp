@@ -21,6 +21,7 @@
 #include "ibl/log.hpp"
 #include "ibl/scene.hpp"
 #include "test_data.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -48,25 +49,14 @@ fs::path assimp_model(const std::string& relative) {
     const fs::path var = assimp_model(relative);                    \
     if (var.empty()) return
 
-// Collects warnings while alive.
-struct CapturedWarnings {
-    std::vector<std::string> messages;
-    ibl::WarningHandler previous;
-    CapturedWarnings() {
-        previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
-    }
-    ~CapturedWarnings() { ibl::set_warning_handler(previous); }
-    /// The N of the importer's "dropped N degenerate faces" warning, 0 without one.
-    std::size_t dropped_faces() const {
-        for (const std::string& m : messages)
-            if (const auto at = m.find("dropped "); at != std::string::npos) return std::stoul(m.substr(at + 8));
-        return 0;
-    }
-    bool any_containing(const std::string& text) const {
-        return std::any_of(messages.begin(), messages.end(),
-                           [&](const std::string& m) { return m.find(text) != std::string::npos; });
-    }
-};
+using ibl::test::CapturedWarnings;
+
+// The N of the importer's "dropped N degenerate faces" warning, 0 without one.
+std::size_t dropped_faces(const CapturedWarnings& warnings) {
+    for (const std::string& m : warnings.messages)
+        if (const auto at = m.find("dropped "); at != std::string::npos) return std::stoul(m.substr(at + 8));
+    return 0;
+}
 
 void write_text(const fs::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -141,8 +131,8 @@ TEST(SceneImport, SibenikCountsTexturesAndYUp) {
     CapturedWarnings warnings;
     const ibl::Scene scene = ibl::load_scene(path);
     // SOURCES.md's count (assimp info) still holds the faces with zero area, which are dropped.
-    EXPECT_EQ(scene.triangle_count() + warnings.dropped_faces(), 76529u);
-    EXPECT_LT(warnings.dropped_faces(), 10u);
+    EXPECT_EQ(scene.triangle_count() + dropped_faces(warnings), 76529u);
+    EXPECT_LT(dropped_faces(warnings), 10u);
     EXPECT_EQ(scene.meshes.size(), 18u);
     EXPECT_EQ(scene.materials.size(), 11u);
     EXPECT_FALSE(warnings.any_containing("not found"));
@@ -173,8 +163,8 @@ TEST(SceneImport, SponzaCountsBumpMapsAndCamera) {
     IBL_REQUIRE_FILE(path, ibl::test::data_file("models/sponza/sponza.3ds"));
     CapturedWarnings warnings;
     const ibl::Scene scene = ibl::load_scene(path);
-    EXPECT_EQ(scene.triangle_count() + warnings.dropped_faces(), 66450u);
-    EXPECT_LT(warnings.dropped_faces(), 10u);
+    EXPECT_EQ(scene.triangle_count() + dropped_faces(warnings), 66450u);
+    EXPECT_LT(dropped_faces(warnings), 10u);
     EXPECT_FALSE(warnings.any_containing("not found"));
     std::vector<std::string> bump_files;
     for (const ibl::Material& m : scene.materials)

@@ -28,6 +28,12 @@ struct CapturedWarnings {
         previous = ibl::set_warning_handler([this](const std::string& m) { messages.push_back(m); });
     }
     ~CapturedWarnings() { ibl::set_warning_handler(previous); }
+    /// True when some warning contains `text`.
+    bool any_containing(const std::string& text) const {
+        for (const std::string& m : messages)
+            if (m.find(text) != std::string::npos) return true;
+        return false;
+    }
     CapturedWarnings(const CapturedWarnings&) = delete;
     CapturedWarnings& operator=(const CapturedWarnings&) = delete;
 };
