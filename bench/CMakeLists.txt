@@ -6,5 +6,7 @@ foreach(src ${IBL_BENCHES})
   target_link_libraries(${name} PRIVATE ibl::ibl)
   target_compile_definitions(${name} PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The renderer's benchmark builds its meshes with the tests' shape helpers.
+target_include_directories(bench_renderer PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
 # The GPU column times the pass on a texture already uploaded, which it makes with epoxy.
 target_link_libraries(bench_tone_mapping PRIVATE PkgConfig::epoxy)

@@ -18,31 +18,13 @@
 #include "ibl/gl_context.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/renderer.hpp"
+#include "test_shapes.hpp"
 
 namespace {
 
-using std::numbers::pi;
+using ibl::test::sphere;  // 2 * segments * rings triangles
 
-/// A latitude-longitude sphere: 2 * segments * rings triangles.
-ibl::Mesh sphere(const glm::vec3& centre, float radius, int segments, int rings, int material) {
-    ibl::Mesh m;
-    m.name = "sphere";
-    for (int j = 0; j <= rings; ++j)
-        for (int i = 0; i <= segments; ++i) {
-            const double theta = pi * j / rings, phi = 2 * pi * i / segments;
-            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
-            m.positions.push_back(centre + radius * n);
-            m.normals.push_back(n);
-            m.uvs.emplace_back(float(i) / segments, 1.0f - float(j) / rings);
-        }
-    for (int j = 0; j < rings; ++j)
-        for (int i = 0; i < segments; ++i) {
-            const std::uint32_t a = std::uint32_t(j * (segments + 1) + i), b = a + std::uint32_t(segments + 1);
-            m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-        }
-    m.material = material;
-    return m;
-}
+using std::numbers::pi;
 
 /// A column: a sphere stretched to a spindle of the given radius and height (normals by the
 /// inverse scale), so one primitive makes the whole scene and `segments` cuts every curve.

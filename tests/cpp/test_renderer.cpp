@@ -28,8 +28,11 @@
 #include "ibl/light_extraction.hpp"
 #include "ibl/renderer.hpp"
 #include "test_data.hpp"
+#include "test_shapes.hpp"
 
 namespace {
+
+using ibl::test::sphere;
 
 using glm::dvec3;
 using std::numbers::pi;
@@ -71,27 +74,6 @@ ibl::Mesh box(const glm::vec3& lo, const glm::vec3& hi, int material = 0) {
             }
             for (std::uint32_t i : face.indices) m.indices.push_back(base + i);
         }
-    return m;
-}
-
-/// A latitude-longitude sphere with exact normals at its vertices.
-ibl::Mesh sphere(const glm::vec3& centre, float radius, int segments, int rings, int material = 0) {
-    ibl::Mesh m;
-    m.name = "sphere";
-    for (int j = 0; j <= rings; ++j)
-        for (int i = 0; i <= segments; ++i) {
-            const double theta = pi * j / rings, phi = 2 * pi * i / segments;
-            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
-            m.positions.push_back(centre + radius * n);
-            m.normals.push_back(n);
-            m.uvs.emplace_back(float(i) / segments, 1.0f - float(j) / rings);
-        }
-    for (int j = 0; j < rings; ++j)
-        for (int i = 0; i < segments; ++i) {
-            const std::uint32_t a = std::uint32_t(j * (segments + 1) + i), b = a + std::uint32_t(segments + 1);
-            m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-        }
-    m.material = material;
     return m;
 }
 
