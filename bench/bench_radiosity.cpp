@@ -1,8 +1,8 @@
 // Radiosity time to convergence for about 5 000, 20 000 and 80 000 patches: a 6 m room (floor and
 // three walls, open above) with a box on the floor and a lamp over it, under the distant hemisphere
-// of a sky probe (256 triangles). Prints patches, shooting steps, the unshot share reached and
-// seconds, with and without the box (the two solves a composite needs). Prints figures; passes or
-// fails nothing. Steps are capped so the largest case ends in minutes; its share shows how far it got.
+// of a sky probe (256 triangles). Prints patches, shooting patches, shooting steps, the unshot share
+// reached and seconds, with and without the box (the two solves a composite needs). Prints figures;
+// passes or fails nothing.
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -66,8 +66,9 @@ std::vector<RadiositySurface> room(const ibl::Probe& probe) {
 
 void report(const char* what, const ibl::RadiositySolution& s) {
     const ibl::RadiosityReport& r = s.report();
-    std::printf("    %-8s %7zu patches %6d steps  unshot %.2e%s  %7.2f s  (%.1f ms/step)\n", what, r.patches, r.steps,
-                r.unshot_share, r.converged ? "" : " (capped)", r.seconds, 1e3 * r.seconds / std::max(1, r.steps));
+    std::printf("    %-8s %7zu patches %6zu shooters %6d steps  unshot %.2e%s  %7.2f s  (%.1f ms/step)\n", what,
+                r.patches, r.shooters, r.steps, r.unshot_share, r.converged ? "" : " (not converged)", r.seconds,
+                1e3 * r.seconds / std::max(1, r.steps));
 }
 
 }  // namespace
@@ -78,16 +79,12 @@ int main() {
     std::printf("radiosity, %d threads, threshold 1e-3\n", ibl::thread_count());
     const ibl::Probe probe = sky_probe();
     const auto surfaces = room(probe);
-    // Patch sizes for about 5k, 20k and 80k patches (≈ 405 m² / s² over the room's quads).
-    struct Case {
-        double patch_size;
-        int max_steps;
-    };
-    for (const Case c : {Case{0.285, 20000}, Case{0.142, 5000}, Case{0.071, 600}}) {
-        const ibl::RadiosityModel model(surfaces, c.patch_size);
-        std::printf("  patch size %.3f m: %zu patches\n", c.patch_size, model.patches().size());
+    // Patch sizes for about 5k, 20k and 80k patches (≈ 405 m² / s² over the room's quads; meshing
+    // rounds each triangle's split up to whole shooting patches).
+    for (const double patch_size : {0.3, 0.15, 0.075}) {
+        const ibl::RadiosityModel model(surfaces, patch_size);
+        std::printf("  patch size %.3f m: %zu patches\n", patch_size, model.patches().size());
         ibl::RadiositySolveOptions options;
-        options.max_steps = c.max_steps;
         report("with", model.solve(options));
         options.exclude = {SurfaceGroup::Object};
         report("without", model.solve(options));

@@ -28,7 +28,7 @@ namespace {
 
 using glm::dvec3;
 
-constexpr int max_split = 6;
+constexpr int max_split = max_visibility_split;
 
 /// Barycentric centroids of the m² sub-triangles of a triangle split m times along each edge.
 struct SampleTables {
@@ -50,6 +50,10 @@ const SampleTables& sample_tables() {
 }
 
 }  // namespace
+
+std::uint32_t visibility_mask(std::uint32_t excluded_groups) noexcept {
+    return excluded_groups | (1u << unsigned(SurfaceGroup::Hemisphere));
+}
 
 double point_polygon_form_factor(const dvec3& x, const dvec3& n, const dvec3* corners, int count) {
     // Clip to the half-space in front of x (Sutherland & Hodgman 1974, one plane): a triangle
@@ -76,25 +80,42 @@ double point_polygon_form_factor(const dvec3& x, const dvec3& n, const dvec3* co
     return std::abs(sum) / (2.0 * std::numbers::pi);
 }
 
-double patch_form_factor(const FormFactorScene& scene, std::uint32_t receiver, std::uint32_t shooter) {
-    if (receiver == shooter) return 0.0;
-    const RadiosityPatch& r = scene.mesh.patches[receiver];
-    const RadiosityPatch& s = scene.mesh.patches[shooter];
-    const dvec3& x = r.centroid;
+ShooterTriangle shooter_of(const PatchTreeNode& node, bool emits) {
+    // At least one visibility sample at each patch of an emitter, so that a lamp's penumbra is as
+    // fine as when its patches shoot one by one, and one for every 2 × 2 patches of a reflector:
+    // floors, walls and objects send dimmer light, and rays are most of a solve's time.
+    const int along = int(std::lround(std::sqrt(double(node.patch_count))));
+    return {{node.corners[0], node.corners[1], node.corners[2]},
+            node.normal,
+            (node.corners[0] + node.corners[1] + node.corners[2]) / 3.0,
+            node.area,
+            {node.first_patch, node.first_patch + node.patch_count},
+            emits ? along : (along + 1) / 2};
+}
+
+double unoccluded_form_factor(const dvec3& x, const dvec3& n, const ShooterTriangle& s) {
     // A one-sided shooter sends nothing behind its plane.
     if (glm::dot(s.normal, x - s.centroid) <= 0.0) return 0.0;
-    const dvec3 corners[3] = {scene.mesh.vertices[s.vertices[0]], scene.mesh.vertices[s.vertices[1]],
-                              scene.mesh.vertices[s.vertices[2]]};
-    const double f = point_polygon_form_factor(x, r.normal, corners, 3);
+    return point_polygon_form_factor(x, n, s.corners, 3);
+}
+
+double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s) {
+    if (s.patches.contains(receiver)) return 0.0;
+    const RadiosityPatch& r = scene.mesh.patches[receiver];
+    const dvec3& x = r.centroid;
+    const double f = unoccluded_form_factor(x, r.normal, s);
     if (f <= 0.0) return 0.0;
+    const dvec3* corners = s.corners;
 
     // More samples where the shooter is large for its distance: that is where a partial shadow
-    // changes across it (Wallace et al. 1989 split the source by the same test).
+    // changes across it (Wallace et al. 1989 split the source by the same test); never fewer than
+    // the shooter asks for.
     const double longest = std::max({glm::distance(corners[0], corners[1]), glm::distance(corners[1], corners[2]),
                                      glm::distance(corners[2], corners[0])});
     const double distance = glm::distance(x, s.centroid);
-    const int split = std::clamp(int(std::ceil(2.0 * longest / distance)), 1, max_split);
+    const int split = std::clamp(std::max(int(std::ceil(2.0 * longest / distance)), s.min_split), 1, max_split);
     const double sample_area = s.area / double(split * split);
+    const IndexRange self{receiver, receiver + 1};
     double weight = 0.0, visible = 0.0;
     for (const dvec3& b : sample_tables().weights[split]) {
         const dvec3 y = b.x * corners[0] + b.y * corners[1] + b.z * corners[2];
@@ -104,12 +125,20 @@ double patch_form_factor(const FormFactorScene& scene, std::uint32_t receiver, s
         if (cos_x <= 0.0 || cos_y <= 0.0) continue;
         const double w = cos_x * cos_y / r2 * sample_area / (std::numbers::pi * r2 + sample_area);
         weight += w;
-        if (!scene.bvh.occluded(x, y, receiver, shooter, scene.excluded_groups, scene.margin)) visible += w;
+        if (!scene.bvh.occluded(x, y, self, s.patches, scene.excluded_groups, scene.margin)) visible += w;
     }
     if (weight > 0.0) return f * visible / weight;
     // Every sample lies behind x's plane though a sliver of the shooter is in front: one ray to
     // the shooter's centroid decides.
-    return scene.bvh.occluded(x, s.centroid, receiver, shooter, scene.excluded_groups, scene.margin) ? 0.0 : f;
+    return scene.bvh.occluded(x, s.centroid, self, s.patches, scene.excluded_groups, scene.margin) ? 0.0 : f;
+}
+
+double patch_form_factor(const FormFactorScene& scene, std::uint32_t receiver, std::uint32_t shooter) {
+    const RadiosityPatch& s = scene.mesh.patches[shooter];
+    const auto& v = scene.mesh.vertices;
+    return form_factor(scene, receiver,
+                       {{v[s.vertices[0]], v[s.vertices[1]], v[s.vertices[2]]}, s.normal, s.centroid, s.area,
+                        {shooter, shooter + 1}, 1});
 }
 
 }  // namespace ibl::detail

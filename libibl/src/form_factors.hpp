@@ -13,17 +13,47 @@ namespace ibl::detail {
 struct FormFactorScene {
     const PatchMesh& mesh;
     const TriangleBvh& bvh;
-    std::uint32_t excluded_groups;  ///< Bit g set: group g neither occludes nor takes part.
+    /// Bit g set: group g does not occlude (visibility_mask() of the solve's excluded groups).
+    std::uint32_t excluded_groups;
     double margin;                  ///< Metres left free at both ends of a visibility ray.
 };
+
+/// The groups that do not occlude, given those a solve leaves out: those, and the distant
+/// hemisphere, whose triangles all lie on one far sphere, so that no segment from the scene to one
+/// of them (or between the scene and any) passes through another.
+std::uint32_t visibility_mask(std::uint32_t excluded_groups) noexcept;
 
 /// Unoccluded form factor from the differential area at point x (unit normal n) to a planar polygon,
 /// exact (Lambert's contour formula): the polygon is clipped to the half-space in front of x first.
 /// `corners` must be the polygon's corners in order; count ≤ 3.
 double point_polygon_form_factor(const glm::dvec3& x, const glm::dvec3& n, const glm::dvec3* corners, int count);
 
-/// F from the centroid of patch `receiver` to patch `shooter`: exact unoccluded factor times the
-/// visible share of the shooter, estimated with rays to sample points on it.
+/// Visibility samples on a shooter are the centroids of its split² sub-triangles, split at most
+/// this: one at each patch centroid of the largest shooting patch.
+inline constexpr int max_visibility_split = 1 << max_shooter_levels;
+
+/// A triangle that shoots: a patch, or a shooting patch made of the patches in `patches`.
+struct ShooterTriangle {
+    glm::dvec3 corners[3];
+    glm::dvec3 normal;    ///< Unit, front side.
+    glm::dvec3 centroid;
+    double area;
+    IndexRange patches;   ///< Skipped by its visibility rays.
+    int min_split;        ///< At least min_split² visibility samples on it.
+};
+
+/// A shooting patch as a shooter; `emits`: it has E1 > 0 (a lamp's light part).
+ShooterTriangle shooter_of(const PatchTreeNode& node, bool emits);
+
+/// F from the differential area at x (unit normal n) to the shooter, ignoring occluders; 0 when x
+/// is behind the shooter's plane.
+double unoccluded_form_factor(const glm::dvec3& x, const glm::dvec3& n, const ShooterTriangle& shooter);
+
+/// F from the centroid of patch `receiver` to a shooter: exact unoccluded factor times the visible
+/// share of the shooter, estimated with rays to sample points on it.
+double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter);
+
+/// The same for a shooter that is one patch.
 double patch_form_factor(const FormFactorScene& scene, std::uint32_t receiver, std::uint32_t shooter);
 
 }  // namespace ibl::detail

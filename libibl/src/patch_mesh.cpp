@@ -1,5 +1,6 @@
 #include "patch_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -110,7 +111,12 @@ PatchMesh mesh_patches(const std::vector<RadiositySurface>& surfaces, double pat
             if (!(twice_area > 0.0)) continue;
             const dvec3 normal = cross / twice_area;
             const double longest = std::max({glm::distance(a, b), glm::distance(b, c), glm::distance(c, a)});
-            const int n = surface.subdivide ? std::max(1, int(std::ceil(longest / patch_size - 1e-9))) : 1;
+            const int needed = surface.subdivide ? std::max(1, int(std::ceil(longest / patch_size - 1e-9))) : 1;
+            // Shooting patches of (2^levels)² patches, levels at most two below log2(needed), so
+            // that rounding n up to a multiple of 2^levels adds at most a quarter along an edge.
+            const int levels = std::clamp(int(std::floor(std::log2(double(needed)))) - 2, 0, max_shooter_levels);
+            const int step = 1 << levels;
+            const int n = (needed + step - 1) / step * step;
             // Grid corners a + (b - a) i/n + (c - a) j/n for i + j ≤ n, row j holding n - j + 1 of them.
             grid.clear();
             for (int j = 0; j <= n; ++j)
@@ -120,25 +126,62 @@ PatchMesh mesh_patches(const std::vector<RadiositySurface>& surfaces, double pat
                 }
             auto at = [&](int i, int j) { return grid[std::size_t(j * (n + 1) - j * (j - 1) / 2 + i)]; };
             const dvec3 emission = surface.triangle_emission.empty() ? surface.emission : surface.triangle_emission[t];
-            auto add_patch = [&](std::uint32_t p0, std::uint32_t p1, std::uint32_t p2) {
-                RadiosityPatch patch;
-                patch.vertices[0] = p0, patch.vertices[1] = p1, patch.vertices[2] = p2;
-                const dvec3& q0 = mesh.vertices[p0];
-                const dvec3& q1 = mesh.vertices[p1];
-                const dvec3& q2 = mesh.vertices[p2];
-                patch.centroid = (q0 + q1 + q2) / 3.0;
-                patch.normal = normal;
-                patch.area = 0.5 * twice_area / (double(n) * n);
-                patch.albedo = surface.albedo;
-                patch.emission = emission;
-                patch.surface = std::uint32_t(s);
-                patch.group = surface.group;
-                mesh.patches.push_back(patch);
+            const double patch_area = 0.5 * twice_area / (double(n) * n);
+
+            // A node is an "up" triangle with corners (i, j), (i + size, j), (i, j + size) of the
+            // grid, or a "down" one with corners (i + size, j), (i + size, j + size), (i, j + size).
+            // Quartering keeps the winding: an up triangle holds three up quarters at its corners
+            // and a down one in the middle, a down triangle the reverse. `index` is allocated by
+            // the caller (the four quarters side by side); patches come out in depth-first order,
+            // so every subtree's patches are contiguous.
+            auto build = [&](auto& self, std::uint32_t index, bool up, int i, int j, int size) -> void {
+                const std::uint32_t v[3] = {up ? at(i, j) : at(i + size, j), up ? at(i + size, j) : at(i + size, j + size),
+                                            at(i, j + size)};
+                PatchTreeNode node;
+                for (int k = 0; k < 3; ++k) node.corners[k] = mesh.vertices[v[k]];
+                node.normal = normal;
+                node.area = patch_area * double(size) * size;
+                node.first_patch = std::uint32_t(mesh.patches.size());
+                if (size == 1) {
+                    RadiosityPatch patch;
+                    for (int k = 0; k < 3; ++k) patch.vertices[k] = v[k];
+                    patch.centroid = (node.corners[0] + node.corners[1] + node.corners[2]) / 3.0;
+                    patch.normal = normal;
+                    patch.area = patch_area;
+                    patch.albedo = surface.albedo;
+                    patch.emission = emission;
+                    patch.surface = std::uint32_t(s);
+                    patch.triangle = std::uint32_t(t);
+                    patch.group = surface.group;
+                    mesh.patches.push_back(patch);
+                    mesh.patch_shooter.push_back(std::uint32_t(mesh.shooters.size()));
+                } else {
+                    const int h = size / 2;
+                    node.first_child = std::uint32_t(mesh.nodes.size());
+                    mesh.nodes.resize(mesh.nodes.size() + 4);
+                    const std::uint32_t q = node.first_child;
+                    if (up) {
+                        self(self, q, true, i, j, h), self(self, q + 1, true, i + h, j, h);
+                        self(self, q + 2, true, i, j + h, h), self(self, q + 3, false, i, j, h);
+                    } else {
+                        self(self, q, false, i + h, j, h), self(self, q + 1, false, i + h, j + h, h);
+                        self(self, q + 2, false, i, j + h, h), self(self, q + 3, true, i + h, j + h, h);
+                    }
+                }
+                node.patch_count = std::uint32_t(mesh.patches.size()) - node.first_patch;
+                mesh.nodes[index] = node;
             };
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i + j < n; ++i) {
-                    add_patch(at(i, j), at(i + 1, j), at(i, j + 1));
-                    if (i + j + 1 < n) add_patch(at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            auto root = [&](bool up, int i, int j) {
+                const auto index = std::uint32_t(mesh.nodes.size());
+                mesh.nodes.emplace_back();
+                build(build, index, up, i, j, step);
+                mesh.shooters.push_back(index);
+            };
+            const int roots = n / step;
+            for (int j = 0; j < roots; ++j)
+                for (int i = 0; i + j < roots; ++i) {
+                    root(true, i * step, j * step);
+                    if (i + j + 1 < roots) root(false, i * step, j * step);
                 }
         }
     }

@@ -77,7 +77,7 @@ std::vector<double> RadiosityModel::form_factors_from(std::size_t receiver,
         throw Error("form_factors_from: receiver " + std::to_string(receiver) + " is out of range (" +
                     std::to_string(patches.size()) + " patches)");
     const std::uint32_t mask = detail::group_mask(exclude);
-    const detail::FormFactorScene scene{data_->mesh, data_->bvh, mask, data_->margin};
+    const detail::FormFactorScene scene{data_->mesh, data_->bvh, detail::visibility_mask(mask), data_->margin};
     std::vector<double> f(patches.size(), 0.0);
     if (mask & (1u << unsigned(patches[receiver].group))) return f;
     detail::parallel_for(
@@ -106,6 +106,10 @@ std::optional<PatchHit> RadiosityModel::trace(const dvec3& origin, const dvec3& 
     if (!(length > 0.0)) throw Error("trace: direction must not be zero");
     return to_patch_hit(data_->bvh.intersect(origin, direction / length, 0.0, std::numeric_limits<double>::max(),
                                              detail::group_mask(exclude), false));
+}
+
+bool RadiosityModel::occluded(const dvec3& from, const dvec3& to, const std::vector<SurfaceGroup>& exclude) const {
+    return data_->bvh.occluded(from, to, {}, {}, detail::group_mask(exclude), data_->margin);
 }
 
 std::optional<PatchHit> RadiosityModel::locate(const dvec3& point, const dvec3& normal,

@@ -133,7 +133,7 @@ TriangleBvh::TriangleBvh(const std::vector<glm::dvec3>& corners, const std::vect
 
 template <bool AnyHit>
 std::optional<TriangleBvh::Hit> TriangleBvh::traverse(const vec3& origin, const vec3& direction, float t_min,
-                                                      float t_max, std::uint32_t skip_a, std::uint32_t skip_b,
+                                                      float t_max, IndexRange skip_a, IndexRange skip_b,
                                                       std::uint32_t excluded_groups, bool front_only) const {
     if (nodes_.empty() || triangles_.empty()) return std::nullopt;
     // A zero component would give 0 * inf = NaN in the slab test for a ray in a box's face plane.
@@ -165,7 +165,7 @@ std::optional<TriangleBvh::Hit> TriangleBvh::traverse(const vec3& origin, const 
             }
             for (std::uint32_t i = node.offset; i < node.offset + node.count; ++i) {
                 const Triangle& tri = triangles_[i];
-                if ((tri.group_bit & excluded_groups) || tri.id == skip_a || tri.id == skip_b) continue;
+                if ((tri.group_bit & excluded_groups) || skip_a.contains(tri.id) || skip_b.contains(tri.id)) continue;
                 // Möller & Trumbore 1997, "Fast, Minimum Storage Ray/Triangle Intersection".
                 const vec3 p = glm::cross(direction, tri.e2);
                 const float det = glm::dot(tri.e1, p);
@@ -191,7 +191,7 @@ std::optional<TriangleBvh::Hit> TriangleBvh::traverse(const vec3& origin, const 
     return best;
 }
 
-bool TriangleBvh::occluded(const glm::dvec3& from, const glm::dvec3& to, std::uint32_t skip_a, std::uint32_t skip_b,
+bool TriangleBvh::occluded(const glm::dvec3& from, const glm::dvec3& to, IndexRange skip_a, IndexRange skip_b,
                            std::uint32_t excluded_groups, double margin) const {
     const glm::dvec3 d = to - from;
     const double length = glm::length(d);
@@ -204,9 +204,102 @@ bool TriangleBvh::occluded(const glm::dvec3& from, const glm::dvec3& to, std::ui
 std::optional<TriangleBvh::Hit> TriangleBvh::intersect(const glm::dvec3& origin, const glm::dvec3& direction,
                                                        double t_min, double t_max, std::uint32_t excluded_groups,
                                                        bool front_only) const {
-    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-    return traverse<false>(vec3(origin), vec3(direction), float(t_min), float(std::min(t_max, 3.0e38)), none, none,
+    return traverse<false>(vec3(origin), vec3(direction), float(t_min), float(std::min(t_max, 3.0e38)), {}, {},
                            excluded_groups, front_only);
+}
+
+namespace {
+
+/// A face plane of a convex hull: points x with dot(normal, x) > offset are inside.
+struct HullPlane {
+    glm::dvec3 normal;
+    double offset;
+};
+
+/// The face planes of the convex hull of six points: every plane through three of them with the
+/// other three on one side, each once (a face with four corners lies on several triples). None
+/// when the six points lie in one plane.
+int hull_planes(const glm::dvec3 (&p)[6], HullPlane (&planes)[20]) {
+    double scale = 0.0;
+    for (const auto& q : p) scale = std::max(scale, glm::distance(q, p[0]));
+    const double flat = 1e-9 * scale;  // Distances below this count as on the plane.
+    int count = 0;
+    for (int i = 0; i < 6; ++i)
+        for (int j = i + 1; j < 6; ++j)
+            for (int k = j + 1; k < 6; ++k) {
+                const glm::dvec3 c = glm::cross(p[j] - p[i], p[k] - p[i]);
+                const double length = glm::length(c);
+                if (!(length > 1e-12 * scale * scale)) continue;
+                const glm::dvec3 n = c / length;
+                bool above = false, below = false;
+                for (int m = 0; m < 6; ++m) {
+                    const double d = glm::dot(n, p[m] - p[i]);
+                    above |= d > flat, below |= d < -flat;
+                }
+                if (!above && !below) return 0;  // All six in one plane.
+                if (above && below) continue;
+                const glm::dvec3 inward = below ? -n : n;
+                const double offset = glm::dot(inward, p[i]);
+                const bool repeated = std::any_of(planes, planes + count, [&](const HullPlane& q) {
+                    return glm::dot(q.normal, inward) > 1.0 - 1e-12 && std::abs(q.offset - offset) <= flat;
+                });
+                if (!repeated) planes[count++] = {inward, offset};
+            }
+    return count;
+}
+
+}  // namespace
+
+bool TriangleBvh::shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3 (&b)[3], IndexRange skip_a,
+                                 IndexRange skip_b, std::uint32_t excluded_groups, double tolerance) const {
+    if (nodes_.empty() || triangles_.empty()) return false;
+    const glm::dvec3 points[6] = {a[0], a[1], a[2], b[0], b[1], b[2]};
+    HullPlane planes[20];
+    const int count = hull_planes(points, planes);
+    if (count < 4) return true;  // Flat: no hull to prove empty.
+    glm::dvec3 lo = points[0], hi = points[0];
+    for (const auto& q : points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    lo -= tolerance, hi += tolerance;
+
+    // Outside a face when no point of it is more than `tolerance` inside: a box through its corner
+    // furthest inwards, a triangle through each corner.
+    auto box_outside = [&](const Node& node) {
+        const glm::dvec3 nlo(node.lo), nhi(node.hi);
+        if (nlo.x > hi.x || nlo.y > hi.y || nlo.z > hi.z || nhi.x < lo.x || nhi.y < lo.y || nhi.z < lo.z) return true;
+        const glm::dvec3 center = 0.5 * (nlo + nhi), half = 0.5 * (nhi - nlo);
+        for (int k = 0; k < count; ++k) {
+            const glm::dvec3& n = planes[k].normal;
+            if (glm::dot(n, center) + glm::dot(glm::abs(n), half) - planes[k].offset <= tolerance) return true;
+        }
+        return false;
+    };
+    auto triangle_outside = [&](const Triangle& t) {
+        const glm::dvec3 v0(t.a), v1 = v0 + glm::dvec3(t.e1), v2 = v0 + glm::dvec3(t.e2);
+        for (int k = 0; k < count; ++k) {
+            const glm::dvec3& n = planes[k].normal;
+            const double o = planes[k].offset + tolerance;
+            if (glm::dot(n, v0) <= o && glm::dot(n, v1) <= o && glm::dot(n, v2) <= o) return true;
+        }
+        return false;
+    };
+
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (box_outside(node)) continue;
+        if (node.count == 0) {
+            stack[top++] = node.offset, stack[top++] = node.offset + 1;
+            continue;
+        }
+        for (std::uint32_t i = node.offset; i < node.offset + node.count; ++i) {
+            const Triangle& t = triangles_[i];
+            if ((t.group_bit & excluded_groups) || skip_a.contains(t.id) || skip_b.contains(t.id)) continue;
+            if (!triangle_outside(t)) return true;
+        }
+    }
+    return false;
 }
 
 }  // namespace ibl::detail

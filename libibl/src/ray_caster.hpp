@@ -9,6 +9,12 @@
 
 namespace ibl::detail {
 
+/// Triangle indices begin .. end - 1 (empty when end ≤ begin).
+struct IndexRange {
+    std::uint32_t begin = 0, end = 0;
+    bool contains(std::uint32_t i) const noexcept { return i >= begin && i < end; }
+};
+
 /// Binned-SAH BVH (Wald 2007, "On fast Construction of SAH-based Bounding Volume Hierarchies",
 /// IEEE Symposium on Interactive Ray Tracing) over triangles stored in single precision: visibility
 /// needs no more, and half the memory keeps more of the tree in cache. Each triangle carries the
@@ -24,10 +30,19 @@ public:
     /// corners: three a triangle; groups: one a triangle.
     TriangleBvh(const std::vector<glm::dvec3>& corners, const std::vector<std::uint8_t>& groups);
 
-    /// Is anything (outside the excluded groups, other than triangles skip_a and skip_b) on the
-    /// segment from `from` to `to`, leaving `margin` metres free at either end?
-    bool occluded(const glm::dvec3& from, const glm::dvec3& to, std::uint32_t skip_a, std::uint32_t skip_b,
+    /// Is anything (outside the excluded groups and the two skipped ranges) on the segment from
+    /// `from` to `to`, leaving `margin` metres free at either end?
+    bool occluded(const glm::dvec3& from, const glm::dvec3& to, IndexRange skip_a, IndexRange skip_b,
                   std::uint32_t excluded_groups, double margin) const;
+
+    /// Could anything (outside the excluded groups and the two skipped ranges) block a segment
+    /// from triangle a to triangle b? That is, does a triangle reach into the convex hull of their
+    /// six corners, the exact shaft between them (Haines & Wallace 1991, "Shaft Culling for
+    /// Efficient Ray-Traced Radiosity")? Conservative: true may mean only "comes near"; false
+    /// means every such segment is free, except within `tolerance` metres of the hull's faces
+    /// (where the surfaces beside a and b touch it).
+    bool shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3 (&b)[3], IndexRange skip_a, IndexRange skip_b,
+                        std::uint32_t excluded_groups, double tolerance) const;
 
     /// The nearest triangle along a ray (unit direction) with t in (t_min, t_max): from either
     /// side, or with front_only only triangles whose front faces the origin.
@@ -53,7 +68,7 @@ private:
 
     template <bool AnyHit>
     std::optional<Hit> traverse(const glm::vec3& origin, const glm::vec3& direction, float t_min, float t_max,
-                                std::uint32_t skip_a, std::uint32_t skip_b, std::uint32_t excluded_groups,
+                                IndexRange skip_a, IndexRange skip_b, std::uint32_t excluded_groups,
                                 bool front_only) const;
 
     std::vector<Node> nodes_;

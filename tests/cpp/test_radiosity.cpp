@@ -276,6 +276,29 @@ TEST(RadiosityBvh, TraceMatchesBruteForce) {
     EXPECT_GT(hits, 100);
 }
 
+TEST(RadiosityBvh, OccludedAndSourceTriangles) {
+    std::vector<RadiositySurface> s =
+        box("box", SurfaceGroup::Object, dvec3(-0.25, 0, -0.25), dvec3(0.25, 0.5, 0.25), false, dvec3(0.5), 3);
+    s.push_back(quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5)));
+    const ibl::RadiosityModel model(s, 0.07);
+    // Through the box, beside it, and from the floor's surface to above it.
+    EXPECT_TRUE(model.occluded(dvec3(-1, 0.25, 0), dvec3(1, 0.25, 0)));
+    EXPECT_FALSE(model.occluded(dvec3(-1, 0.25, 0), dvec3(1, 0.25, 0), {SurfaceGroup::Object}));
+    EXPECT_FALSE(model.occluded(dvec3(-1, 0.25, 0.5), dvec3(1, 0.25, 0.5)));
+    EXPECT_FALSE(model.occluded(dvec3(1, 0, 1), dvec3(1, 2, 1)));
+    // Every patch lies in the surface triangle it names.
+    for (const ibl::RadiosityPatch& p : model.patches()) {
+        const RadiositySurface& surface = s[p.surface];
+        const dvec3 a = surface.positions[surface.indices[3 * p.triangle]];
+        const dvec3 e1 = surface.positions[surface.indices[3 * p.triangle + 1]] - a;
+        const dvec3 e2 = surface.positions[surface.indices[3 * p.triangle + 2]] - a;
+        const dvec3 d = p.centroid - a, n = glm::cross(e1, e2);
+        const double v = glm::dot(glm::cross(d, e2), n) / glm::dot(n, n), w = glm::dot(glm::cross(e1, d), n) / glm::dot(n, n);
+        EXPECT_NEAR(glm::dot(d, n), 0.0, 1e-9);
+        EXPECT_TRUE(v > 0 && w > 0 && v + w < 1) << "patch of " << surface.name << " triangle " << p.triangle;
+    }
+}
+
 // Floor 3 m square (albedo 0.5), a 0.5 m box (object) at the centre, a 0.2 m lamp facing down at
 // height 1.5 above x = -1.2.
 std::vector<RadiositySurface> lamp_scene() {
@@ -318,6 +341,50 @@ TEST(RadiosityShadow, BoxShadowsTheFloorOnItsFarSide) {
     const auto near_face = with.radiosity_at(dvec3(-0.25, 0.25, 0.0), dvec3(-1, 0, 0));
     ASSERT_TRUE(far_face && near_face);
     EXPECT_LT(far_face->g, 0.1 * near_face->g);
+}
+
+// The solver shoots from shooting patches (groups of patches) and, where the shaft to the shooter
+// is empty, skips visibility rays and interpolates factors over groups of receivers. Direct light
+// alone (albedo 0) then equals the per-patch estimate Σ_j F_ij E1_j of form_factors_from, box
+// shadow included: a shaft wrongly taken as empty would lose the shadow.
+TEST(RadiosityShooting, DirectLightMatchesPerPatchFactors) {
+    std::vector<RadiositySurface> s = {
+        quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.0)),
+        // 0.6 m square facing down: shooting patches of 2 x 2 patches at a patch size of 0.1 m.
+        quad("lamp", SurfaceGroup::LampLight, dvec3(-1.5, 1.5, -0.3), dvec3(0.6, 0, 0), dvec3(0, 0, 0.6), dvec3(0.0)),
+    };
+    s[1].emission = dvec3(100.0);
+    for (auto& f : box("box", SurfaceGroup::Object, dvec3(-0.25, 0, -0.25), dvec3(0.25, 0.5, 0.25), false, dvec3(0.0)))
+        s.push_back(f);
+    const ibl::RadiosityModel model(s, 0.1);
+    const ibl::RadiositySolution solution = model.solve();
+    const auto& patches = model.patches();
+    ASSERT_LT(solution.report().shooters, solution.report().patches / 8);
+
+    struct Pair {
+        double reference, solved;
+        dvec3 at;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t i = 0; i < patches.size(); i += 7) {
+        if (patches[i].group != SurfaceGroup::Floor) continue;
+        const std::vector<double> f = model.form_factors_from(i);
+        double reference = 0.0;
+        for (std::size_t j = 0; j < patches.size(); ++j) reference += f[j] * patches[j].emission.g;
+        pairs.push_back({reference, solution.irradiance()[i].g, patches[i].centroid});
+    }
+    double brightest = 0.0;
+    for (const Pair& p : pairs) brightest = std::max(brightest, p.reference);
+    ASSERT_GT(brightest, 0.0);
+    int lit = 0, shadowed = 0;
+    for (const Pair& p : pairs) {
+        EXPECT_NEAR(p.solved, p.reference, 0.01 * p.reference + 0.002 * brightest) << "at " << p.at.x << ", " << p.at.z;
+        if (p.reference > 0.2 * brightest) ++lit;
+        // The umbra behind the box, away from the lamp.
+        if (p.at.x > 0.3 && p.at.x < 0.8 && std::abs(p.at.z) < 0.15) shadowed += p.reference < 0.3 * brightest;
+    }
+    EXPECT_GT(lit, 100);
+    EXPECT_GT(shadowed, 2);
 }
 
 ibl::Probe uniform_probe(float radiance) {

@@ -82,6 +82,7 @@ struct RadiosityPatch {
     glm::dvec3 albedo{0.0};
     glm::dvec3 emission{0.0};     ///< E1, W/m².
     std::uint32_t surface = 0;    ///< Index of the input surface.
+    std::uint32_t triangle = 0;   ///< The surface's triangle it was cut from (its corners at indices[3 triangle ...]).
     SurfaceGroup group = SurfaceGroup::Object;
 };
 
@@ -112,6 +113,7 @@ struct RadiositySolveOptions {
 /// What a solve did.
 struct RadiosityReport {
     std::size_t patches = 0;      ///< Patches that took part (the excluded groups' not counted).
+    std::size_t shooters = 0;     ///< Shooting patches among them (groups of up to 8×8 patches).
     int steps = 0;                ///< Shooting steps.
     /// Unshot power / reference power at the end (luminance). The distant hemisphere's triangles
     /// shoot first, once each; when max_steps stops the solve among them, this is the share of all
@@ -159,6 +161,10 @@ public:
     /// The first patch a ray meets (patches of the excluded groups ignored), from either side.
     std::optional<PatchHit> trace(const glm::dvec3& origin, const glm::dvec3& direction,
                                   const std::vector<SurfaceGroup>& exclude = {}) const;
+    /// Is anything (patches of the excluded groups ignored) on the segment from `from` to `to`? Both
+    /// ends keep a small free length (a thousandth of a patch, or what single precision resolves at
+    /// the scene's size), so a segment may start and end on surfaces.
+    bool occluded(const glm::dvec3& from, const glm::dvec3& to, const std::vector<SurfaceGroup>& exclude = {}) const;
     /// The patch under a surface point: the nearest patch along -normal within a small tolerance
     /// of the point, whose front faces `normal`. Empty when there is none.
     std::optional<PatchHit> locate(const glm::dvec3& point, const glm::dvec3& normal,
