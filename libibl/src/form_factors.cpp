@@ -99,26 +99,24 @@ double unoccluded_form_factor(const dvec3& x, const dvec3& n, const ShooterTrian
     return point_polygon_form_factor(x, n, s.corners, 3);
 }
 
-double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s) {
-    if (s.patches.contains(receiver)) return 0.0;
-    const RadiosityPatch& r = scene.mesh.patches[receiver];
-    const dvec3& x = r.centroid;
-    const double f = unoccluded_form_factor(x, r.normal, s);
-    if (f <= 0.0) return 0.0;
-    const dvec3* corners = s.corners;
-
+int visibility_split(const glm::dvec3& x, const ShooterTriangle& s) {
     // More samples where the shooter is large for its distance: that is where a partial shadow
     // changes across it (Wallace et al. 1989 split the source by the same test); never fewer than
     // the shooter asks for.
-    const double longest = std::max({glm::distance(corners[0], corners[1]), glm::distance(corners[1], corners[2]),
-                                     glm::distance(corners[2], corners[0])});
+    const double longest = std::max({glm::distance(s.corners[0], s.corners[1]), glm::distance(s.corners[1], s.corners[2]),
+                                     glm::distance(s.corners[2], s.corners[0])});
     const double distance = glm::distance(x, s.centroid);
-    const int split = std::clamp(std::max(int(std::ceil(2.0 * longest / distance)), s.min_split), 1, max_split);
+    return std::clamp(std::max(int(std::ceil(2.0 * longest / distance)), s.min_split), 1, max_split);
+}
+
+double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s, int split) {
+    const RadiosityPatch& r = scene.mesh.patches[receiver];
+    const dvec3& x = r.centroid;
     const double sample_area = s.area / double(split * split);
     const IndexRange self{receiver, receiver + 1};
     double weight = 0.0, visible = 0.0;
     for (const dvec3& b : sample_tables().weights[split]) {
-        const dvec3 y = b.x * corners[0] + b.y * corners[1] + b.z * corners[2];
+        const dvec3 y = b.x * s.corners[0] + b.y * s.corners[1] + b.z * s.corners[2];
         const dvec3 d = y - x;
         const double r2 = glm::dot(d, d);
         const double cos_x = glm::dot(r.normal, d), cos_y = -glm::dot(s.normal, d);
@@ -127,10 +125,18 @@ double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const S
         weight += w;
         if (!scene.bvh.occluded(x, y, self, s.patches, scene.excluded_groups, scene.margin)) visible += w;
     }
-    if (weight > 0.0) return f * visible / weight;
+    if (weight > 0.0) return visible / weight;
     // Every sample lies behind x's plane though a sliver of the shooter is in front: one ray to
     // the shooter's centroid decides.
-    return scene.bvh.occluded(x, s.centroid, self, s.patches, scene.excluded_groups, scene.margin) ? 0.0 : f;
+    return scene.bvh.occluded(x, s.centroid, self, s.patches, scene.excluded_groups, scene.margin) ? 0.0 : 1.0;
+}
+
+double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s) {
+    if (s.patches.contains(receiver)) return 0.0;
+    const RadiosityPatch& r = scene.mesh.patches[receiver];
+    const double f = unoccluded_form_factor(r.centroid, r.normal, s);
+    if (f <= 0.0) return 0.0;
+    return f * visible_share(scene, receiver, s, visibility_split(r.centroid, s));
 }
 
 double patch_form_factor(const FormFactorScene& scene, std::uint32_t receiver, std::uint32_t shooter) {

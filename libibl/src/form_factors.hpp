@@ -49,8 +49,15 @@ ShooterTriangle shooter_of(const PatchTreeNode& node, bool emits);
 /// is behind the shooter's plane.
 double unoccluded_form_factor(const glm::dvec3& x, const glm::dvec3& n, const ShooterTriangle& shooter);
 
+/// How finely visibility samples the shooter from x: split² samples (1 ≤ split ≤ max_visibility_split).
+int visibility_split(const glm::dvec3& x, const ShooterTriangle& shooter);
+
+/// The share of the shooter patch `receiver`'s centroid sees, from rays to the centroids of its
+/// split² sub-triangles, each weighted by its disc form factor (Wallace et al. 1989).
+double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter, int split);
+
 /// F from the centroid of patch `receiver` to a shooter: exact unoccluded factor times the visible
-/// share of the shooter, estimated with rays to sample points on it.
+/// share of the shooter.
 double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter);
 
 /// The same for a shooter that is one patch.

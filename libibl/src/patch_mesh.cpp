@@ -112,9 +112,11 @@ PatchMesh mesh_patches(const std::vector<RadiositySurface>& surfaces, double pat
             const dvec3 normal = cross / twice_area;
             const double longest = std::max({glm::distance(a, b), glm::distance(b, c), glm::distance(c, a)});
             const int needed = surface.subdivide ? std::max(1, int(std::ceil(longest / patch_size - 1e-9))) : 1;
-            // Shooting patches of (2^levels)² patches, levels at most two below log2(needed), so
-            // that rounding n up to a multiple of 2^levels adds at most a quarter along an edge.
-            const int levels = std::clamp(int(std::floor(std::log2(double(needed)))) - 2, 0, max_shooter_levels);
+            // Shooting patches of (2^levels)² patches: as many levels as rounding n up to a multiple
+            // of 2^levels allows while adding at most a quarter along an edge (fewer, larger
+            // shooters take fewer steps; more patches cost every step).
+            int levels = max_shooter_levels;
+            while (levels > 0 && 4 * (((needed + (1 << levels) - 1) >> levels) << levels) > 5 * needed) --levels;
             const int step = 1 << levels;
             const int n = (needed + step - 1) / step * step;
             // Grid corners a + (b - a) i/n + (c - a) j/n for i + j ≤ n, row j holding n - j + 1 of them.

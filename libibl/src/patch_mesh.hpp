@@ -38,9 +38,9 @@ struct PatchMesh {
 inline constexpr int max_shooter_levels = 3;
 
 /// Checks the surfaces (ibl::Error naming the parameter or surface) and splits every triangle of a
-/// subdivided surface into n² patches, n ≥ ceil(longest edge / patch_size) (rounded up to a multiple
-/// of 2^levels so that shooting patches of (2^levels)² patches tile it), sharing corners between
-/// patches of one surface whose normals differ by less than 30°.
+/// subdivided surface into n² patches, n = ceil(longest edge / patch_size) rounded up by at most a
+/// quarter to a multiple of 2^levels, so that shooting patches of (2^levels)² patches tile it,
+/// sharing corners between patches of one surface whose normals differ by less than 30°.
 PatchMesh mesh_patches(const std::vector<RadiositySurface>& surfaces, double patch_size);
 
 }  // namespace ibl::detail

@@ -99,11 +99,14 @@ public:
         const detail::PatchTreeNode& node = scene_.mesh.nodes[index];
         if (node.leaf()) {
             const RadiosityPatch& patch = scene_.mesh.patches[node.first_patch];
-            // Rays only where the patch's own shaft holds something: one shaft test costs about
-            // what a ray does, and most patches in a parent's occupied shaft are in the clear.
-            const double f = shaft_clear || !occupied(node)
-                                 ? detail::unoccluded_form_factor(patch.centroid, patch.normal, shooter_)
-                                 : detail::form_factor(scene_, node.first_patch, shooter_);
+            double f = detail::unoccluded_form_factor(patch.centroid, patch.normal, shooter_);
+            if (f <= 0.0) return 0.0;
+            if (!shaft_clear) {
+                // A shaft test costs a few rays: worth it where more rays than that would follow
+                // (most patches in a parent's occupied shaft are in the clear).
+                const int split = detail::visibility_split(patch.centroid, shooter_);
+                if (split < 2 || occupied(node)) f *= detail::visible_share(scene_, node.first_patch, shooter_, split);
+            }
             if (f > 0.0)
                 for (dvec3& corner : deposits_[index]) corner += f * shot;
             return f * node.area;
@@ -146,8 +149,9 @@ private:
         dvec3 receiver[3], shooter[3];
         shrink(node.corners, 1.0 / along, receiver);
         shrink(shooter_.corners, 1.0 / detail::max_visibility_split, shooter);
-        return scene_.bvh.shaft_occupied(receiver, shooter, {node.first_patch, node.first_patch + node.patch_count},
-                                         shooter_.patches, scene_.excluded_groups, scene_.margin);
+        return scene_.bvh.shaft_occupied(receiver, node.normal, shooter, shooter_.normal,
+                                         {node.first_patch, node.first_patch + node.patch_count}, shooter_.patches,
+                                         scene_.excluded_groups, scene_.margin);
     }
 
     /// The corners moved `fraction` of the way to the triangle's centroid.

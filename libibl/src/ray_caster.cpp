@@ -219,7 +219,8 @@ struct HullPlane {
 /// The face planes of the convex hull of six points: every plane through three of them with the
 /// other three on one side, each once (a face with four corners lies on several triples). None
 /// when the six points lie in one plane.
-int hull_planes(const glm::dvec3 (&p)[6], HullPlane (&planes)[20]) {
+/// `planes` has room for the 20 triples.
+int hull_planes(const glm::dvec3 (&p)[6], HullPlane* planes) {
     double scale = 0.0;
     for (const auto& q : p) scale = std::max(scale, glm::distance(q, p[0]));
     const double flat = 1e-9 * scale;  // Distances below this count as on the plane.
@@ -250,13 +251,17 @@ int hull_planes(const glm::dvec3 (&p)[6], HullPlane (&planes)[20]) {
 
 }  // namespace
 
-bool TriangleBvh::shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3 (&b)[3], IndexRange skip_a,
-                                 IndexRange skip_b, std::uint32_t excluded_groups, double tolerance) const {
+bool TriangleBvh::shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3& a_front, const glm::dvec3 (&b)[3],
+                                 const glm::dvec3& b_front, IndexRange skip_a, IndexRange skip_b,
+                                 std::uint32_t excluded_groups, double tolerance) const {
     if (nodes_.empty() || triangles_.empty()) return false;
     const glm::dvec3 points[6] = {a[0], a[1], a[2], b[0], b[1], b[2]};
-    HullPlane planes[20];
-    const int count = hull_planes(points, planes);
-    if (count < 4) return true;  // Flat: no hull to prove empty.
+    // The two triangles' own planes first: on a curved surface the neighbours of a and b lie
+    // behind them, where they cut few hull faces.
+    HullPlane planes[22] = {{a_front, glm::dot(a_front, a[0])}, {b_front, glm::dot(b_front, b[0])}};
+    const int hull = hull_planes(points, planes + 2);
+    if (hull < 4) return true;  // Flat: no hull to prove empty.
+    const int count = 2 + hull;
     glm::dvec3 lo = points[0], hi = points[0];
     for (const auto& q : points) lo = glm::min(lo, q), hi = glm::max(hi, q);
     lo -= tolerance, hi += tolerance;

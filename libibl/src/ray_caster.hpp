@@ -36,13 +36,15 @@ public:
                   std::uint32_t excluded_groups, double margin) const;
 
     /// Could anything (outside the excluded groups and the two skipped ranges) block a segment
-    /// from triangle a to triangle b? That is, does a triangle reach into the convex hull of their
-    /// six corners, the exact shaft between them (Haines & Wallace 1991, "Shaft Culling for
-    /// Efficient Ray-Traced Radiosity")? Conservative: true may mean only "comes near"; false
-    /// means every such segment is free, except within `tolerance` metres of the hull's faces
-    /// (where the surfaces beside a and b touch it).
-    bool shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3 (&b)[3], IndexRange skip_a, IndexRange skip_b,
-                        std::uint32_t excluded_groups, double tolerance) const;
+    /// that leaves triangle a on the side of its unit normal a_front and reaches triangle b on the
+    /// side of b_front? That is, does a triangle reach into the convex hull of their six corners
+    /// (the exact shaft between them: Haines & Wallace 1991, "Shaft Culling for Efficient
+    /// Ray-Traced Radiosity") in front of both planes? Conservative: true may mean only "comes
+    /// near"; false means every such segment is free, except within `tolerance` metres of the
+    /// hull's faces and the two planes (where the surfaces beside a and b touch them).
+    bool shaft_occupied(const glm::dvec3 (&a)[3], const glm::dvec3& a_front, const glm::dvec3 (&b)[3],
+                        const glm::dvec3& b_front, IndexRange skip_a, IndexRange skip_b, std::uint32_t excluded_groups,
+                        double tolerance) const;
 
     /// The nearest triangle along a ray (unit direction) with t in (t_min, t_max): from either
     /// side, or with front_only only triangles whose front faces the origin.
