@@ -5,8 +5,8 @@ foreach(src ${IBL_BENCHES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ibl::ibl)
   target_compile_definitions(${name} PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Scenes are built with the tests' shape helpers.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
 endforeach()
-# The renderer's benchmark builds its meshes with the tests' shape helpers.
-target_include_directories(bench_renderer PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
 # The GPU column times the pass on a texture already uploaded, which it makes with epoxy.
 target_link_libraries(bench_tone_mapping PRIVATE PkgConfig::epoxy)

@@ -91,7 +91,12 @@ set(IBL_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_blur.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap_activity.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap.vert
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap.frag)
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tonemap.frag
+  # The calibration viewer (issue 5): the local image and the job's geometry over it.
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/calibration_image.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/calibration_image.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/calibration_overlay.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/calibration_overlay.frag)
 set(IBL_SHADER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_source.cpp)
 add_custom_command(OUTPUT ${IBL_SHADER_SOURCE}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${IBL_SHADER_SOURCE} "-DSHADERS=${IBL_SHADERS}"
@@ -115,7 +120,9 @@ target_sources(ibl PRIVATE
 # The GLFW viewer (issue 3).
 target_sources(ibl PRIVATE
   src/orbit_camera.cpp
+  src/glfw_window.cpp
   src/viewer.cpp
+  src/calibration_viewer.cpp
 )
 # Radiosity (issue 5).
 target_sources(ibl PRIVATE
@@ -130,6 +137,7 @@ target_sources(ibl PRIVATE
 target_sources(ibl PRIVATE
   src/composite_job.cpp
   src/compositor.cpp
+  src/camera_calibration.cpp
 )
 set_source_files_properties(${IBL_SHADER_SOURCE} PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(ibl::ibl ALIAS ibl)

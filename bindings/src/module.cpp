@@ -159,6 +159,23 @@ void python_warning_handler(const std::string& message) {
     if (PyErr_WarnEx(g_warning_type, message.c_str(), 1) < 0) throw py::error_already_set();
 }
 
+/// Runs a window's loop (run() returns its summary) without the GIL. Ctrl-C reaches Python's
+/// handler through the options' `interrupted` poll, and is raised once the loop has closed.
+template <class Options, class Run>
+auto run_window(Options& options, Run run) {
+    options.interrupted = [] {
+        py::gil_scoped_acquire gil;
+        return PyErr_CheckSignals() != 0;
+    };
+    decltype(run()) summary;
+    {
+        py::gil_scoped_release release;
+        summary = run();
+    }
+    if (PyErr_Occurred()) throw py::error_already_set();
+    return summary;
+}
+
 void bind_errors(py::module_& m) {
     auto error = py::register_exception<ibl::Error>(m, "Error", PyExc_RuntimeError);
     error.doc() =
@@ -1482,11 +1499,26 @@ void bind_compositing(py::module_& m) {
     m.def(
         "composite_job",
         [](const std::filesystem::path& job_path, const std::optional<std::filesystem::path>& png,
-           const std::optional<std::filesystem::path>& exr) {
+           const std::optional<std::filesystem::path>& exr, const py::object& progress) {
+            ibl::CompositeProgress report;
+            if (!progress.is_none()) {
+                if (!PyCallable_Check(progress.ptr()))
+                    throw py::type_error("progress: expected a callable taking (stage, fraction)");
+                // The composite runs without the GIL; the call takes it back. An exception the
+                // callable raises leaves composite() as py::error_already_set (its Python error is
+                // freed under the GIL) and is raised again once the GIL is back.
+                report = [&progress](const std::string& stage, double fraction) {
+                    py::gil_scoped_acquire gil;
+                    progress(stage, fraction);
+                };
+            }
             ibl::CompositeResult r;
+            std::optional<ibl::CameraFit> camera_fit;
             {
                 py::gil_scoped_release release;
-                r = ibl::composite(ibl::load_composite_job(job_path));
+                const ibl::CompositeJob job = ibl::load_composite_job(job_path);
+                camera_fit = job.camera_fit;
+                r = ibl::composite(job, report);
                 if (exr) ibl::write_composite_exr(r, *exr);
                 if (png) ibl::write_image(ibl::tone_map(r.composite), *png, ibl::ImageEncoding::Encoded);
             }
@@ -1495,6 +1527,10 @@ void bind_compositing(py::module_& m) {
             facts["distant_weight"] = r.distant_weight;
             facts["floor_albedo"] = py::make_tuple(r.floor_albedo.r, r.floor_albedo.g, r.floor_albedo.b);
             facts["floor_albedo_estimated"] = r.floor_albedo_estimated;
+            py::list lamp_rgb;
+            for (const auto& rgb : r.lamp_rgb) lamp_rgb.append(py::make_tuple(rgb.r, rgb.g, rgb.b));
+            facts["lamp_rgb"] = lamp_rgb;
+            if (camera_fit) facts["camera_fit"] = *camera_fit;
             for (const auto& [name, report] : {std::pair{"with", &r.with}, std::pair{"without", &r.without}}) {
                 py::dict d;
                 d["patches"] = report->patches;
@@ -1513,13 +1549,110 @@ void bind_compositing(py::module_& m) {
             facts["layers"] = layers;
             return facts;
         },
-        "job"_a, "png"_a = py::none(), "exr"_a = py::none(),
+        "job"_a, "png"_a = py::none(), "exr"_a = py::none(), "progress"_a = py::none(),
         R"doc(
 Runs a compositing job file (docs/compositing.md): solves the near-light radiosity with and without
 the virtual objects, composes, and writes the tone-mapped composite (png, Reinhard) and the layered
 EXR (exr: composite, mask, e2_with, e2_without, object). Returns a dict: the weights and floor
-albedo used, both solves' reports ("with", "without") and the layers as ibl.Image ("layers").
+albedo used, the lamps' colours taken from the photograph ("lamp_rgb"), the CameraFit when the
+camera was solved from camera.points ("camera_fit"), both solves' reports
+("with", "without") and the layers as ibl.Image ("layers"). progress, when given, is called as
+progress(stage, fraction) while it runs: the stage's name and the share of the whole done, never
+decreasing, last ("done", 1.0); an exception it raises stops the composite and is raised from here.
 Raises ibl.Error naming the job file and field.)doc");
+}
+
+// --- camera calibration (camera_calibration.hpp, calibration_viewer.hpp, issue 5) ---------------
+
+using PyPair = std::pair<glm::dvec2, glm::dvec3>;  // (pixel, world)
+
+std::vector<ibl::PointPair> point_pairs(const std::vector<PyPair>& pairs) {
+    std::vector<ibl::PointPair> out;
+    for (const auto& [pixel, world] : pairs) out.push_back({pixel, world});
+    return out;
+}
+
+glm::ivec2 image_size(const std::pair<int, int>& size) { return {size.first, size.second}; }
+
+void bind_calibration(py::module_& m) {
+    py::class_<ibl::CameraFit>(m, "CameraFit", "A camera solved from (or checked against) 2D-3D point pairs.")
+        .def_readonly("camera", &ibl::CameraFit::camera)
+        .def_property_readonly(
+            "pairs",
+            [](const ibl::CameraFit& f) {
+                std::vector<PyPair> out;
+                for (const auto& p : f.pairs) out.push_back({p.pixel, p.world});
+                return out;
+            },
+            "The (pixel, world) pairs, pixels row 0 at the top.")
+        .def_readonly("errors_px", &ibl::CameraFit::errors_px, "Per pair: pixels from the click to the projection.")
+        .def_readonly("rms_px", &ibl::CameraFit::rms_px, "Root mean square reprojection error, pixels.")
+        .def_readonly("worst_px", &ibl::CameraFit::worst_px, "The largest reprojection error, pixels.")
+        .def_readonly("worst", &ibl::CameraFit::worst, "Index of the pair with the largest error.")
+        .def("__repr__", [](const ibl::CameraFit& f) {
+            return "<ibl.CameraFit " + std::to_string(f.pairs.size()) + " points, RMS " + std::to_string(f.rms_px) + " px>";
+        });
+    m.def(
+        "project_to_pixel",
+        [](const ibl::Camera& camera, const std::pair<int, int>& size, const glm::dvec3& world) {
+            return ibl::project_to_pixel(camera, image_size(size), world);
+        },
+        "camera"_a, "image_size"_a, "world"_a,
+        "The continuous pixel (x, y), row 0 at the top, a world point projects to through the compositor's pinhole "
+        "camera for an image of image_size (width, height); None behind the camera.");
+    m.def(
+        "solve_camera",
+        [](const std::vector<PyPair>& pairs, const std::pair<int, int>& size, std::optional<ibl::Camera> start) {
+            return ibl::solve_camera(point_pairs(pairs), image_size(size), start);
+        },
+        "pairs"_a, "image_size"_a, "start"_a = py::none(), R"doc(
+The camera (pose, roll, vertical field of view; square pixels, principal point at the centre) that
+minimises the reprojection error of six or more (pixel, world) pairs, pixels row 0 at the top:
+DLT and plane-homography starts refined by Levenberg-Marquardt (docs/compositing.md,
+"Calibration"). Returns a CameraFit; raises ibl.Error "points[i]...: ..." for bad pairs.)doc");
+    m.def(
+        "evaluate_camera",
+        [](const ibl::Camera& camera, const std::vector<PyPair>& pairs, const std::pair<int, int>& size) {
+            return ibl::evaluate_camera(camera, point_pairs(pairs), image_size(size));
+        },
+        "camera"_a, "pairs"_a, "image_size"_a, "The reprojection errors of a given camera on (pixel, world) pairs (a CameraFit).");
+    m.def(
+        "load_job_camera",
+        [](const std::filesystem::path& job) {
+            py::gil_scoped_release release;
+            ibl::CompositeJob loaded = ibl::load_composite_job(job);
+            return std::pair(loaded.camera, loaded.camera_fit);
+        },
+        "job"_a,
+        "Loads a compositing job file and returns (camera, fit): its camera, solved from camera.points when it has "
+        "them, and the CameraFit (None without points). Raises ibl.Error naming the file and field.");
+
+    py::class_<ibl::CalibrationViewerSummary>(m, "CalibrationViewerSummary",
+                                              "What a calibration viewer session did (ibl.run_calibration_viewer's result).")
+        .def_readonly("frames", &ibl::CalibrationViewerSummary::frames)
+        .def_readonly("camera", &ibl::CalibrationViewerSummary::camera, "The camera when the viewer closed.")
+        .def_readonly("saved", &ibl::CalibrationViewerSummary::saved, "Whether it was saved into the job file.")
+        .def_readonly("title", &ibl::CalibrationViewerSummary::title, "The window's last title.");
+    m.def("calibration_viewer_help", &ibl::calibration_viewer_help, "The calibration viewer's keys, one line.");
+    m.def(
+        "run_calibration_viewer",
+        [](const std::filesystem::path& job, int width, int height, int frames,
+           std::optional<std::filesystem::path> screenshot, std::string keys) {
+            ibl::CalibrationViewerOptions o;
+            o.width = width;
+            o.height = height;
+            o.max_frames = frames;
+            o.screenshot = screenshot.value_or(std::filesystem::path());
+            o.key_script = std::move(keys);
+            return run_window(o, [&] { return ibl::run_calibration_viewer(job, o); });
+        },
+        "job"_a, py::kw_only(), "width"_a = 0, "height"_a = 0, "frames"_a = 0, "screenshot"_a = py::none(), "keys"_a = "",
+        R"doc(
+Opens the calibration viewer on a compositing job file: the local image with the floor, lamps
+(light parts orange), objects and point pairs drawn over it from the job's camera; keys nudge the
+camera and Enter saves it into the job (calibration_viewer_help() lists them). Returns a
+CalibrationViewerSummary when it closes (Esc, the close button, Ctrl-C, or after `frames` frames).
+keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job or no display.)doc");
 }
 
 }  // namespace
@@ -1537,6 +1670,7 @@ PYBIND11_MODULE(_ibl, m) {
     bind_scene(m);
     bind_rendering(m);
     bind_compositing(m);
+    bind_calibration(m);
 
     // --- the GLFW viewer (viewer.hpp) ---------------------------------------------------------
     py::class_<ibl::ViewerSummary>(m, "ViewerSummary", "What a viewer session did (ibl.run_viewer's result).")
@@ -1570,18 +1704,7 @@ PYBIND11_MODULE(_ibl, m) {
             o.max_frames = frames;
             o.screenshot = screenshot.value_or(std::filesystem::path());
             o.key_script = std::move(keys);
-            // The loop runs without the GIL; Ctrl-C reaches Python's handler through this poll.
-            o.interrupted = [] {
-                py::gil_scoped_acquire gil;
-                return PyErr_CheckSignals() != 0;
-            };
-            ibl::ViewerSummary summary;
-            {
-                py::gil_scoped_release release;
-                summary = ibl::run_viewer(scene, probes, o);
-            }
-            if (PyErr_Occurred()) throw py::error_already_set();
-            return summary;
+            return run_window(o, [&] { return ibl::run_viewer(scene, probes, o); });
         },
         "scene"_a, "probes"_a, py::kw_only(), "width"_a = vd.width, "height"_a = vd.height, "method"_a = "median-cut",
         "lights"_a = 0, "placement"_a = "directional", "shadows"_a = vd.shadows, "shadowed_lights"_a = vd.shadowed_lights,

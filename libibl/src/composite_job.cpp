@@ -111,6 +111,13 @@ Placement read_placement(const Field& f) {
     return p;
 }
 
+/// camera.points: [{"pixel": [x, y], "world": [x, y, z]}, ...], pixels row 0 at the top.
+std::vector<PointPair> read_points(const Field& points) {
+    std::vector<PointPair> pairs;
+    for (std::size_t i = 0; i < points.size(); ++i) pairs.push_back({points[i]["pixel"].vec<2>(), points[i]["world"].vec<3>()});
+    return pairs;
+}
+
 Scene read_model(const Field& f, const std::filesystem::path& folder, std::string& source) {
     const std::filesystem::path path = folder / f.string();
     source = path.filename().string();
@@ -140,25 +147,51 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     job.local = naming(local, [&] { return read_image(folder / local.string()).image; });
 
     const Field camera = root["camera"];
-    job.camera.position = camera["position"].vec<3>();
-    job.camera.target = camera["target"].vec<3>();
+    // With point pairs the pose and field of view may be left out: given, they start the solve
+    // (or, with "solve": false, are the camera the points only check).
+    const bool points = camera.has("points");
+    const bool posed = !points || camera.has("position") || camera.has("target");
+    if (posed) {
+        job.camera.position = camera["position"].vec<3>();
+        job.camera.target = camera["target"].vec<3>();
+    }
     if (camera.has("up")) job.camera.up = camera["up"].vec<3>();
     if (camera.has("image_size")) {
         const Field size = camera["image_size"];
         if (size.size() != 2) size.fail("expected [width, height]");
         job.image_size = glm::ivec2(size[std::size_t(0)].integer(1, 1 << 16), size[std::size_t(1)].integer(1, 1 << 16));
     }
-    if (camera.has("vertical_fov_degrees") == camera.has("focal_length_px"))
+    const bool fov_given = camera.has("vertical_fov_degrees"), focal_given = camera.has("focal_length_px");
+    if ((fov_given && focal_given) || (!fov_given && !focal_given && !points))
         camera.fail("give one of vertical_fov_degrees and focal_length_px");
-    if (camera.has("vertical_fov_degrees")) {
+    if (fov_given) {
         const Field fov = camera["vertical_fov_degrees"];
         job.camera.vertical_fov_degrees = fov.positive();
         if (job.camera.vertical_fov_degrees >= 180.0) fov.fail("must be below 180");
-    } else {
+    } else if (focal_given) {
         // A pinhole of focal length f pixels sees half the image height under atan(h / 2f).
         const double f = camera["focal_length_px"].positive();
         const double h = job.image_size ? job.image_size->y : job.local.height();
         job.camera.vertical_fov_degrees = 2.0 * glm::degrees(std::atan(0.5 * h / f));
+    }
+    if (points) {
+        const std::vector<PointPair> pairs = read_points(camera["points"]);
+        const glm::ivec2 size = job.image_size ? *job.image_size : glm::ivec2(job.local.width(), job.local.height());
+        bool solve = true;
+        if (camera.has("solve")) {
+            const Field flag = camera["solve"];
+            if (!flag.json().is_boolean()) flag.fail(std::string("expected true or false, got ") + flag.json().type_name());
+            solve = flag.json().get<bool>();
+            if (!solve && !posed) flag.fail("false needs the camera's position, target and field of view to check the points against");
+        }
+        // The solver's errors name the list ("points[3].pixel: ..."): put the file and object in front.
+        try {
+            job.camera_fit = solve ? solve_camera(pairs, size, posed ? std::optional<Camera>(job.camera) : std::nullopt)
+                                   : evaluate_camera(job.camera, pairs, size);
+        } catch (const Error& e) {
+            throw Error(file + ": camera." + e.what());
+        }
+        job.camera = job.camera_fit->camera;
     }
 
     if (root.has("distant")) {
@@ -231,6 +264,16 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         if (radiosity.has("hemisphere_subdivision")) job.hemisphere_subdivision = radiosity["hemisphere_subdivision"].integer(0, 7);
     }
     if (root.has("supersampling")) job.supersampling = root["supersampling"].integer(1, 16);
+    if (root.has("specular")) {
+        const Field specular = root["specular"];
+        if (specular.has("probe_lights")) {
+            const Field lights = specular["probe_lights"];
+            job.specular_probe_lights = lights.integer(0, 4096);
+            if ((job.specular_probe_lights & (job.specular_probe_lights - 1)) != 0)
+                lights.fail("median cut needs 0 or a power of two, got " + lights.json().dump());
+        }
+        if (specular.has("lamp_samples")) job.specular_lamp_samples = specular["lamp_samples"].integer(0, 4096);
+    }
     return job;
 }
 

@@ -6,10 +6,10 @@
 #include "ibl/compositor.hpp"
 
 #include <algorithm>
-#include <atomic>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
-#include <set>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -19,7 +19,9 @@
 
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
+#include "ibl/light_extraction.hpp"
 #include "ibl/log.hpp"
+#include "image_file_output.hpp"
 #include "parallel_for.hpp"
 
 namespace ibl {
@@ -28,6 +30,19 @@ glm::dmat4 Placement::matrix() const {
     glm::dmat4 m = glm::translate(glm::dmat4(1.0), translation);
     m = glm::rotate(m, glm::radians(rotation_y_degrees), glm::dvec3(0.0, 1.0, 0.0));
     return glm::scale(m, glm::dvec3(scale));
+}
+
+bool CompositeLamp::is_light_part(const Mesh& mesh) const {
+    auto named_in = [](const std::vector<std::string>& names, const std::string& name) {
+        return std::find(names.begin(), names.end(), name) != names.end();
+    };
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size() &&
+        named_in(light_materials, model.materials[mesh.material].name))
+        return true;
+    if (named_in(light_objects, mesh.name)) return true;
+    for (int n = mesh.node; n >= 0 && std::size_t(n) < model.nodes.size(); n = model.nodes[n].parent)
+        if (named_in(light_objects, model.nodes[n].name)) return true;
+    return false;
 }
 
 namespace {
@@ -96,29 +111,46 @@ RadiositySurface placed_surface(const Scene& model, const Mesh& mesh, const glm:
     return s;
 }
 
-bool named_in(const std::vector<std::string>& names, const std::string& name) {
-    return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-/// Is the mesh a lamp's light part: its material is named, or it or a node above it is?
-bool is_light_part(const CompositeLamp& lamp, const Mesh& mesh) {
-    if (mesh.material >= 0 && std::size_t(mesh.material) < lamp.model.materials.size() &&
-        named_in(lamp.light_materials, lamp.model.materials[mesh.material].name))
-        return true;
-    if (named_in(lamp.light_objects, mesh.name)) return true;
-    for (int n = mesh.node; n >= 0 && std::size_t(n) < lamp.model.nodes.size(); n = lamp.model.nodes[n].parent)
-        if (named_in(lamp.light_objects, lamp.model.nodes[n].name)) return true;
-    return false;
-}
+/// The mesh an object surface was made from: its material (for the highlights) and its vertex
+/// normals in the world (for the shading normal; empty when the mesh has none).
+struct ObjectMesh {
+    Material material;
+    std::vector<dvec3> normals;
+};
 
 /// What the job's geometry turns into before weights and albedo are known: lamps split into
 /// light and body surfaces, each light part with the local image's mean RGB where it projects.
 struct PreparedScene {
     std::vector<RadiositySurface> objects;
+    std::vector<ObjectMesh> object_meshes;  ///< One an object surface, in the same order.
     std::vector<RadiositySurface> lamp_bodies;
     std::vector<RadiositySurface> lamp_lights;  ///< emission = local RGB × π (radiance to exitance).
+    std::vector<dvec3> lamp_rgb;                ///< One a lamp: the local RGB its light parts show.
     std::optional<RadiositySurface> hemisphere;  ///< At distant weight 1.
 };
+
+/// The material of a mesh; none (an index outside the model's list) gives no highlight.
+Material mesh_material(const Scene& model, const Mesh& mesh) {
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) return model.materials[mesh.material];
+    Material none;
+    none.specular = glm::vec3(0.0f);
+    return none;
+}
+
+/// A mesh's vertex normals placed in the world. Placement is a rotation about +Y and a uniform
+/// scale, so normals turn with the rotation alone (the normalised linear part).
+std::vector<dvec3> placed_normals(const Mesh& mesh, const glm::dmat4& to_world) {
+    if (mesh.normals.size() != mesh.positions.size()) return {};
+    const glm::dmat3 linear(to_world);
+    std::vector<dvec3> normals;
+    normals.reserve(mesh.normals.size());
+    for (const auto& n : mesh.normals) {
+        const dvec3 w = linear * dvec3(n);
+        const double length = glm::length(w);
+        normals.push_back(length > 0.0 ? w / length : dvec3(0.0));
+    }
+    return normals;
+}
 
 void check_lamp_names(const CompositeJob& job, std::size_t i) {
     const CompositeLamp& lamp = job.lamps[i];
@@ -136,25 +168,87 @@ void check_lamp_names(const CompositeJob& job, std::size_t i) {
     }
 }
 
-/// The paper gives a light part E1 proportional to the lamp's RGB in the local image: here the
-/// mean of the pixels its corners and triangle centres project to (occlusion by the lamp's own
-/// shade is not tested; light parts are meant to be the parts the camera sees glow).
-dvec3 sampled_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiositySurface& light,
-                        std::size_t& samples) {
-    dvec3 sum(0.0);
+/// The local pixels a light part shows: those its corners and triangle centres project to, in
+/// total, and among them those where the camera sees the light part itself.
+struct LightSamples {
+    dvec3 visible_sum{0.0}, projected_sum{0.0};
+    std::size_t visible = 0, projected = 0;
+};
+
+/// The paper gives a light part E1 proportional to the lamp's RGB in the local image. Here that is
+/// the mean of the pixels its corners and triangle centres project to, counting only points the
+/// camera sees: the first thing a ray from the camera to the point meets is the point itself, not
+/// a lamp's shade or stand (`lamps_seen` holds every lamp's meshes). The virtual objects are not in
+/// the photograph, so they hide nothing here.
+void sample_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiosityModel& lamps_seen,
+                      const RadiositySurface& light, LightSamples& samples) {
     auto add = [&](const dvec3& p) {
         const auto pixel = camera.project(p);
         if (!pixel) return;
         const int x = int(std::floor(pixel->x)), y = int(std::floor(pixel->y));
         if (x < 0 || y < 0 || x >= job.local.width() || y >= job.local.height()) return;
-        sum += pixel_rgb(job.local, x, y);
-        ++samples;
+        const dvec3 rgb = pixel_rgb(job.local, x, y);
+        samples.projected_sum += rgb;
+        ++samples.projected;
+        const dvec3 to_point = p - camera.origin();
+        const double distance = glm::length(to_point);
+        const auto hit = lamps_seen.trace(camera.origin(), to_point);
+        // The point's own triangle is met at its distance, to the single-precision BVH's rounding.
+        if (!hit || hit->distance >= distance * (1.0 - 1e-4)) {
+            samples.visible_sum += rgb;
+            ++samples.visible;
+        }
     };
     for (const auto& p : light.positions) add(p);
     for (std::size_t t = 0; t + 2 < light.indices.size(); t += 3)
         add((light.positions[light.indices[t]] + light.positions[light.indices[t + 1]] +
              light.positions[light.indices[t + 2]]) / 3.0);
-    return sum;
+}
+
+/// The lamps' light and body surfaces, each light part's E1 from the local image.
+void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene& scene) {
+    // Every lamp's light parts first, then their colours: any lamp's meshes may hide another's.
+    std::vector<std::vector<RadiositySurface>> lights(job.lamps.size());
+    for (std::size_t i = 0; i < job.lamps.size(); ++i) {
+        const CompositeLamp& lamp = job.lamps[i];
+        check_lamp_names(job, i);
+        const glm::dmat4 to_world = lamp.placement.matrix();
+        for (const Mesh& mesh : lamp.model.meshes) {
+            if (lamp.is_light_part(mesh))
+                lights[i].push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampLight));
+            else
+                scene.lamp_bodies.push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampBody));
+        }
+        if (lights[i].empty())
+            fail(job, indexed("lamps", i), lamp.source + " has no light part: name its glowing parts in light_materials or light_objects");
+    }
+    if (job.lamps.empty()) return;
+
+    std::vector<RadiositySurface> seen = scene.lamp_bodies;
+    for (const auto& parts : lights) seen.insert(seen.end(), parts.begin(), parts.end());
+    for (auto& s : seen) s.subdivide = false;  // Visibility only: the triangles as they are.
+    const RadiosityModel lamps_seen(std::move(seen), 1.0);
+    for (std::size_t i = 0; i < job.lamps.size(); ++i) {
+        const CompositeLamp& lamp = job.lamps[i];
+        LightSamples samples;
+        for (const auto& light : lights[i]) sample_light_rgb(job, camera, lamps_seen, light, samples);
+        if (samples.projected == 0)
+            fail(job, indexed("lamps", i) + ".translation", "the light part of " + lamp.source + " projects outside the local image");
+        // Hidden everywhere, the light part's pixels show what hides it (often a shade lit from
+        // inside): the best colour the photograph has, but the user should know.
+        if (samples.visible == 0)
+            warn(job.name + ": " + indexed("lamps", i) + ": the camera sees none of the light part of " + lamp.source +
+                 " (a lamp's shade or stand hides it); its colour is taken from the pixels it projects to, which show "
+                 "what hides it: name the parts the camera sees glow in light_materials or light_objects");
+        const dvec3 rgb = samples.visible > 0 ? samples.visible_sum / double(samples.visible)
+                                              : samples.projected_sum / double(samples.projected);
+        scene.lamp_rgb.push_back(rgb);
+        for (auto& light : lights[i]) {
+            light.emission = std::numbers::pi * rgb;
+            light.albedo = dvec3(0.0);  // What glows is taken from the photograph whole.
+            scene.lamp_lights.push_back(std::move(light));
+        }
+    }
 }
 
 PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const dvec3& probe_center) {
@@ -165,6 +259,7 @@ PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const 
         double lowest = std::numeric_limits<double>::infinity();
         for (const Mesh& mesh : object.model.meshes) {
             scene.objects.push_back(placed_surface(object.model, mesh, to_world, SurfaceGroup::Object));
+            scene.object_meshes.push_back({mesh_material(object.model, mesh), placed_normals(mesh, to_world)});
             for (const auto& p : scene.objects.back().positions) lowest = std::min(lowest, p.y);
         }
         // A millimetre of slack: models resting on the floor often sit a rounding error below it.
@@ -175,30 +270,7 @@ PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const 
             fail(job, indexed("objects", i) + ".translation", problem.str());
         }
     }
-    for (std::size_t i = 0; i < job.lamps.size(); ++i) {
-        const CompositeLamp& lamp = job.lamps[i];
-        check_lamp_names(job, i);
-        const glm::dmat4 to_world = lamp.placement.matrix();
-        std::vector<RadiositySurface> lights;
-        for (const Mesh& mesh : lamp.model.meshes) {
-            if (is_light_part(lamp, mesh))
-                lights.push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampLight));
-            else
-                scene.lamp_bodies.push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampBody));
-        }
-        if (lights.empty())
-            fail(job, indexed("lamps", i), lamp.source + " has no light part: name its glowing parts in light_materials or light_objects");
-        dvec3 sum(0.0);
-        std::size_t samples = 0;
-        for (const auto& light : lights) sum += sampled_light_rgb(job, camera, light, samples);
-        if (samples == 0) fail(job, indexed("lamps", i) + ".translation", "the light part of " + lamp.source + " projects outside the local image");
-        const dvec3 emission = std::numbers::pi * sum / double(samples);
-        for (auto& light : lights) {
-            light.emission = emission;
-            light.albedo = dvec3(0.0);  // What glows is taken from the photograph whole.
-            scene.lamp_lights.push_back(std::move(light));
-        }
-    }
+    add_lamps(job, camera, scene);
     if (job.distant) {
         DistantHemisphereOptions options;
         options.center = probe_center;
@@ -208,31 +280,24 @@ PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const 
     return scene;
 }
 
-/// The floor as a grid of patch-sized cells, front up; shared corners interpolate without seams.
-RadiositySurface floor_surface(const CompositeFloor& floor, double patch_size, const dvec3& albedo) {
+/// The floor, front up: two triangles that the radiosity model splits into patches and shooting
+/// patches (shared corners interpolate without seams).
+RadiositySurface floor_surface(const CompositeFloor& floor, const dvec3& albedo) {
     RadiositySurface s;
     s.name = "floor";
     s.group = SurfaceGroup::Floor;
     s.albedo = albedo;
-    s.subdivide = false;
-    const int nx = std::max(1, int(std::ceil(floor.size.x / patch_size))), nz = std::max(1, int(std::ceil(floor.size.y / patch_size)));
     const double x0 = floor.center.x - 0.5 * floor.size.x, z0 = floor.center.y - 0.5 * floor.size.y;
-    for (int j = 0; j <= nz; ++j)
-        for (int i = 0; i <= nx; ++i)
-            s.positions.push_back({x0 + floor.size.x * i / nx, floor.height, z0 + floor.size.y * j / nz});
-    auto at = [&](int i, int j) { return std::uint32_t(j * (nx + 1) + i); };
-    for (int j = 0; j < nz; ++j)
-        for (int i = 0; i < nx; ++i) {
-            // Corners in this order run counter-clockwise seen from above: normal +Y.
-            s.indices.insert(s.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j)});
-            s.indices.insert(s.indices.end(), {at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)});
-        }
+    const double x1 = x0 + floor.size.x, z1 = z0 + floor.size.y;
+    s.positions = {{x0, floor.height, z0}, {x1, floor.height, z0}, {x1, floor.height, z1}, {x0, floor.height, z1}};
+    // Counter-clockwise seen from above (normal +Y); the model splits both into patches.
+    s.indices = {0, 3, 1, 1, 3, 2};
     return s;
 }
 
 std::vector<RadiositySurface> assemble(const CompositeJob& job, const PreparedScene& scene, const dvec3& floor_albedo,
                                        double near_weight, double distant_weight, bool with_objects) {
-    std::vector<RadiositySurface> surfaces{floor_surface(job.floor, job.patch_size, floor_albedo)};
+    std::vector<RadiositySurface> surfaces{floor_surface(job.floor, floor_albedo)};
     if (with_objects) surfaces.insert(surfaces.end(), scene.objects.begin(), scene.objects.end());
     surfaces.insert(surfaces.end(), scene.lamp_bodies.begin(), scene.lamp_bodies.end());
     for (RadiositySurface light : scene.lamp_lights) {
@@ -276,10 +341,47 @@ std::vector<FloorPixel> floor_pixels(const CompositeJob& job, const PixelCamera&
     return all;
 }
 
-RadiositySolution solve(const CompositeJob& job, const RadiosityModel& model, std::vector<SurfaceGroup> exclude, const char* what) {
+/// The composite's progress as a share of the whole: each stage an equal, fixed share (the solves
+/// and the shading take comparable times on the scenes of docs/compositing.md). Reports never go
+/// back, and come at most every thousandth, so a Python callback is not called for every step.
+class StageProgress {
+public:
+    StageProgress(const CompositeProgress& callback, std::size_t stages) : callback_(callback), stages_(stages) {}
+
+    /// Starts the next stage.
+    void begin(const std::string& name) {
+        ++current_;
+        name_ = name;
+        report(0.0);
+    }
+    /// The current stage's own share done, in [0, 1].
+    void report(double fraction) {
+        if (!callback_) return;
+        const double overall = std::max(last_, (double(current_) + std::clamp(fraction, 0.0, 1.0)) / double(stages_));
+        if (name_ == reported_name_ && overall < last_ + 1e-3) return;
+        last_ = overall;
+        reported_name_ = name_;
+        callback_(name_, overall);
+    }
+    void finish() {
+        if (callback_) callback_("done", 1.0);
+    }
+
+private:
+    const CompositeProgress& callback_;
+    std::size_t stages_;
+    std::size_t current_ = std::size_t(-1);
+    std::string name_, reported_name_;
+    double last_ = 0.0;
+};
+
+RadiositySolution solve(const CompositeJob& job, const RadiosityModel& model, std::vector<SurfaceGroup> exclude, const char* what,
+                        StageProgress& progress) {
+    progress.begin(std::string(what) + " solve");
     RadiositySolveOptions options;
     options.threshold = job.threshold;
     options.exclude = std::move(exclude);
+    options.progress = [&progress](double fraction) { progress.report(fraction); };
     RadiositySolution solution = model.solve(options);
     if (!solution.report().converged) {
         std::ostringstream message;
@@ -300,14 +402,16 @@ struct Calibration {
     dvec3 albedo;
 };
 
-Calibration calibrate(const CompositeJob& job, const PixelCamera& camera, const PreparedScene& scene) {
+Calibration calibrate(const CompositeJob& job, const PixelCamera& camera, const PreparedScene& scene,
+                      StageProgress& progress) {
     const dvec3 provisional = job.floor.albedo.value_or(dvec3(0.5));
     const RadiosityModel model(assemble(job, scene, provisional, 1.0, 1.0, false), job.patch_size);
     const std::vector<FloorPixel> pixels = floor_pixels(job, camera, model);
-    const RadiositySolution both = solve(job, model, {}, "calibration");
+    const RadiositySolution both = solve(job, model, {}, "calibration", progress);
     const bool has_near = !scene.lamp_lights.empty(), has_distant = scene.hemisphere.has_value();
     std::optional<RadiositySolution> near_only;
-    if (has_near && has_distant) near_only = solve(job, model, {SurfaceGroup::Hemisphere}, "calibration (near light)");
+    if (has_near && has_distant)
+        near_only = solve(job, model, {SurfaceGroup::Hemisphere}, "calibration (near light)", progress);
 
     struct Sample {
         dvec3 pi_l, e_near, e_distant;
@@ -371,9 +475,208 @@ Calibration calibrate(const CompositeJob& job, const PixelCamera& camera, const 
     return result;
 }
 
+/// A small piece of a lamp's light part, for the highlights: a point, its front normal, and its
+/// radiance times its area (L A, W/sr per channel).
+struct EmitterSample {
+    dvec3 position, normal, radiance_area;
+};
+
+/// Points spread over each light part (a surface of group LampLight) by area, about `count` a
+/// part: a triangle of area A among parts of area A_total is split into m² equal sub-triangles,
+/// m = round(sqrt(count A / A_total)) (at least 1), by the lines through its edges' m-ths, and
+/// each sub-triangle is sampled at its centroid: stratified and deterministic.
+std::vector<EmitterSample> lamp_samples(const RadiosityModel& model, int count) {
+    std::vector<EmitterSample> samples;
+    if (count <= 0) return samples;
+    for (const RadiositySurface& s : model.surfaces()) {
+        if (s.group != SurfaceGroup::LampLight || !(luminance(s.emission) > 0.0)) continue;
+        double total = 0.0;
+        for (std::size_t t = 0; t + 2 < s.indices.size(); t += 3)
+            total += 0.5 * glm::length(glm::cross(s.positions[s.indices[t + 1]] - s.positions[s.indices[t]],
+                                                  s.positions[s.indices[t + 2]] - s.positions[s.indices[t]]));
+        if (!(total > 0.0)) continue;
+        const dvec3 radiance = s.emission / std::numbers::pi;  // A Lambertian emitter of exitance E1.
+        for (std::size_t t = 0; t + 2 < s.indices.size(); t += 3) {
+            const dvec3 a = s.positions[s.indices[t]], ab = s.positions[s.indices[t + 1]] - a,
+                        ac = s.positions[s.indices[t + 2]] - a;
+            const dvec3 cross = glm::cross(ab, ac);
+            const double area = 0.5 * glm::length(cross);
+            if (!(area > 0.0)) continue;
+            const int m = std::max(1, int(std::lround(std::sqrt(count * area / total))));
+            const dvec3 normal = cross / (2.0 * area), piece = radiance * (area / (m * m));
+            auto add = [&](double u, double v) { samples.push_back({a + (u / m) * ab + (v / m) * ac, normal, piece}); };
+            for (int i = 0; i < m; ++i)
+                for (int j = 0; i + j < m; ++j) {
+                    add(i + 1.0 / 3.0, j + 1.0 / 3.0);                    // The sub-triangle pointing like the triangle,
+                    if (i + j + 1 < m) add(i + 2.0 / 3.0, j + 2.0 / 3.0);  // and the one turned the other way.
+                }
+        }
+    }
+    return samples;
+}
+
+/// Barycentric weights of p's projection onto the plane of triangle (a, b, c).
+dvec3 barycentric(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c) {
+    const dvec3 e1 = b - a, e2 = c - a, d = p - a;
+    const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
+    const double det = d11 * d22 - d12 * d12;
+    const double v = (d22 * glm::dot(d, e1) - d12 * glm::dot(d, e2)) / det;
+    const double w = (d11 * glm::dot(d, e2) - d12 * glm::dot(d, e1)) / det;
+    return {1.0 - v - w, v, w};
+}
+
+/// The objects' Blinn-Phong specular (the first paper's shading model, the second paper's future
+/// work; Blinn 1977, "Models of Light Reflection for Computer Synthesized Pictures"), lit by the
+/// lamps' light parts as area emitters and by the distant probe's lights, with shadow rays through
+/// the radiosity model. The lobe is the GL renderer's (libibl/shaders/blinn_phong.frag),
+/// energy-normalised: f_s = k_s (s + 8) / (8π) (n·h)^s (Akenine-Möller, Haines & Hoffman,
+/// "Real-Time Rendering", 3rd ed., eq. 7.49). Light from the floor and other objects is not
+/// reflected specularly; the diffuse part stays the solved radiosity.
+class ObjectSpecular {
+public:
+    ObjectSpecular(const CompositeJob& job, const PreparedScene& scene, const RadiosityModel& model, double distant_weight)
+        : model_(model), meshes_(scene.object_meshes) {
+        // assemble() puts the object surfaces into the model in scene.objects' order.
+        surface_mesh_.assign(model.surfaces().size(), -1);
+        for (std::size_t i = 0, k = 0; i < model.surfaces().size(); ++i)
+            if (model.surfaces()[i].group == SurfaceGroup::Object) surface_mesh_[i] = int(k++);
+        lamps_ = lamp_samples(model, job.specular_lamp_samples);
+        if (job.distant && job.specular_probe_lights > 0) {
+            ExtractionOptions options;
+            options.method = LightMethod::MedianCut;
+            options.count = job.specular_probe_lights;
+            // The floor hides what lies below its horizon, as the hemisphere leaves it out. The
+            // lights' directions carry the probe's rotation, as the hemisphere's triangles do.
+            for (const Light& light : extract_lights(*job.distant, options).lights)
+                if (light.direction.y > 0.0 && luminance(light.irradiance) > 0.0)
+                    sky_.push_back({light.direction, distant_weight * light.irradiance});
+        }
+        shading_normals();
+    }
+
+    /// Is there anything to reflect?
+    bool lit() const noexcept { return !lamps_.empty() || !sky_.empty(); }
+
+    /// One light's unshadowed share of a highlight; a thread's scratch space holds them.
+    struct Candidate {
+        dvec3 value;      ///< Radiance (W/(m² sr)) it adds when nothing hides it.
+        double weight;    ///< Its luminance.
+        dvec3 direction;  ///< Towards the light.
+        double distance;  ///< To a lamp sample; infinity for a probe light.
+    };
+
+    /// Specular radiance towards the camera where its ray (unit `direction`) meets an object;
+    /// exactly 0 for a material without specular colour.
+    dvec3 radiance(const PatchHit& hit, const dvec3& direction, std::vector<Candidate>& candidates) const {
+        const RadiosityPatch& patch = model_.patches()[hit.patch];
+        const Material& material = meshes_[std::size_t(surface_mesh_[patch.surface])].material;
+        const dvec3 ks(material.specular);
+        if (!(ks.x > 0.0 || ks.y > 0.0 || ks.z > 0.0)) return dvec3(0.0);
+        const double shininess = std::max(0.0, double(material.shininess));
+        const double norm = (shininess + 8.0) / (8.0 * std::numbers::pi);
+
+        const auto& vertices = model_.vertices();
+        const auto& corners = corner_normals_[hit.patch];
+        dvec3 p(0.0), n(0.0);
+        for (int k = 0; k < 3; ++k) {
+            p += hit.barycentric[k] * vertices[patch.vertices[k]];
+            n += hit.barycentric[k] * corners[k];
+        }
+        n = glm::length(n) > 0.0 ? glm::normalize(n) : patch.normal;
+        dvec3 ng = patch.normal;
+        const dvec3 v = -direction;
+        // Lit on the side the camera sees, as the GL renderer lights both faces.
+        if (glm::dot(ng, v) < 0.0) ng = -ng, n = -n;
+        // Off the surface by more than the single-precision BVH's rounding, so it does not shadow itself.
+        const dvec3 origin = p + ng * (1e-4 * (1.0 + glm::length(p)));
+
+        candidates.clear();
+        auto consider = [&](const dvec3& l, const dvec3& irradiance, double distance) {
+            const double n_dot_l = glm::dot(n, l);
+            if (n_dot_l <= 0.0 || glm::dot(ng, l) <= 0.0) return;
+            const double n_dot_h = std::max(0.0, glm::dot(n, glm::normalize(l + v)));
+            const dvec3 value = ks * (norm * std::pow(n_dot_h, shininess) * n_dot_l) * irradiance;
+            const double weight = luminance(value);
+            if (weight > 0.0) candidates.push_back({value, weight, l, distance});
+        };
+        // A piece of area A and radiance L at distance r gives E = L A cos θ_emitter / r² (at
+        // normal incidence; the receiver's cosine is in the lobe's n·l).
+        for (const EmitterSample& s : lamps_) {
+            const dvec3 d = s.position - origin;
+            const double r2 = glm::dot(d, d), r = std::sqrt(r2);
+            const dvec3 l = d / r;
+            const double cos_emitter = -glm::dot(s.normal, l);  // One-sided: it emits from its front.
+            if (cos_emitter > 0.0) consider(l, s.radiance_area * (cos_emitter / r2), r);
+        }
+        for (const SkyLight& light : sky_) consider(light.direction, light.irradiance, std::numeric_limits<double>::infinity());
+
+        // Shadow rays for the strongest lights first, until what is left untested is below a
+        // thousandth of the whole: a tight lobe sees few of the lights, and the rest would cost
+        // rays for nothing. The untested are left out (the highlight at most a thousandth dark).
+        std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.weight > b.weight; });
+        double remaining = 0.0;
+        for (const Candidate& c : candidates) remaining += c.weight;
+        const double negligible = 1e-3 * remaining;
+        static const std::vector<SurfaceGroup> no_sky{SurfaceGroup::Hemisphere};
+        dvec3 sum(0.0);
+        for (const Candidate& c : candidates) {
+            if (remaining <= negligible) break;
+            remaining -= c.weight;
+            const auto blocker = model_.trace(origin, c.direction, no_sky);
+            // A lamp sample's ray ends on the sample (met to the BVH's rounding); a probe light's
+            // must meet nothing.
+            if (!blocker || (std::isfinite(c.distance) && blocker->distance >= c.distance * (1.0 - 1e-4))) sum += c.value;
+        }
+        return sum;
+    }
+
+private:
+    struct SkyLight {
+        dvec3 direction, irradiance;
+    };
+
+    /// Every object patch's shading normals at its corners: the mesh's vertex normals interpolated
+    /// over the triangle the patch was cut from, turned to the patch's front (the side its
+    /// winding gives); the patch normal where the mesh has none.
+    void shading_normals() {
+        const auto& patches = model_.patches();
+        const auto& vertices = model_.vertices();
+        corner_normals_.resize(patches.size());
+        detail::parallel_for(std::int64_t(patches.size()), [&](std::int64_t begin, std::int64_t end) {
+            for (std::int64_t i = begin; i < end; ++i) {
+                const RadiosityPatch& patch = patches[std::size_t(i)];
+                auto& corners = corner_normals_[std::size_t(i)];
+                corners = {patch.normal, patch.normal, patch.normal};
+                if (surface_mesh_[patch.surface] < 0) continue;
+                const std::vector<dvec3>& normals = meshes_[std::size_t(surface_mesh_[patch.surface])].normals;
+                if (normals.empty()) continue;
+                const RadiositySurface& surface = model_.surfaces()[patch.surface];
+                const std::uint32_t* triangle = &surface.indices[3 * std::size_t(patch.triangle)];
+                for (int k = 0; k < 3; ++k) {
+                    const dvec3 w = glm::max(barycentric(vertices[patch.vertices[k]], surface.positions[triangle[0]],
+                                                         surface.positions[triangle[1]], surface.positions[triangle[2]]),
+                                             dvec3(0.0));
+                    dvec3 n(0.0);
+                    for (int c = 0; c < 3; ++c) n += w[c] * normals[triangle[c]];
+                    if (!(glm::length(n) > 0.0)) continue;
+                    n = glm::normalize(n);
+                    corners[k] = glm::dot(n, patch.normal) < 0.0 ? -n : n;
+                }
+            }
+        }, 256);
+    }
+
+    const RadiosityModel& model_;
+    const std::vector<ObjectMesh>& meshes_;
+    std::vector<int> surface_mesh_;  ///< For each model surface, its index in meshes_; -1: not an object.
+    std::vector<EmitterSample> lamps_;
+    std::vector<SkyLight> sky_;
+    std::vector<std::array<dvec3, 3>> corner_normals_;
+};
+
 }  // namespace
 
-CompositeResult composite(const CompositeJob& job) {
+CompositeResult composite(const CompositeJob& job, const CompositeProgress& progress_callback) {
     const int width = job.local.width(), height = job.local.height();
     if (job.local.empty() || job.local.channels() < 3) fail(job, "local_image", "expected an RGB image");
     if (job.image_size && (job.image_size->x != width || job.image_size->y != height)) {
@@ -385,6 +688,9 @@ CompositeResult composite(const CompositeJob& job) {
     if (!(job.patch_size > 0.0)) fail(job, "radiosity.patch_size", "must be a positive number");
     if (!(job.floor.size.x > 0.0 && job.floor.size.y > 0.0)) fail(job, "floor.size", "must be positive");
     if (job.supersampling < 1 || job.supersampling > 16) fail(job, "supersampling", "must lie in 1..16");
+    if (job.specular_probe_lights < 0 || (job.specular_probe_lights & (job.specular_probe_lights - 1)) != 0)
+        fail(job, "specular.probe_lights", "median cut needs 0 or a power of two, got " + std::to_string(job.specular_probe_lights));
+    if (job.specular_lamp_samples < 0) fail(job, "specular.lamp_samples", "must not be negative");
 
     const PixelCamera camera(job.camera, width, height);
     const dvec3 probe_center =
@@ -392,8 +698,13 @@ CompositeResult composite(const CompositeJob& job) {
     const PreparedScene scene = prepare(job, camera, probe_center);
 
     CompositeResult result;
+    result.lamp_rgb = scene.lamp_rgb;
     const bool calibrating = !job.floor.albedo || !job.near_weight || !job.distant_weight;
-    const Calibration chosen = calibrating ? calibrate(job, camera, scene)
+    // The stages: calibrate()'s one or two solves, the with- and without-objects solves, shading.
+    const bool near_and_distant = !scene.lamp_lights.empty() && scene.hemisphere;
+    StageProgress progress(progress_callback, (calibrating ? (near_and_distant ? 2 : 1) : 0) +
+                                                  (scene.objects.empty() ? 1 : 2) + 1);
+    const Calibration chosen = calibrating ? calibrate(job, camera, scene, progress)
                                            : Calibration{*job.near_weight, *job.distant_weight, *job.floor.albedo};
     result.near_weight = chosen.near_weight;
     result.distant_weight = chosen.distant_weight;
@@ -404,9 +715,10 @@ CompositeResult composite(const CompositeJob& job) {
     const RadiosityModel model(assemble(job, scene, chosen.albedo, chosen.near_weight, chosen.distant_weight, true),
                                job.patch_size);
     const std::vector<FloorPixel> floor = floor_pixels(job, camera, model);
-    const RadiositySolution with = solve(job, model, {}, "with-objects");
+    const RadiositySolution with = solve(job, model, {}, "with-objects", progress);
     // Without objects the two solves are one: reusing it keeps the composite the local image exactly.
-    const RadiositySolution without = scene.objects.empty() ? with : solve(job, model, {SurfaceGroup::Object}, "without-objects");
+    const RadiositySolution without =
+        scene.objects.empty() ? with : solve(job, model, {SurfaceGroup::Object}, "without-objects", progress);
     result.with = with.report();
     result.without = without.report();
 
@@ -430,34 +742,54 @@ CompositeResult composite(const CompositeJob& job) {
         }
     }
 
-    // Inside: supersampled rays give the mask's coverage and the objects' radiance B / π
-    // (diffuse: Lambertian exitance to radiance), premultiplied.
+    // Inside: supersampled rays give the mask's coverage and the objects' radiance, premultiplied:
+    // diffuse B / π (Lambertian exitance to radiance) plus the specular highlights.
+    progress.begin("shading");
     const int s = job.supersampling;
     const bool any_object = !scene.objects.empty();
-    detail::parallel_for(height, [&](std::int64_t begin, std::int64_t end) {
-        for (std::int64_t y = begin; y < end; ++y)
-            for (int x = 0; x < width; ++x) {
-                int covered = 0;
-                dvec3 radiance(0.0);
-                for (int j = 0; any_object && j < s; ++j)
-                    for (int i = 0; i < s; ++i) {
-                        const auto hit = model.trace(camera.origin(), camera.ray(x + (i + 0.5) / s, y + (j + 0.5) / s));
-                        if (!hit || model.patches()[hit->patch].group != SurfaceGroup::Object) continue;
-                        ++covered;
-                        radiance += with.radiosity_at(*hit) / std::numbers::pi;
-                    }
-                const float coverage = float(covered) / float(s * s);
-                result.mask.pixel(x, int(y))[0] = coverage;
-                const float* local = job.local.pixel(x, int(y));
-                const float* r = ratio.pixel(x, int(y));
-                float* out = result.composite.pixel(x, int(y));
-                float* object = result.object.pixel(x, int(y));
-                for (int c = 0; c < 3; ++c) {
-                    object[c] = float(radiance[c] / double(s * s));
-                    out[c] = object[c] + (1.0f - coverage) * local[c] * r[c];
+    const bool shiny = std::any_of(scene.object_meshes.begin(), scene.object_meshes.end(), [](const ObjectMesh& m) {
+        return m.material.specular.r > 0.0f || m.material.specular.g > 0.0f || m.material.specular.b > 0.0f;
+    });
+    std::optional<ObjectSpecular> specular;
+    if (shiny) specular.emplace(job, scene, model, chosen.distant_weight);
+    if (specular && !specular->lit()) specular.reset();
+    auto shade_row = [&](int y, std::vector<ObjectSpecular::Candidate>& scratch) {
+        for (int x = 0; x < width; ++x) {
+            int covered = 0;
+            dvec3 radiance(0.0);
+            for (int j = 0; any_object && j < s; ++j)
+                for (int i = 0; i < s; ++i) {
+                    const dvec3 direction = camera.ray(x + (i + 0.5) / s, y + (j + 0.5) / s);
+                    const auto hit = model.trace(camera.origin(), direction);
+                    if (!hit || model.patches()[hit->patch].group != SurfaceGroup::Object) continue;
+                    ++covered;
+                    radiance += with.radiosity_at(*hit) / std::numbers::pi;
+                    if (specular) radiance += specular->radiance(*hit, direction, scratch);
                 }
+            const float coverage = float(covered) / float(s * s);
+            result.mask.pixel(x, y)[0] = coverage;
+            const float* local = job.local.pixel(x, y);
+            const float* r = ratio.pixel(x, y);
+            float* out = result.composite.pixel(x, y);
+            float* object = result.object.pixel(x, y);
+            for (int c = 0; c < 3; ++c) {
+                object[c] = float(radiance[c] / double(s * s));
+                out[c] = object[c] + (1.0f - coverage) * local[c] * r[c];
             }
-    }, 4);
+        }
+    };
+    // In batches of rows spread over the image (batch b: rows b, b + batches, ...), so every batch
+    // costs about the same and progress is reported between them, on this thread.
+    const int batches = std::min(height, 32);
+    for (int b = 0; b < batches; ++b) {
+        const int rows = (height - b + batches - 1) / batches;
+        detail::parallel_for(rows, [&](std::int64_t begin, std::int64_t end) {
+            std::vector<ObjectSpecular::Candidate> scratch;
+            for (std::int64_t k = begin; k < end; ++k) shade_row(b + int(k) * batches, scratch);
+        }, 1);
+        progress.report(double(b + 1) / batches);
+    }
+    progress.finish();
     return result;
 }
 
@@ -480,10 +812,7 @@ void write_composite_exr(const CompositeResult& result, const std::filesystem::p
     for (std::size_t i = 0, k = 0; i < std::size_t(width) * std::size_t(height); ++i)
         for (const Image* layer : layers)
             for (int c = 0; c < layer->channels(); ++c) pixels[k++] = layer->data()[i * std::size_t(layer->channels()) + c];
-    auto output = OIIO::ImageOutput::create(path.string());
-    if (!output || !output->open(path.string(), spec) || !output->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
-        !output->close())
-        throw Error(path.string() + ": cannot write the composite EXR: " + (output ? output->geterror() : OIIO::geterror()));
+    detail::write_image_file(path, spec, pixels.data(), "cannot write the composite EXR");
 }
 
 }  // namespace ibl

@@ -11,6 +11,7 @@
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
+#include "image_file_output.hpp"
 
 namespace ibl {
 
@@ -81,11 +82,35 @@ ImageFile read_image(const std::filesystem::path& path) {
     return file;
 }
 
-void write_image(const Image& image, const std::filesystem::path& path, ImageEncoding encoding) {
-    if (image.empty()) throw Error(quoted(path) + ": cannot write an empty image");
+void detail::write_image_file(const std::filesystem::path& path, const OIIO::ImageSpec& spec, const float* pixels,
+                              const std::string& what) {
     auto output = OIIO::ImageOutput::create(path.string());
     if (!output)
         throw Error(quoted(path) + ": no image writer for this file type: " + oiio_message(OIIO::geterror()));
+    // Write beside the target and rename over it: readers never see a partial file. The writer was
+    // chosen by the target's extension, so the temporary's name does not matter to it.
+    std::filesystem::path temp = path;
+    temp += ".tmp-" + std::to_string(::getpid());
+    const bool ok = output->open(temp.string(), spec) && output->write_image(OIIO::TypeDesc::FLOAT, pixels) &&
+                    output->close();
+    if (!ok) {
+        const std::string why = oiio_message(output->geterror());
+        output.reset();  // Closes the file before it is removed.
+        std::error_code ec;
+        std::filesystem::remove(temp, ec);
+        throw Error(quoted(path) + ": " + what + ": " + why);
+    }
+    std::error_code ec;
+    std::filesystem::rename(temp, path, ec);
+    if (ec) {
+        const std::string why = ec.message();
+        std::filesystem::remove(temp, ec);
+        throw Error(quoted(path) + ": " + what + ": " + why);
+    }
+}
+
+void write_image(const Image& image, const std::filesystem::path& path, ImageEncoding encoding) {
+    if (image.empty()) throw Error(quoted(path) + ": cannot write an empty image");
 
     const std::string ext = lower_extension(path);
     const bool display_values = encoding != ImageEncoding::Linear;
@@ -106,23 +131,7 @@ void write_image(const Image& image, const std::filesystem::path& path, ImageEnc
         pixels = encoded.data();
     }
 
-    // Write beside the target and rename over it: readers never see a partial file.
-    std::filesystem::path temp = path;
-    temp += ".tmp-" + std::to_string(::getpid());
-    bool ok = output->open(temp.string(), spec) &&
-              output->write_image(OIIO::TypeDesc::FLOAT, pixels) && output->close();
-    if (!ok) {
-        const std::string why = oiio_message(output->geterror());
-        std::error_code ec;
-        std::filesystem::remove(temp, ec);
-        throw Error(quoted(path) + ": cannot write image: " + why);
-    }
-    std::error_code ec;
-    std::filesystem::rename(temp, path, ec);
-    if (ec) {
-        std::filesystem::remove(temp, ec);
-        throw Error(quoted(path) + ": cannot write image: " + ec.message());
-    }
+    detail::write_image_file(path, spec, pixels, "cannot write image");
 }
 
 }  // namespace ibl

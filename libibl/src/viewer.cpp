@@ -10,10 +10,9 @@
 #include <vector>
 
 #include <epoxy/gl.h>
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include "gl_name.hpp"
+#include "glfw_window.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/orbit_camera.hpp"
@@ -23,62 +22,14 @@
 namespace ibl {
 namespace {
 
+using detail::read_window;
+
 constexpr int max_light_count = 4096;
 constexpr double orbit_degrees_per_pixel = 0.4;
 constexpr double zoom_per_wheel_step = 0.9;
 constexpr double exposure_step_stops = 0.5;
 // While idle the viewer sleeps in GLFW's event wait, waking this often to ask `interrupted`.
 constexpr double idle_wait_seconds = 0.2;
-
-// GLFW reports failures through a callback; the last message explains why a call returned null.
-std::string glfw_error;
-void record_glfw_error(int, const char* description) { glfw_error = description ? description : ""; }
-std::string glfw_words() { return glfw_error.empty() ? std::string() : " (GLFW: " + glfw_error + ")"; }
-
-/// glfwInit .. glfwTerminate, with the error callback in place for as long.
-class GlfwSession {
-public:
-    GlfwSession() : previous_(glfwSetErrorCallback(record_glfw_error)) {
-        glfw_error.clear();
-        if (glfwInit() != GLFW_TRUE) {
-            glfwSetErrorCallback(previous_);
-            // On X11 the one way glfwInit fails in practice is a display it cannot open.
-            throw Error("cannot open a window: no display (set DISPLAY or run under Xvfb)" + glfw_words());
-        }
-    }
-    ~GlfwSession() {
-        glfwTerminate();
-        glfwSetErrorCallback(previous_);
-    }
-    GlfwSession(const GlfwSession&) = delete;
-    GlfwSession& operator=(const GlfwSession&) = delete;
-
-private:
-    GLFWerrorfun previous_;
-};
-
-struct WindowDeleter {
-    void operator()(GLFWwindow* window) const noexcept { glfwDestroyWindow(window); }
-};
-using Window = std::unique_ptr<GLFWwindow, WindowDeleter>;
-
-Window open_window(int width, int height) {
-    if (width < 1 || height < 1)
-        throw Error("viewer window size " + std::to_string(width) + "x" + std::to_string(height) + " must be positive");
-    glfwDefaultWindowHints();
-    // The renderer needs 4.3 (shader storage buffers); Mesa gives core profiles only.
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    // The renderer draws into its own framebuffer; the window only receives the finished frame.
-    glfwWindowHint(GLFW_DEPTH_BITS, 0);
-    glfwWindowHint(GLFW_STENCIL_BITS, 0);
-    Window window(glfwCreateWindow(width, height, "libibl", nullptr, nullptr));
-    if (!window) throw Error("cannot open a window with an OpenGL 4.3 core context" + glfw_words());
-    glfwMakeContextCurrent(window.get());
-    return window;
-}
 
 LightMethod next_method(LightMethod m) {
     switch (m) {
@@ -96,22 +47,6 @@ int usable_count(LightMethod method, int count) {
 
 std::string probe_label(const Probe& probe) {
     return probe.path().empty() ? probe.name() : probe.path().filename().string();
-}
-
-/// The window's back buffer as a display-encoded image, row 0 at the top.
-Image read_window(int width, int height) {
-    std::vector<unsigned char> rows(std::size_t(width) * std::size_t(height) * 3);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    glReadBuffer(GL_BACK);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
-    Image image(width, height, 3);
-    for (int y = 0; y < height; ++y) {
-        const unsigned char* row = rows.data() + std::size_t(height - 1 - y) * std::size_t(width) * 3;
-        float* out = image.pixel(0, y);
-        for (std::size_t i = 0; i < std::size_t(width) * 3; ++i) out[i] = float(row[i]) / 255.0f;
-    }
-    return image;
 }
 
 /// One viewer session: the input state, the renderer and what the window shows.
@@ -382,8 +317,8 @@ ViewerSummary run_viewer(const Scene& scene, const std::vector<Probe>& probes, c
     display.exposure = options.exposure;
     display.gamma = options.gamma;
     validate(display);
-    GlfwSession session;
-    Window window = open_window(options.width, options.height);
+    detail::GlfwSession session;
+    detail::Window window = detail::open_window(options.width, options.height, "libibl");
     Viewer viewer(window.get(), scene, probes, options);
     return viewer.run();
 }

@@ -3,6 +3,9 @@
 // line from the lamp; a lamp at E1 = 0 gives the distant-only result; the lamp's shadow is in the
 // near-light composite and not in the distant-only one; "auto" finds the weight that made the
 // photograph; bad jobs name their field.
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,8 +17,12 @@
 #include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
+#include "test_shapes.hpp"
 #include "test_support.hpp"
 
+using ibl::test::add_quad;
+using ibl::test::box_model;
+using ibl::test::lamp_model;
 using ibl::test::uniform_image;
 
 namespace {
@@ -23,54 +30,6 @@ namespace {
 using glm::dvec3;
 
 constexpr int kWidth = 64, kHeight = 48;
-
-/// Adds the two triangles of the quad with corners c ± u ± v, front facing `normal`.
-void add_quad(ibl::Mesh& mesh, dvec3 c, dvec3 u, dvec3 v, dvec3 normal) {
-    if (glm::dot(glm::cross(u, v), normal) < 0.0) std::swap(u, v);
-    const auto base = std::uint32_t(mesh.positions.size());
-    for (const dvec3& p : {c - u - v, c + u - v, c + u + v, c - u + v}) {
-        mesh.positions.push_back(glm::vec3(p));
-        mesh.normals.push_back(glm::vec3(normal));
-    }
-    mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-}
-
-/// A box of half-size h standing on y = 0 at the origin, albedo 0.2 (little light reflected on
-/// the floor, so the floor away from the shadow keeps its value).
-ibl::Scene box_model(double h) {
-    ibl::Scene scene;
-    scene.materials.push_back({});
-    scene.materials[0].name = "grey";
-    scene.materials[0].diffuse = glm::vec3(0.2f);
-    ibl::Mesh mesh;
-    mesh.name = "box";
-    for (int axis = 0; axis < 3; ++axis)
-        for (double sign : {-1.0, 1.0}) {
-            dvec3 n(0.0), u(0.0), v(0.0);
-            n[axis] = sign;
-            u[(axis + 1) % 3] = h;
-            v[(axis + 2) % 3] = h;
-            add_quad(mesh, dvec3(0.0, h, 0.0) + n * h, u, v, n);
-        }
-    scene.meshes.push_back(std::move(mesh));
-    return scene;
-}
-
-/// A lamp: a 0.2 m "bulb" facing down at height 1.5, under a "shade" facing up.
-ibl::Scene lamp_model() {
-    ibl::Scene scene;
-    scene.materials.resize(2);
-    scene.materials[0].name = "bulb";
-    scene.materials[1].name = "shade";
-    ibl::Mesh bulb, shade;
-    bulb.name = "bulb";
-    add_quad(bulb, dvec3(0.0, 1.5, 0.0), dvec3(0.1, 0, 0), dvec3(0, 0, 0.1), dvec3(0, -1, 0));
-    shade.name = "shade";
-    shade.material = 1;
-    add_quad(shade, dvec3(0.0, 1.55, 0.0), dvec3(0.15, 0, 0), dvec3(0, 0, 0.15), dvec3(0, 1, 0));
-    scene.meshes = {bulb, shade};
-    return scene;
-}
 
 /// A grey photograph of a 3 m floor seen from above and in front; the lamp stands at x = -1.2.
 ibl::CompositeJob base_job(bool lamp, bool distant, bool box) {
@@ -221,6 +180,11 @@ TEST(CompositorBadInput, ErrorsNameTheJobField) {
         bad.image_size = glm::ivec2(640, 480);
         expect_error_naming([&] { composite(bad); }, "camera.image_size");
     }
+    {
+        auto bad = job;
+        bad.specular_probe_lights = 50;
+        expect_error_naming([&] { composite(bad); }, "job.json: specular.probe_lights: median cut needs 0 or a power of two");
+    }
 }
 
 TEST(CompositorBadInput, JobFileNamesTheDistantLayout) {
@@ -241,6 +205,333 @@ TEST(CompositorBadInput, JobFileNamesTheDistantLayout) {
     EXPECT_EQ(job.local.width(), kWidth);
     EXPECT_DOUBLE_EQ(job.patch_size, 0.3);
     ASSERT_TRUE(job.distant.has_value());
+    std::filesystem::remove_all(dir);
+}
+
+// --- specular highlights, the lamps' colour, progress, the EXR ----------------------------------
+
+/// While it lives, writes beyond `bytes` into any file fail with EFBIG (the signal that would
+/// kill the process ignored): a disk that fills up halfway through a file.
+class FileSizeLimit {
+public:
+    explicit FileSizeLimit(rlim_t bytes) {
+        previous_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+        getrlimit(RLIMIT_FSIZE, &previous_);
+        rlimit limit = previous_;
+        limit.rlim_cur = bytes;
+        setrlimit(RLIMIT_FSIZE, &limit);
+    }
+    ~FileSizeLimit() {
+        setrlimit(RLIMIT_FSIZE, &previous_);
+        std::signal(SIGXFSZ, previous_handler_);
+    }
+    FileSizeLimit(const FileSizeLimit&) = delete;
+    FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+private:
+    rlimit previous_{};
+    void (*previous_handler_)(int) = SIG_DFL;
+};
+
+namespace shiny {
+
+constexpr double kQuadHeight = 0.01;  // The shiny quad lies 1 cm above the floor.
+// Tight enough that the highlight peaks at the mirror point: a broad lobe's peak moves towards
+// the lamp's foot, where the irradiance is larger.
+constexpr double kShininess = 500.0;
+constexpr double kSpecular = 0.5;
+constexpr double kBulbHalf = 0.02;  // A 4 cm square bulb, facing down.
+const dvec3 kMirrorPoint(-0.3, kQuadHeight, 0.3);
+
+/// The camera ray to the mirror point, reflected in the quad: towards where a light must be for
+/// its highlight to sit there.
+dvec3 reflected_view() {
+    const dvec3 d = glm::normalize(kMirrorPoint - dvec3(0.0, 2.5, 3.5));
+    return {d.x, -d.y, d.z};
+}
+
+/// The bulb's centre: at height 1 along the reflected view from the mirror point.
+dvec3 bulb_center() {
+    const dvec3 r = reflected_view();
+    return kMirrorPoint + r * ((1.0 - kQuadHeight) / r.y);
+}
+
+/// A 1.4 m square facing up: black diffuse, grey Blinn-Phong specular.
+ibl::Scene shiny_quad(double shininess = kShininess) {
+    ibl::Scene scene;
+    scene.materials.push_back({});
+    scene.materials[0].name = "lacquer";
+    scene.materials[0].diffuse = glm::vec3(0.0f);
+    scene.materials[0].specular = glm::vec3(float(kSpecular));
+    scene.materials[0].shininess = float(shininess);
+    ibl::Mesh mesh;
+    mesh.name = "quad";
+    add_quad(mesh, dvec3(0.0, kQuadHeight, 0.3), dvec3(0.7, 0, 0), dvec3(0, 0, 0.7), dvec3(0, 1, 0));
+    scene.meshes.push_back(std::move(mesh));
+    return scene;
+}
+
+/// The shiny quad under the bulb (near weight 400, local image 0.2: bulb radiance 80); with
+/// `blocker`, a 0.8 m lamp body halfway between the bulb and the mirror point, below the bulb,
+/// where the camera sees past it to both.
+ibl::CompositeJob job(bool blocker) {
+    ibl::CompositeJob job = base_job(false, false, false);
+    job.supersampling = 1;
+    job.objects.push_back({"quad", shiny_quad(), {}});
+    ibl::CompositeLamp lamp;
+    lamp.source = "bulb";
+    lamp.model.materials.resize(2);
+    lamp.model.materials[0].name = "bulb";
+    lamp.model.materials[1].name = "body";
+    ibl::Mesh bulb;
+    bulb.name = "bulb";
+    add_quad(bulb, bulb_center(), dvec3(kBulbHalf, 0, 0), dvec3(0, 0, kBulbHalf), dvec3(0, -1, 0));
+    lamp.model.meshes.push_back(bulb);
+    if (blocker) {
+        ibl::Mesh body;
+        body.name = "blocker";
+        body.material = 1;
+        const dvec3 at = kMirrorPoint + reflected_view() * ((0.6 - kQuadHeight) / reflected_view().y);
+        add_quad(body, at, dvec3(0.4, 0, 0), dvec3(0, 0, 0.4), dvec3(0, 1, 0));
+        lamp.model.meshes.push_back(body);
+    }
+    lamp.light_materials = {"bulb"};
+    job.lamps.push_back(std::move(lamp));
+    job.near_weight = 400.0;
+    return job;
+}
+
+/// The brightest pixel of a layer's green channel.
+std::pair<int, int> brightest(const ibl::Image& image) {
+    std::pair<int, int> best{0, 0};
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+            if (image.pixel(x, y)[1] > image.pixel(best.first, best.second)[1]) best = {x, y};
+    return best;
+}
+
+/// Where the camera ray through the centre of pixel (x, y) meets the quad's plane.
+dvec3 quad_point(const ibl::CompositeJob& job, int x, int y) {
+    const glm::dmat4 inverse =
+        glm::inverse(job.camera.projection_matrix(double(kWidth) / kHeight, 0.1, 100.0) * job.camera.view_matrix());
+    const double nx = 2.0 * (x + 0.5) / kWidth - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / kHeight;
+    const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1.0, 1.0), b = inverse * glm::dvec4(nx, ny, 1.0, 1.0);
+    const dvec3 from = dvec3(a) / a.w, to = dvec3(b) / b.w;
+    return from + (to - from) * ((from.y - kQuadHeight) / (from.y - to.y));
+}
+
+/// Blinn-Phong radiance towards the camera at quad point p from the bulb (radiance 400 × 0.2),
+/// integrated over it on a fine grid: Σ k_s (s + 8) / (8π) (n·h)^s (n·l) L cos θ_bulb dA / r².
+double bulb_highlight(const dvec3& p, double shininess = kShininess) {
+    const dvec3 n(0, 1, 0), v = glm::normalize(dvec3(0.0, 2.5, 3.5) - p);
+    constexpr int kSteps = 200;
+    const double da = std::pow(2.0 * kBulbHalf / kSteps, 2.0);
+    double sum = 0.0;
+    for (int i = 0; i < kSteps; ++i)
+        for (int j = 0; j < kSteps; ++j) {
+            const dvec3 q = bulb_center() + dvec3((i + 0.5) / kSteps * 2.0 - 1.0, 0.0, (j + 0.5) / kSteps * 2.0 - 1.0) * kBulbHalf;
+            const dvec3 d = q - p;
+            const double r2 = glm::dot(d, d);
+            const dvec3 l = d / std::sqrt(r2);
+            const double n_dot_h = glm::dot(n, glm::normalize(l + v));
+            sum += std::pow(n_dot_h, shininess) * glm::dot(n, l) * l.y * da / r2;  // The bulb faces -Y: cos θ_bulb = l.y.
+        }
+    return kSpecular * (shininess + 8.0) / (8.0 * M_PI) * 400.0 * 0.2 * sum;
+}
+
+}  // namespace shiny
+
+TEST(CompositorSpecular, HighlightOfALampSitsAtTheMirrorPixelWithTheAnalyticPeak) {
+    const ibl::CompositeJob job = shiny::job(false);
+    const ibl::CompositeResult r = composite(job);
+    ASSERT_EQ(r.lamp_rgb.size(), 1u);
+    EXPECT_NEAR(r.lamp_rgb[0].g, 0.2, 1e-6);
+    // The brightest pixel is the one where the camera-bulb half vector is the quad's normal.
+    const auto [px, py] = shiny::brightest(r.object);
+    const auto [mx, my] = pixel_of(job, shiny::kMirrorPoint);
+    EXPECT_EQ(px, mx);
+    EXPECT_EQ(py, my);
+    // Its value (the quad is black but for its highlight; one ray a pixel) is the Blinn-Phong
+    // integral over the bulb at the point the pixel's ray meets: 72 stratified points on the bulb
+    // against 40 000 here.
+    const double peak = r.object.pixel(px, py)[1], expected = shiny::bulb_highlight(shiny::quad_point(job, px, py));
+    EXPECT_NEAR(peak, expected, 0.01 * expected);
+    // Off the peak the same holds, and the highlight falls off: 4 pixels away it is under a tenth.
+    for (auto [x, y] : {std::pair{px + 1, py}, std::pair{px, py - 1}, std::pair{px - 2, py + 1}}) {
+        const double e = shiny::bulb_highlight(shiny::quad_point(job, x, y));
+        EXPECT_NEAR(r.object.pixel(x, y)[1], e, 0.01 * e + 1e-6) << x << ", " << y;
+    }
+    EXPECT_LT(r.object.pixel(px + 4, py)[1], 0.1 * peak);
+}
+
+TEST(CompositorSpecular, ALampHiddenBehindAnOccluderGivesNoHighlight) {
+    const ibl::CompositeJob open = shiny::job(false), hidden = shiny::job(true);
+    const ibl::CompositeResult a = composite(open), b = composite(hidden);
+    // The camera still sees the bulb (its colour is the same), but the quad around the mirror
+    // point does not.
+    EXPECT_NEAR(b.lamp_rgb[0].g, 0.2, 1e-6);
+    const auto [mx, my] = pixel_of(hidden, shiny::kMirrorPoint);
+    const double open_peak = a.object.pixel(mx, my)[1];
+    ASSERT_GT(open_peak, 0.5 * shiny::bulb_highlight(shiny::kMirrorPoint));
+    for (int y = my - 2; y <= my + 2; ++y)
+        for (int x = mx - 2; x <= mx + 2; ++x) EXPECT_EQ(b.object.pixel(x, y)[1], 0.0f) << x << ", " << y;
+}
+
+TEST(CompositorSpecular, HighlightOfAProbeLightSitsAtTheMirrorOfItsRotatedDirection) {
+    // A black probe turned 90° about +Y with one bright pixel, where the reflected view from the
+    // mirror point meets it: its light (median cut) must come back in the world direction the
+    // probe gives that pixel, as the hemisphere's triangles do.
+    ibl::Probe probe(uniform_image(256, 128, 1.0f), ibl::ProbeLayout::LatLong, 90.0);
+    const glm::dvec2 at = probe.pixel_position(shiny::reflected_view());
+    const int bx = int(at.x), by = int(at.y);
+    ibl::Image radiance = uniform_image(256, 128, 0.0f);
+    for (int c = 0; c < 3; ++c) radiance.pixel(bx, by)[c] = 1000.0f;
+    probe = ibl::Probe(std::move(radiance), ibl::ProbeLayout::LatLong, 90.0);
+    const dvec3 l = *probe.pixel_direction(bx, by);
+    const double irradiance = 1000.0 * probe.solid_angles()[std::size_t(by) * 256 + std::size_t(bx)];
+
+    ibl::CompositeJob job = base_job(false, false, false);
+    job.supersampling = 1;
+    job.objects.push_back({"quad", shiny::shiny_quad(50.0), {}});
+    job.distant = probe;
+    job.distant_weight = 2.0;
+    const ibl::CompositeResult r = composite(job);
+
+    // Where the camera ray reflects into l: the ray (l.x, -l.y, l.z) from the camera.
+    const dvec3 camera(0.0, 2.5, 3.5), view(l.x, -l.y, l.z);
+    const dvec3 mirror = camera + view * ((camera.y - shiny::kQuadHeight) / l.y);
+    const auto [mx, my] = pixel_of(job, mirror);
+    const auto [px, py] = shiny::brightest(r.object);
+    EXPECT_LE(std::abs(px - mx), 1) << px << " vs " << mx;
+    EXPECT_LE(std::abs(py - my), 1) << py << " vs " << my;
+    // Blinn-Phong of a directional light at h = n: k_s (s + 8) / (8π) · w E cos θ.
+    const double expected = shiny::kSpecular * (50.0 + 8.0) / (8.0 * M_PI) * 2.0 * irradiance * l.y;
+    EXPECT_NEAR(r.object.pixel(px, py)[1], expected, 0.01 * expected);
+}
+
+TEST(CompositorSpecular, ZeroSpecularAddsExactlyNothing) {
+    // A black-specular box under a lamp and a probe gives, bit for bit, the composite of a shiny
+    // box with every highlight source switched off: the diffuse-only path, untouched.
+    ibl::CompositeJob dull = base_job(true, true, true), unlit = base_job(true, true, true);
+    dull.objects[0].model.materials[0].specular = glm::vec3(0.0f);
+    unlit.objects[0].model.materials[0].specular = glm::vec3(0.5f);
+    unlit.specular_probe_lights = 0;
+    unlit.specular_lamp_samples = 0;
+    const ibl::CompositeResult a = composite(dull), b = composite(unlit);
+    for (std::size_t i = 0; i < a.composite.pixel_count() * 3; ++i) {
+        ASSERT_EQ(a.composite.data()[i], b.composite.data()[i]) << "value " << i;
+        ASSERT_EQ(a.object.data()[i], b.object.data()[i]) << "value " << i;
+    }
+    // And the highlights are there when the sources are.
+    unlit.specular_probe_lights = 64;
+    unlit.specular_lamp_samples = 64;
+    const ibl::CompositeResult shiny = composite(unlit);
+    double added = 0.0;
+    for (std::size_t i = 0; i < a.object.pixel_count() * 3; ++i) added += shiny.object.data()[i] - a.object.data()[i];
+    EXPECT_GT(added, 0.0);
+}
+
+TEST(CompositorLampColour, ComesOnlyFromWhereTheCameraSeesTheLightPart) {
+    // The base lamp's shade hides part of its bulb from the camera. A local image whose every
+    // pixel differs tells which pixels the colour came from.
+    ibl::CompositeJob job = base_job(true, false, false);
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x)
+            for (int c = 0; c < 3; ++c) job.local.pixel(x, y)[c] = float(0.1 + 0.01 * x + 0.001 * y);
+    // The samples: the bulb's corners and triangle centres, hidden where the ray from the camera
+    // crosses the shade's square (y = 1.55, half-size 0.15 around (-1.2, 0)).
+    const ibl::Mesh& bulb = job.lamps[0].model.meshes[0];
+    std::vector<dvec3> points;
+    for (const auto& p : bulb.positions) points.push_back(dvec3(p) + dvec3(-1.2, 0, 0));
+    for (std::size_t t = 0; t < bulb.indices.size(); t += 3)
+        points.push_back((dvec3(bulb.positions[bulb.indices[t]]) + dvec3(bulb.positions[bulb.indices[t + 1]]) +
+                          dvec3(bulb.positions[bulb.indices[t + 2]])) / 3.0 + dvec3(-1.2, 0, 0));
+    const dvec3 camera = job.camera.position;
+    double visible_sum = 0.0, all_sum = 0.0;
+    int visible = 0;
+    for (const dvec3& p : points) {
+        const auto [x, y] = pixel_of(job, p);
+        const double value = job.local.pixel(x, y)[1];
+        all_sum += value;
+        const dvec3 q = camera + (p - camera) * ((camera.y - 1.55) / (camera.y - p.y));
+        if (std::abs(q.x + 1.2) <= 0.15 && std::abs(q.z) <= 0.15) continue;
+        visible_sum += value;
+        ++visible;
+    }
+    ASSERT_GT(visible, 0);
+    ASSERT_LT(visible, int(points.size()));  // Some hidden: the test tells the two apart.
+    const ibl::CompositeResult r = composite(job);
+    EXPECT_NEAR(r.lamp_rgb[0].g, visible_sum / visible, 1e-6) << "all samples: " << all_sum / points.size();
+
+    // A shade that hides the whole bulb: a warning naming the lamp, and the colour of the pixels
+    // the bulb projects to (the shade's, in a photograph).
+    job.lamps[0].model.meshes[1].positions = {glm::vec3(-1, 1.55, -1), glm::vec3(1, 1.55, -1), glm::vec3(1, 1.55, 1),
+                                              glm::vec3(-1, 1.55, 1)};
+    job.name = "job.json";
+    ibl::test::CapturedWarnings warnings;
+    const ibl::CompositeResult hidden = composite(job);
+    EXPECT_TRUE(warnings.any_containing("job.json: lamps[0]: the camera sees none of the light part of lamp"));
+    EXPECT_NEAR(hidden.lamp_rgb[0].g, all_sum / points.size(), 1e-6);
+}
+
+TEST(CompositorProgress, ReportsEveryStageUpToOneAndCancelsByThrowing) {
+    ibl::CompositeJob job = base_job(true, true, true);
+    job.near_weight.reset();  // "auto": two calibration solves as well.
+    std::vector<std::pair<std::string, double>> calls;
+    composite(job, [&](const std::string& stage, double fraction) { calls.emplace_back(stage, fraction); });
+    ASSERT_GE(calls.size(), 5u);
+    for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i].second, calls[i - 1].second) << i;
+    EXPECT_EQ(calls.back(), (std::pair<std::string, double>{"done", 1.0}));
+    std::vector<std::string> stages;
+    for (const auto& [stage, fraction] : calls)
+        if (stages.empty() || stages.back() != stage) stages.push_back(stage);
+    EXPECT_EQ(stages, (std::vector<std::string>{"calibration solve", "calibration (near light) solve", "with-objects solve",
+                                                "without-objects solve", "shading", "done"}));
+
+    // A callback that throws stops the composite with its exception.
+    struct Cancelled {};
+    EXPECT_THROW(composite(job, [](const std::string& stage, double) {
+                     if (stage == "shading") throw Cancelled{};
+                 }),
+                 Cancelled);
+}
+
+TEST(CompositorOutput, AFailedExrWriteLeavesNoPartialFile) {
+    const auto dir = std::filesystem::temp_directory_path() / "ibl_test_composite_exr";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    auto layers = [](int size, unsigned seed) {
+        ibl::CompositeResult r;
+        for (ibl::Image* image : {&r.composite, &r.e2_with, &r.e2_without, &r.object}) *image = ibl::Image(size, size, 3);
+        r.mask = ibl::Image(size, size, 1);
+        // Noise does not compress: the file is about its raw size.
+        for (ibl::Image* image : {&r.composite, &r.mask, &r.e2_with, &r.e2_without, &r.object})
+            for (std::size_t i = 0; i < image->pixel_count() * std::size_t(image->channels()); ++i)
+                image->data()[i] = float((seed = seed * 1664525u + 1013904223u) >> 8) / float(1 << 24);
+        return r;
+    };
+    const auto path = dir / "composite.exr";
+    ibl::write_composite_exr(layers(8, 1), path);
+    std::ifstream before_file(path, std::ios::binary);
+    const std::string before((std::istreambuf_iterator<char>(before_file)), {});
+    ASSERT_GT(before.size(), 0u);
+
+    // Writes beyond 64 KiB fail (EFBIG): the 3.4 MB composite fails half-written.
+    {
+        FileSizeLimit limit(64 * 1024);
+        const std::string error = ibl::test::error_of([&] { ibl::write_composite_exr(layers(256, 2), path); });
+        EXPECT_NE(error.find(path.string() + ": cannot write the composite EXR"), std::string::npos) << error;
+        const std::string fresh = ibl::test::error_of([&] { ibl::write_composite_exr(layers(256, 3), dir / "new.exr"); });
+        EXPECT_FALSE(fresh.empty());
+    }
+    // The old file is there whole, the new one not at all, and no temporary is left behind.
+    std::ifstream after_file(path, std::ios::binary);
+    const std::string after((std::istreambuf_iterator<char>(after_file)), {});
+    EXPECT_EQ(after, before);
+    EXPECT_FALSE(std::filesystem::exists(dir / "new.exr"));
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{"composite.exr"});
     std::filesystem::remove_all(dir);
 }
 

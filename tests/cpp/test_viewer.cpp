@@ -1,9 +1,6 @@
 // The GLFW viewer, driven without a person: a few frames under a virtual X server started here,
 // keys typed from a script, the window's last frame written as a PNG and checked (written under
 // /tmp/ibl_test_<name>/ for a person to look at). And the error when there is no display at all.
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/lsan_interface.h>
-#endif
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -25,104 +22,20 @@
 #include "ibl/log.hpp"
 #include "ibl/viewer.hpp"
 #include "test_data.hpp"
+#include "virtual_display.hpp"
 
 namespace {
 
-bool in_ci() {
-    const char* ci = std::getenv("CI");
-    return ci && std::string(ci) == "true";
-}
+using ibl::test::read_line;
 
-/// Reads one line from `fd` within `seconds`; empty on timeout or end of file.
-std::string read_line(int fd, int seconds) {
-    std::string line;
-    pollfd p{fd, POLLIN, 0};
-    while (poll(&p, 1, seconds * 1000) > 0) {
-        char c = 0;
-        if (read(fd, &c, 1) != 1 || c == '\n') break;
-        line += c;
-    }
-    return line;
-}
-
-/// An Xvfb server of the tests' own, so windows neither appear on a person's screen nor get
-/// covered by other windows (which would spoil the read-back). `-displayfd` makes Xvfb pick a free
-/// display number itself and tell it, so parallel test runs do not race for one; `-noreset` keeps
-/// it from resetting (and refusing connections a moment) each time the last window closes.
-class VirtualDisplay {
-public:
-    static std::optional<VirtualDisplay> start() {
-        if (std::system("command -v Xvfb >/dev/null 2>&1") != 0) return std::nullopt;
-        int fds[2];
-        if (pipe(fds) != 0) return std::nullopt;
-        const pid_t pid = fork();
-        if (pid == 0) {
-            close(fds[0]);
-            const int null = open("/dev/null", O_RDWR);
-            dup2(null, STDOUT_FILENO);
-            dup2(null, STDERR_FILENO);
-            const std::string fd = std::to_string(fds[1]);
-            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset",
-                   static_cast<char*>(nullptr));
-            _exit(127);
-        }
-        close(fds[1]);
-        const std::string number = pid > 0 ? read_line(fds[0], 30) : std::string();
-        close(fds[0]);
-        VirtualDisplay display;
-        display.pid_ = pid;
-        display.name_ = number.empty() ? std::string() : ":" + number;
-        return display;
-    }
-    VirtualDisplay() = default;
-    VirtualDisplay(VirtualDisplay&& o) noexcept : pid_(std::exchange(o.pid_, -1)), name_(std::move(o.name_)) {}
-    ~VirtualDisplay() {
-        if (pid_ > 0) {
-            kill(pid_, SIGTERM);
-            waitpid(pid_, nullptr, 0);
-        }
-    }
-    const std::string& name() const noexcept { return name_; }  ///< ":N", empty when it failed
-
-private:
-    pid_t pid_ = -1;
-    std::string name_;
-};
-
-class ViewerTest : public ::testing::Test {
+class ViewerTest : public ibl::test::VirtualDisplayTest {
 protected:
-#if defined(__SANITIZE_ADDRESS__)
-    // Xlib's client libraries (under GLFW) keep a few blocks until exit, and without frame
-    // pointers their stacks cannot be matched by a suppression: LeakSanitizer ignores what these
-    // tests allocate. The renderer's own GL resources are RAII and checked by its tests.
-    __lsan::ScopedDisabler ignore_x11_allocations_;
-#endif
-    static void SetUpTestSuite() {
-        server_ = new std::optional<VirtualDisplay>(VirtualDisplay::start());
-        if (*server_ && !(*server_)->name().empty()) setenv("DISPLAY", (*server_)->name().c_str(), 1);
-    }
-    static void TearDownTestSuite() {
-        delete server_;
-        server_ = nullptr;
-    }
-    void SetUp() override {
-        if (*server_) {
-            ASSERT_FALSE((*server_)->name().empty()) << "Xvfb is installed but did not start";
-            return;
-        }
-        if (in_ci()) FAIL() << "Xvfb missing in CI";
-        GTEST_SKIP() << "Xvfb missing";
-    }
-
     static ibl::Probe sky() {
         ibl::SkyOptions o;
         o.width = 256;
         return ibl::make_sky_probe(o);
     }
-
-    static std::optional<VirtualDisplay>* server_;
 };
-std::optional<VirtualDisplay>* ViewerTest::server_ = nullptr;
 
 /// Mean display value (linearised from the PNG's sRGB) over rows [top, bottom), one channel or all.
 double mean_rows(const ibl::Image& image, int top, int bottom, int channel = -1) {

@@ -1,4 +1,5 @@
-"""`python -m ibl composite` end to end: the example job, its outputs, and a bad job naming its field."""
+"""`python -m ibl composite` end to end: the example job, its outputs, a bad job naming its field, and
+the progress a composite reports (to a Python callable and on the command's stderr)."""
 
 import json
 import pathlib
@@ -6,6 +7,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import ibl
 
@@ -39,3 +41,62 @@ def test_a_bad_job_names_its_field(tmp_path, run_cli):
     assert result.returncode == 2
     assert "job.json: camera.image_size" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def small_job(folder: pathlib.Path) -> pathlib.Path:
+    """A quick job: a 0.4 m box on a grey floor under a uniform sky, 64x48 pixels."""
+    ibl.write_image(ibl.Image.from_array(np.full((48, 64, 3), 0.2, np.float32)), folder / "local.exr")
+    ibl.write_image(ibl.Image.from_array(np.full((16, 32, 3), 0.05, np.float32)), folder / "sky.exr")
+    corners = [(x, y, z) for x in (-0.2, 0.2) for y in (0.0, 0.4) for z in (-0.2, 0.2)]
+    faces = ["1 2 4 3", "5 7 8 6", "1 5 6 2", "3 4 8 7", "1 3 7 5", "2 6 8 4"]  # Outwards.
+    (folder / "box.obj").write_text("".join(f"v {x} {y} {z}\n" for x, y, z in corners) +
+                                    "".join(f"f {f}\n" for f in faces))
+    job = {"local_image": "local.exr",
+           "camera": {"position": [0, 2.5, 3.5], "target": [0, 0.3, 0], "vertical_fov_degrees": 45},
+           "distant": {"image": "sky.exr", "layout": "latlong"},
+           "objects": [{"model": "box.obj"}],
+           "floor": {"albedo": [0.5, 0.5, 0.5]},
+           "radiosity": {"patch_size": 0.3}, "supersampling": 1}
+    (folder / "job.json").write_text(json.dumps(job))
+    return folder / "job.json"
+
+
+def test_progress_reaches_one_without_going_back(tmp_path):
+    calls = []
+    ibl.composite_job(small_job(tmp_path), progress=lambda stage, fraction: calls.append((stage, fraction)))
+    fractions = [fraction for _, fraction in calls]
+    assert fractions == sorted(fractions)
+    assert calls[-1] == ("done", 1.0)
+    stages = list(dict.fromkeys(stage for stage, _ in calls))
+    assert stages == ["with-objects solve", "without-objects solve", "shading", "done"]
+
+
+def test_an_exception_in_the_progress_callable_stops_the_composite(tmp_path):
+    job = small_job(tmp_path)
+
+    def cancel(stage, fraction):
+        if stage == "shading":
+            raise KeyboardInterrupt  # What Ctrl-C raises in the callable.
+
+    with pytest.raises(KeyboardInterrupt):
+        ibl.composite_job(job, png=tmp_path / "out.png", progress=cancel)
+    assert not (tmp_path / "out.png").exists()
+    with pytest.raises(TypeError, match="progress: expected a callable"):
+        ibl.composite_job(job, progress=42)
+    # The module is still fine afterwards.
+    assert ibl.composite_job(job)["layers"]["mask"].width == 64
+
+
+def test_the_command_shows_progress_unless_quiet(tmp_path, run_cli):
+    job = small_job(tmp_path)
+    shown = run_cli("composite", job, "--out", tmp_path / "out.png")
+    assert shown.returncode == 0, shown.stderr
+    # Not a terminal: a plain line a stage, the last one done.
+    lines = [line for line in shown.stderr.splitlines() if "%" in line]
+    assert [line.split("% ", 1)[1] for line in lines] == ["with-objects solve", "without-objects solve", "shading", "done"]
+    assert lines[-1] == "100% done"
+    assert "\r" not in shown.stderr
+    quiet = run_cli("composite", job, "--out", tmp_path / "out.png", "--quiet")
+    assert quiet.returncode == 0, quiet.stderr
+    assert quiet.stderr == ""
+    assert "weights: near" in quiet.stdout

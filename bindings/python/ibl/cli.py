@@ -9,6 +9,7 @@ Commands:
   tonemap   tone map an HDR image to a display image (PNG, JPEG, TIFF)
   view      look at a model lit by probes in a window (orbit, pan, zoom; keys switch probe and lights)
   composite put virtual objects into an HDR photograph lit by a probe and near lamps (a job file)
+  calibrate align a job's camera with its photograph in a window, or solve it from 2D-3D point pairs
 
 Directions are world vectors (right-handed, +Y up). Azimuth is measured about +Y from -Z (the
 centre of a lat-long probe) towards +X, elevation from the horizon towards +Y, both in degrees.
@@ -633,6 +634,34 @@ def cmd_view(args: argparse.Namespace) -> int:
 # --- composite -------------------------------------------------------------------------------------
 
 
+class ProgressLine:
+    """A long run's progress on stderr: on a terminal one line rewritten in place, elsewhere (a log,
+    a pipe) a plain line as each stage starts, so the log stays short."""
+
+    def __init__(self, stream=None) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = self.stream.isatty()
+        self.stage = None
+        self.open_line = False
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        if self.tty:
+            # \r returns to the line's start, ESC [K clears what a longer line left.
+            self.stream.write(f"\r{fraction:6.1%} {stage}\x1b[K")
+            self.stream.flush()
+            self.open_line = True
+        elif stage != self.stage:
+            print(f"{fraction:4.0%} {stage}", file=self.stream, flush=True)
+        self.stage = stage
+
+    def end_line(self) -> None:
+        """Ends the rewritten line, so what comes next (a warning, the results) starts its own."""
+        if self.open_line:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.open_line = False
+
+
 def cmd_composite(args: argparse.Namespace) -> int:
     """Puts virtual objects into a real HDR photograph lit by a distant probe and near lamps (the
     second paper; the job file's fields are in docs/compositing.md)."""
@@ -640,18 +669,78 @@ def cmd_composite(args: argparse.Namespace) -> int:
         check_output(args.out, DISPLAY_EXTENSIONS, "--out")
     if args.exr:
         check_output(args.exr, (".exr",), "--exr")
-    stage(f"compositing {args.job}")
+    progress = None if args.quiet else ProgressLine()
+    if progress:
+        stage(f"compositing {args.job}")
     started = time.perf_counter()
-    facts = ibl.composite_job(args.job, png=args.out, exr=args.exr)
+    show = warnings.showwarning
+
+    def show_on_own_line(*warning, **where) -> None:
+        if progress:
+            progress.end_line()
+        show(*warning, **where)
+
+    warnings.showwarning = show_on_own_line
+    try:
+        facts = ibl.composite_job(args.job, png=args.out, exr=args.exr, progress=progress)
+    finally:
+        warnings.showwarning = show
+        if progress:
+            progress.end_line()
     albedo = format_rgb(facts["floor_albedo"]) + (" (estimated)" if facts["floor_albedo_estimated"] else "")
     print(f"weights: near {facts['near_weight']:.4g}, distant {facts['distant_weight']:.4g}")
     print(f"floor albedo: {albedo}")
+    if "camera_fit" in facts:
+        print_camera_fit(facts["camera_fit"])
+    for i, rgb in enumerate(facts["lamp_rgb"]):
+        print(f"lamps[{i}] colour in the photograph: {format_rgb(rgb)}")
     for name in ("with", "without"):
         r = facts[name]
         state = "converged" if r["converged"] else "NOT converged"
         print(f"radiosity {name} objects: {r['patches']} patches, {r['steps']} steps, unshot "
               f"{r['unshot_share']:.2e} ({state}), {r['seconds']:.2f} s")
     print(f"done in {time.perf_counter() - started:.2f} s: " + ", ".join(p for p in (args.out, args.exr) if p))
+    return 0
+
+
+# --- calibrate -------------------------------------------------------------------------------------
+
+
+def print_camera_fit(fit: ibl.CameraFit) -> None:
+    print(f"camera against {len(fit.pairs)} points: RMS {fit.rms_px:.2f} px, worst {fit.worst_px:.2f} px "
+          f"(points[{fit.worst}])")
+
+
+def print_camera(camera: ibl.Camera) -> None:
+    print(f"position {format_vector(camera.position, 4)}, target {format_vector(camera.target, 4)}, "
+          f"up {format_vector(camera.up, 4)}, vertical fov {camera.vertical_fov_degrees:.3f} degrees")
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """Aligns a compositing job's camera with its photograph (docs/compositing.md, "Calibration"): a
+    window shows the floor, lamps (light parts orange), objects and point pairs over the local image
+    from the job's camera; keys nudge the camera and Enter saves it into the job. With --solve-only,
+    prints the camera solved from the job's camera.points without a window."""
+    if args.solve_only:
+        camera, fit = ibl.load_job_camera(args.job)
+        if fit is None:
+            raise ibl.Error(f"{os.path.basename(args.job)}: camera.points: missing (--solve-only solves the camera "
+                            "from 2D-3D point pairs)")
+        print_camera_fit(fit)
+        print_camera(camera)
+        return 0
+    width, height = parse_size(args.size) if args.size else (0, 0)
+    if args.screenshot:
+        check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+    print(ibl.calibration_viewer_help(), flush=True)
+    summary = ibl.run_calibration_viewer(args.job, width=width, height=height, frames=args.frames,
+                                         screenshot=args.screenshot, keys=args.keys.replace("\\n", "\n"))
+    print(f"{summary.frames} frames; {summary.title}")
+    print_camera(summary.camera)
+    if summary.saved:
+        print(f"saved the camera into {args.job}")
+    if args.screenshot:
+        print(f"wrote {args.screenshot}")
     return 0
 
 
@@ -816,7 +905,21 @@ def build_parser() -> argparse.ArgumentParser:
     composite.add_argument("--out", metavar="FILE", help="tone-mapped composite (.png, .jpg, .tif)")
     composite.add_argument("--exr", metavar="FILE",
                            help="layered EXR: composite, mask, e2_with, e2_without, object")
+    composite.add_argument("--quiet", action="store_true",
+                           help="no progress on stderr (one updating line on a terminal, a line a stage otherwise)")
     composite.set_defaults(run=cmd_composite)
+
+    calibrate = commands.add_parser("calibrate", help="align a job's camera with its photograph (window or points)",
+                                    description=cmd_calibrate.__doc__)
+    calibrate.add_argument("job", metavar="JOB", help="job file (.json), see docs/compositing.md")
+    calibrate.add_argument("--solve-only", action="store_true",
+                           help="print the camera solved from camera.points and its reprojection error; no window")
+    calibrate.add_argument("--size", metavar="WxH", help="window size (default: the local image's, fitted to 1600x900)")
+    calibrate.add_argument("--frames", type=positive_int, default=0, metavar="N", help="close after N frames")
+    calibrate.add_argument("--screenshot", metavar="FILE", help="write the last frame as shown (.png, .jpg, .tif)")
+    calibrate.add_argument("--keys", default="", metavar="KEYS",
+                           help="keys typed one after each frame, e.g. 'dd\\n' (\\n is Enter: save); for scripted runs")
+    calibrate.set_defaults(run=cmd_calibrate)
     return parser
 
 

@@ -5,6 +5,7 @@
 // "Rendering Synthetic Objects into Real Scenes": the photograph times the ratio of the light
 // with and without the object).
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "ibl/camera.hpp"
+#include "ibl/camera_calibration.hpp"
 #include "ibl/export.hpp"
 #include "ibl/image.hpp"
 #include "ibl/probe.hpp"
@@ -48,9 +50,13 @@ struct CompositeLamp {
     Placement placement;
     std::vector<std::string> light_materials;
     std::vector<std::string> light_objects;
+
+    /// Is the mesh (one of model.meshes) a light part: its material is named in light_materials,
+    /// or it or a node above it in light_objects?
+    IBL_API bool is_light_part(const Mesh& mesh) const;
 };
 
-/// The real floor: a horizontal square, front side up, meshed into cells of the patch size.
+/// The real floor: a horizontal square, front side up, split into patches of the patch size.
 struct CompositeFloor {
     double height = 0.0;
     glm::dvec2 center{0.0};  ///< x, z.
@@ -68,6 +74,9 @@ struct CompositeJob {
     Camera camera;
     /// The size the camera was calibrated for; when set, it must equal the local image's.
     std::optional<glm::ivec2> image_size;
+    /// When the job gives camera.points: the camera solved from them (or, with camera.solve false,
+    /// the given camera checked against them) and its reprojection errors. `camera` is its camera.
+    std::optional<CameraFit> camera_fit;
     std::optional<Probe> distant;  ///< The distant image; empty: no distant light.
     /// Centre of the distant hemisphere; empty: the floor's centre, on the floor.
     std::optional<glm::dvec3> probe_position;
@@ -83,6 +92,11 @@ struct CompositeJob {
     int hemisphere_subdivision = 3;   ///< DistantHemisphereOptions::subdivision.
     /// Rays per pixel along each axis for the object mask's coverage (supersampling² a pixel).
     int supersampling = 3;
+    /// Blinn-Phong highlights on the objects (docs/compositing.md): the distant probe's lights
+    /// (median cut, a power of two; 0: none) and about this many points on each lamp's light part
+    /// (0: none).
+    int specular_probe_lights = 64;
+    int specular_lamp_samples = 64;
 };
 
 /// Reads a job file (JSON; docs/compositing.md gives its fields) and the images and models it
@@ -101,19 +115,32 @@ struct CompositeResult {
     double distant_weight = 0.0;
     glm::dvec3 floor_albedo{0.0}; ///< The floor albedo used.
     bool floor_albedo_estimated = false;
+    /// Per lamp: the local image's mean RGB where the camera sees its light part (its E1 is
+    /// near_weight × π × this).
+    std::vector<glm::dvec3> lamp_rgb;
     RadiosityReport with, without;
 };
 
+/// Receives a composite's progress on the calling thread: the stage under way ("calibration
+/// solve" and "calibration (near light) solve" when a weight or the albedo is "auto",
+/// "with-objects solve", "without-objects solve", "shading", last "done") and the share of the
+/// whole composite done, which never decreases and ends at 1. An exception it throws stops the
+/// composite and leaves composite() with it (a way to cancel).
+using CompositeProgress = std::function<void(const std::string& stage, double fraction)>;
+
 /// Builds the radiosity scene (floor, lamps, objects, distant hemisphere), solves it with and
-/// without the objects and composes. Objects are shaded diffuse only: radiance B / π from the
-/// solved radiosity where the pixel's rays meet them. Throws ibl::Error naming the job field for a
+/// without the objects and composes. Objects are shaded from the solved light: diffuse radiance
+/// B / π where the pixel's rays meet them, plus Blinn-Phong specular from the lamps' light parts
+/// and the distant probe's lights, with shadow rays. Throws ibl::Error naming the job field for a
 /// local image whose size is not image_size, a camera that sees no floor, an object that reaches
 /// below the floor, a lamp without a light part or whose light part is outside the image, and
-/// weights that cannot be chosen.
-IBL_API CompositeResult composite(const CompositeJob& job);
+/// weights that cannot be chosen; warns naming lamps[i] when the camera sees none of a lamp's
+/// light part.
+IBL_API CompositeResult composite(const CompositeJob& job, const CompositeProgress& progress = {});
 
 /// Writes the layers as one EXR of channels composite.R/G/B, mask.Y, e2_with.R/G/B,
-/// e2_without.R/G/B, object.R/G/B (float). Throws ibl::Error naming the file.
+/// e2_without.R/G/B, object.R/G/B (float), to a temporary name beside the target renamed over it,
+/// so the file appears whole or not at all. Throws ibl::Error naming the file.
 IBL_API void write_composite_exr(const CompositeResult& result, const std::filesystem::path& path);
 
 }  // namespace ibl

@@ -1,6 +1,8 @@
 #pragma once
 // The whole public API of libibl.
+#include "ibl/calibration_viewer.hpp"
 #include "ibl/camera.hpp"
+#include "ibl/camera_calibration.hpp"
 #include "ibl/color.hpp"
 #include "ibl/compositor.hpp"
 #include "ibl/demo_scene.hpp"

@@ -1,0 +1,18 @@
+#pragma once
+// Internal: the one way libibl writes an image file (write_image, write_composite_exr), so every
+// writer replaces its target whole or not at all.
+#include <filesystem>
+#include <string>
+
+#include <OpenImageIO/imageio.h>
+
+namespace ibl::detail {
+
+/// Writes float pixels laid out as `spec` says (interleaved channels, row 0 at the top) with the
+/// writer for `path`'s extension to a temporary name beside `path`, then renames it over the
+/// target: a reader sees the old file or the whole new one, never a partial one, and a failure
+/// removes the temporary. Throws ibl::Error "<path>: <what>: <reason>".
+void write_image_file(const std::filesystem::path& path, const OIIO::ImageSpec& spec, const float* pixels,
+                      const std::string& what);
+
+}  // namespace ibl::detail
