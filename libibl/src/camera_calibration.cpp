@@ -324,6 +324,43 @@ std::optional<Pose> plane_start(const std::vector<dvec2>& q, const std::vector<d
     return pose;
 }
 
+/// Cameras round the points' centroid looking at it from the 14 directions of a cube's faces and
+/// corners (up +Y, or +Z looking along Y), for lenses of 15° to 100°, each at the distance at
+/// which the points' world extent spans their pixel extent.
+std::vector<Pose> surrounding_starts(const std::vector<dvec2>& q, const std::vector<dvec3>& world, const dvec3& centroid,
+                                     glm::ivec2 size) {
+    dvec2 pixel_centroid(0.0);
+    for (const auto& p : q) pixel_centroid += p / double(q.size());
+    double pixel_extent = 0.0;
+    for (const auto& p : q) pixel_extent = std::max(pixel_extent, glm::length(p - pixel_centroid));
+    double world_extent = 0.0;
+    for (const auto& w : world) world_extent = std::max(world_extent, glm::length(w - centroid));
+    if (!(pixel_extent > 0.0) || !(world_extent > 0.0)) return {};
+    std::vector<dvec3> directions;
+    for (int axis = 0; axis < 3; ++axis)
+        for (const double sign : {-1.0, 1.0}) {
+            dvec3 d(0.0);
+            d[axis] = sign;
+            directions.push_back(d);
+        }
+    for (const double x : {-1.0, 1.0})
+        for (const double y : {-1.0, 1.0})
+            for (const double z : {-1.0, 1.0}) directions.push_back(glm::normalize(dvec3(x, y, z)));
+    std::vector<Pose> starts;
+    for (const double fov : {15.0, 25.0, 35.0, 50.0, 65.0, 80.0, 100.0}) {
+        Camera camera;
+        camera.vertical_fov_degrees = fov;
+        const double distance = world_extent * focal_of(camera, size) / pixel_extent;
+        for (const dvec3& d : directions) {
+            camera.position = centroid + d * distance;
+            camera.target = centroid;
+            camera.up = std::abs(d.y) > 0.99 ? dvec3(0.0, 0.0, -d.y) : dvec3(0.0, 1.0, 0.0);
+            starts.push_back(pose_of(camera, size));
+        }
+    }
+    return starts;
+}
+
 /// The largest subset of at least four world points on one plane (within `tolerance`), found by
 /// trying the planes through every triple of the first points: floor markers are usually most of
 /// a user's pairs. Empty when no four points are coplanar.
@@ -560,6 +597,13 @@ CameraFit solve_camera(const std::vector<PointPair>& pairs, glm::ivec2 size, con
     }
 
     std::vector<Pose> starts;
+    // A plane seen face-on (its homography gives no focal length) is fitted as well by any lens at
+    // a matching distance: an error when the pairs fit a camera at all, unless a start gives the lens.
+    bool focal_unknown = false;
+    auto face_on = [] {
+        return Error("points: the world points all lie on one plane seen (nearly) face-on, where the focal length "
+                     "cannot be told from the distance; add points off the plane or give vertical_fov_degrees");
+    };
     const std::optional<Plane> plane = largest_plane(world, 1e-3 * extent);
     const bool coplanar = plane && plane->members.size() == pairs.size();
     if (plane) {
@@ -570,9 +614,7 @@ CameraFit solve_camera(const std::vector<PointPair>& pairs, glm::ivec2 size, con
             pw.push_back(world[m]);
         }
         if (auto pose = plane_start(pq, pw, plane->origin, plane->e1, plane->e2)) starts.push_back(*pose);
-        else if (coplanar)
-            throw Error("points: the world points all lie on one plane seen (nearly) face-on, where the focal length "
-                        "cannot be told from the distance; add points off the plane or give vertical_fov_degrees");
+        else focal_unknown = coplanar;
     }
     if (!coplanar)
         if (auto pose = dlt_start(q, world)) starts.push_back(*pose);
@@ -585,7 +627,7 @@ CameraFit solve_camera(const std::vector<PointPair>& pairs, glm::ivec2 size, con
     std::optional<std::size_t> behind;
     double behind_cost = std::numeric_limits<double>::infinity();
     std::vector<double> r;
-    for (const Pose& s : starts) {
+    auto consider = [&](const Pose& s) {
         if (!residuals(s, q, world, r)) {
             const double cost = projective_cost(s, q, world);
             if (cost < behind_cost) {
@@ -593,14 +635,22 @@ CameraFit solve_camera(const std::vector<PointPair>& pairs, glm::ivec2 size, con
                 for (std::size_t i = world.size(); i-- > 0;)
                     if (!(depth(s, world[i]) > 0.0)) behind = i;
             }
-            continue;
+            return;
         }
         const Pose refined = refine(s, q, world, extent);
         if (residuals(refined, q, world, r) && sum_of_squares(r) < best_cost) {
             best_cost = sum_of_squares(r);
             best = refined;
         }
-    }
+    };
+    for (const Pose& s : starts) consider(s);
+    // Few, noisy or nearly coplanar points give poor linear estimates, and refinement from a poor
+    // start can settle in a telephoto minimum. Once a linear start has fitted all points in front
+    // of the camera (else its point behind is the error to report), or where the plane gave no
+    // lens, cameras looking at the points from around them, for a range of lenses, start
+    // refinements too.
+    if (best || focal_unknown)
+        for (const Pose& s : surrounding_starts(q, world, centroid, size)) consider(s);
     if (!best) {
         if (behind)
             throw Error(point_field(*behind) + ".world: lies behind the camera that fits the points best (a pixel "
@@ -609,7 +659,17 @@ CameraFit solve_camera(const std::vector<PointPair>& pairs, glm::ivec2 size, con
     }
     double mean_depth = 0.0;
     for (const auto& w : world) mean_depth += depth(*best, w);
-    return evaluate_camera(camera_of(*best, size, mean_depth / double(world.size())), pairs, size);
+    const CameraFit fit = evaluate_camera(camera_of(*best, size, mean_depth / double(world.size())), pairs, size);
+    // A fit off by a twentieth of the image is no camera of these points: some pixel is paired
+    // with the wrong world point, or the world points are wrong.
+    if (!(fit.rms_px <= 0.05 * glm::length(dvec2(size)))) {
+        std::ostringstream problem;
+        problem << "no pinhole camera fits these pairs (RMS " << fit.rms_px << " px); the worst is " << point_field(fit.worst)
+                << ": check that each pixel shows its world point";
+        throw Error("points: " + problem.str());
+    }
+    if (focal_unknown && !start) throw face_on();
+    return fit;
 }
 
 }  // namespace ibl

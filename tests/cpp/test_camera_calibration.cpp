@@ -1,6 +1,7 @@
 // The camera solved from 2D–3D point pairs (camera_calibration.hpp): a known camera projects
 // points, the solve gives it back; 0.5 px of noise gives an RMS of about 0.5 px; floor markers
 // alone, or with one point off the floor, work; bad input names its point.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -225,3 +226,51 @@ TEST(CameraCalibration, BadInputNamesThePoint) {
 }
 
 }  // namespace
+
+// Six points on a guest book (examples/composite_desk.py): four on the desk (three of them on one
+// line), two on a page 5 mm above it, small and far in a tall photograph. The linear estimates
+// from so flat a set are poor, and with clicks 0.7 px off refinement from them alone lands at a
+// 0.3° telephoto lens in 3 of 10 trials; the solve still finds the camera without a start.
+TEST(CameraCalibration, NearlyCoplanarBookPointsNeedNoStart) {
+    const glm::ivec2 size(644, 874);
+    ibl::Camera truth;
+    truth.position = dvec3(-0.38, 0.55, 1.53);
+    truth.target = dvec3(0.2, 0.0, 0.05);
+    truth.vertical_fov_degrees = 32.6;
+    const std::vector<dvec3> world = {{0, 0, 0},         {0, 0, 0.18},           {0.45, 0, 0.18},
+                                      {0.225, 0, 0.18},  {0.447, 0.005, 0.177}, {0.447, 0.005, 0.003}};
+    std::vector<ibl::PointPair> pairs;
+    for (const dvec3& w : world) pairs.push_back({*ibl::project_to_pixel(truth, size, w), w});
+    const ibl::CameraFit exact = ibl::solve_camera(pairs, size);
+    EXPECT_LT(exact.rms_px, 1e-3);
+    expect_same_camera(exact.camera, truth, 1e-3, 1e-3, 1e-3);
+    for (unsigned seed = 0; seed < 10; ++seed) {
+        std::mt19937 rng(seed);
+        std::normal_distribution<double> noise(0.0, 0.7);
+        std::vector<ibl::PointPair> clicked = pairs;
+        for (auto& p : clicked) p.pixel += dvec2(noise(rng), noise(rng));
+        const ibl::CameraFit fit = ibl::solve_camera(clicked, size);
+        EXPECT_LT(fit.rms_px, 1.5) << "seed " << seed;
+        EXPECT_NEAR(fit.camera.vertical_fov_degrees, truth.vertical_fov_degrees, 4.0) << "seed " << seed;
+    }
+}
+
+// Pairs that no camera explains (pixels shuffled among floor markers) are an error naming the
+// points, not a fit thousands of pixels off; one mistyped point is the fit's worst.
+TEST(CameraCalibration, PairsNoCameraFitsAreAnError) {
+    std::vector<ibl::PointPair> pairs = pairs_for(known_camera(), floor_grid());
+    std::mt19937 rng(3);
+    std::vector<dvec2> pixels;
+    for (const auto& p : pairs) pixels.push_back(p.pixel);
+    std::shuffle(pixels.begin(), pixels.end(), rng);
+    std::vector<ibl::PointPair> shuffled = pairs;
+    for (std::size_t i = 0; i < pairs.size(); ++i) shuffled[i].pixel = pixels[i];
+    const std::string error = ibl::test::error_of([&] { ibl::solve_camera(shuffled, kSize); });
+    EXPECT_EQ(error.rfind("points", 0), 0u) << error;
+    EXPECT_EQ(error.find("face-on"), std::string::npos) << error;
+
+    pairs[5].world += dvec3(0.3, 0.0, -0.2);
+    const ibl::CameraFit fit = ibl::solve_camera(pairs, kSize);
+    EXPECT_EQ(fit.worst, 5u);
+    EXPECT_GT(fit.worst_px, 2.0 * fit.rms_px);
+}
