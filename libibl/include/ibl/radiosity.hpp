@@ -153,9 +153,10 @@ public:
     /// normals differ by less than 30°, so per-vertex values interpolate without seams there.
     const std::vector<glm::dvec3>& vertices() const noexcept;
 
-    /// F from patch `receiver`'s centroid to every patch (the same estimator and visibility the
-    /// solver uses; 0 for excluded groups and for the receiver itself). Over a closed enclosure the
-    /// values sum to 1.
+    /// F from patch `receiver`'s centroid to every patch, each patch taken as a shooter of its own:
+    /// the exact unoccluded factor times the share of it visibility rays find visible (the
+    /// solver's estimator where a shaft is occupied; 0 for excluded groups and for the receiver
+    /// itself). Over a closed enclosure the values sum to 1.
     std::vector<double> form_factors_from(std::size_t receiver, const std::vector<SurfaceGroup>& exclude = {}) const;
 
     /// The first patch a ray meets (patches of the excluded groups ignored), from either side.
@@ -170,7 +171,8 @@ public:
     std::optional<PatchHit> locate(const glm::dvec3& point, const glm::dvec3& normal,
                                    const std::vector<SurfaceGroup>& exclude = {}) const;
 
-    /// Progressive refinement radiosity to the steady exitance B (the paper's E2).
+    /// Progressive refinement radiosity to the steady exitance B (the paper's E2), shooting from
+    /// shooting patches (groups of up to 8×8 patches) to the patches (docs/radiosity.md).
     RadiositySolution solve(const RadiositySolveOptions& options = {}) const;
 
 private:
