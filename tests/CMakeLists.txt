@@ -13,7 +13,9 @@ if(IBL_SANITIZE)
 else()
   set(IBL_TEST_ENVIRONMENT "")
 endif()
-gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_TEST_ENVIRONMENT}")
+# GLContext.ChildWithoutDriver runs only as the child process of GLContext.NoDriverGivesAClearError.
+gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GLContext.ChildWithoutDriver"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_TEST_ENVIRONMENT}")
 
 if(IBL_BUILD_PYTHON)
   # The Python suite runs against the freshly built package in the build tree.

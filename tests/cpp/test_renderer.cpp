@@ -214,7 +214,8 @@ TEST(GLContext, CreatesAnOpenGL4CoreContext) {
     EXPECT_FALSE(second->description().empty());
 }
 
-// Run only as the child of NoDriverGivesAClearError, in a process whose GLVND finds no EGL vendor.
+// Run only as the child of NoDriverGivesAClearError, in a process whose GLVND finds no EGL vendor
+// (ctest leaves it out: tests/CMakeLists.txt).
 TEST(GLContext, ChildWithoutDriver) {
     if (std::getenv("IBL_TEST_NO_DRIVER_CHILD") == nullptr) GTEST_SKIP() << "runs as NoDriverGivesAClearError's child";
     try {
