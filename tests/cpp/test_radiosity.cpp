@@ -391,14 +391,15 @@ TEST(RadiosityShooting, DirectLightMatchesPerPatchFactors) {
 
 /// Irradiance at x (unit normal n) by Monte Carlo path tracing of the same one-sided Lambertian
 /// scene, independent of the radiosity solver: next-event estimation on the emitters' triangles
-/// (uniform area samples) plus cosine-weighted bounces, Russian roulette after the third.
+/// (uniform area samples; the distant hemisphere is found by the bounce rays instead) plus
+/// cosine-weighted bounces, Russian roulette after the third.
 class PathTracedIrradiance {
 public:
     PathTracedIrradiance(const ibl::RadiosityModel& model, const std::vector<RadiositySurface>& surfaces)
         : model_(model), surfaces_(surfaces) {
         for (const auto& s : surfaces)
             for (std::size_t t = 0; t + 2 < s.indices.size(); t += 3)
-                if (s.emission.g > 0.0) {
+                if (s.group != SurfaceGroup::Hemisphere && s.emission.g > 0.0) {
                     const dvec3 a = s.positions[s.indices[t]], b = s.positions[s.indices[t + 1]], c = s.positions[s.indices[t + 2]];
                     const dvec3 cross = glm::cross(b - a, c - a);
                     emitters_.push_back({a, b - a, c - a, glm::normalize(cross), 0.5 * glm::length(cross), s.emission.g});
@@ -450,8 +451,11 @@ private:
         if (!hit) return 0.0;
         const ibl::RadiosityPatch& p = model_.patches()[hit->patch];
         if (glm::dot(p.normal, dir) >= 0.0) return 0.0;  // Its back: one-sided surfaces send nothing.
+        // The distant hemisphere is met by these rays only (π L = its exitance E1); the other
+        // emitters' light is counted by next-event estimation.
+        if (p.group == SurfaceGroup::Hemisphere) return weight * p.emission.g;
         const double albedo = surfaces_[p.surface].albedo.g;
-        if (albedo <= 0.0) return 0.0;  // Emission is counted by next-event estimation.
+        if (albedo <= 0.0) return 0.0;
         const dvec3 y = x + 1e-6 * n + dir * hit->distance + 1e-6 * p.normal;
         // Radiance leaving y towards x: ρ E(y) / π; times π for the estimator.
         return weight * albedo * (*this)(y, p.normal, 1, rng, depth + 1);
@@ -490,6 +494,28 @@ ibl::Probe uniform_probe(float radiance) {
     ibl::Image image(64, 32, 3);
     for (std::size_t i = 0; i < image.pixel_count() * 3; ++i) image.data()[i] = radiance;
     return ibl::Probe(std::move(image), ibl::ProbeLayout::LatLong);
+}
+
+// The same with a uniform sky (the distant hemisphere) besides the lamp: the box also hides sky
+// from the floor beside it. Measured: within 0.4%, and 2.5% low 7 cm from the box's side.
+TEST(RadiosityPathTraced, FloorUnderSkyAndLampMatchesMonteCarlo) {
+    std::vector<RadiositySurface> surfaces = lamp_scene();
+    surfaces.push_back(ibl::distant_hemisphere(uniform_probe(0.1f)));
+    const ibl::RadiosityModel model(surfaces, 0.05);
+    ibl::RadiositySolveOptions options;
+    options.threshold = 1e-5;
+    const ibl::RadiositySolution solution = model.solve(options);
+    const PathTracedIrradiance traced(model, surfaces);
+    std::mt19937 rng(11);
+    const dvec3 up(0, 1, 0);
+    for (const dvec3& x : {dvec3(-1.2, 0, 0.5), dvec3(-0.35, 0, 0), dvec3(0.35, 0, 0), dvec3(0.7, 0, 0.1),
+                           dvec3(1.3, 0, 0), dvec3(0.0, 0, 0.32), dvec3(-0.4, 0, -1.1)}) {
+        const auto b = solution.radiosity_at(x, up);
+        ASSERT_TRUE(b.has_value());
+        const double reference = 0.5 * traced(x + 1e-6 * up, up, 20000, rng);
+        std::cout << "floor (" << x.x << ", " << x.z << "): radiosity " << b->g << ", path traced " << reference << "\n";
+        EXPECT_NEAR(b->g, reference, 0.03 * reference + 2e-4);
+    }
 }
 
 TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {
