@@ -95,6 +95,39 @@ dvec3 pixel_rgb(const Image& image, int x, int y) {
     return {p[0], p[1], p[2]};
 }
 
+/// The material's diffuse colour texture, or null.
+const Texture* diffuse_texture(const Scene& model, const Material& material) {
+    const int t = material.diffuse_texture;
+    if (t < 0 || std::size_t(t) >= model.textures.size()) return nullptr;
+    const Texture& texture = model.textures[std::size_t(t)];
+    return texture.kind == TextureKind::Color && !texture.image.empty() ? &texture : nullptr;
+}
+
+dvec3 mean_rgb(const Image& image) {
+    dvec3 sum(0.0);
+    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+        const float* p = image.data() + i * std::size_t(image.channels());
+        sum += image.channels() >= 3 ? dvec3(p[0], p[1], p[2]) : dvec3(p[0]);
+    }
+    return sum / double(std::max<std::size_t>(1, image.pixel_count()));
+}
+
+/// Bilinear look-up with repeat wrapping, in the OpenGL convention the meshes use (v = 0 is the
+/// image's bottom row), as the GL renderer samples diffuse textures.
+dvec3 sample_rgb(const Image& image, const glm::dvec2& uv) {
+    const int w = image.width(), h = image.height();
+    const double x = uv.x * w - 0.5, y = (1.0 - uv.y) * h - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    auto texel = [&](double tx, double ty) {
+        const int i = int(((long long)tx % w + w) % w), j = int(((long long)ty % h + h) % h);
+        const float* p = image.pixel(i, j);
+        return image.channels() >= 3 ? dvec3(p[0], p[1], p[2]) : dvec3(p[0]);
+    };
+    const double ax = x - fx, ay = y - fy;
+    return (1 - ay) * ((1 - ax) * texel(fx, fy) + ax * texel(fx + 1, fy)) +
+           ay * ((1 - ax) * texel(fx, fy + 1) + ax * texel(fx + 1, fy + 1));
+}
+
 /// A mesh of a model as a radiosity surface, placed in the world. Albedo from the material's
 /// diffuse colour, kept below 1 so enclosures converge.
 RadiositySurface placed_surface(const Scene& model, const Mesh& mesh, const glm::dmat4& to_world, SurfaceGroup group) {
@@ -104,18 +137,24 @@ RadiositySurface placed_surface(const Scene& model, const Mesh& mesh, const glm:
     s.positions.reserve(mesh.positions.size());
     for (const auto& p : mesh.positions) s.positions.push_back(dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
     s.indices = mesh.indices;
-    const glm::vec3 diffuse =
-        mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size() ? model.materials[mesh.material].diffuse
-                                                                                  : glm::vec3(0.5f);
-    s.albedo = glm::clamp(dvec3(diffuse), 0.0, 0.95);
+    dvec3 diffuse(0.5);
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) {
+        diffuse = dvec3(model.materials[mesh.material].diffuse);
+        // A textured surface reflects its texture's mean colour (times the colour) on the whole.
+        if (const Texture* texture = diffuse_texture(model, model.materials[mesh.material])) diffuse *= mean_rgb(texture->image);
+    }
+    s.albedo = glm::clamp(diffuse, 0.0, 0.95);
     return s;
 }
 
-/// The mesh an object surface was made from: its material (for the highlights) and its vertex
-/// normals in the world (for the shading normal; empty when the mesh has none).
+/// The mesh an object surface was made from: its material (for the highlights), its vertex
+/// normals in the world (for the shading normal; empty when the mesh has none), and its diffuse
+/// texture with the texture coordinates (uv_transform applied; empty without a texture).
 struct ObjectMesh {
     Material material;
     std::vector<dvec3> normals;
+    const Texture* texture = nullptr;
+    std::vector<glm::dvec2> uvs;
 };
 
 /// What the job's geometry turns into before weights and albedo are known: lamps split into
@@ -259,7 +298,13 @@ PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const 
         double lowest = std::numeric_limits<double>::infinity();
         for (const Mesh& mesh : object.model.meshes) {
             scene.objects.push_back(placed_surface(object.model, mesh, to_world, SurfaceGroup::Object));
-            scene.object_meshes.push_back({mesh_material(object.model, mesh), placed_normals(mesh, to_world)});
+            ObjectMesh placed{mesh_material(object.model, mesh), placed_normals(mesh, to_world), nullptr, {}};
+            placed.texture = diffuse_texture(object.model, placed.material);
+            if (placed.texture && mesh.uvs.size() != mesh.positions.size()) placed.texture = nullptr;
+            if (placed.texture)
+                for (const auto& uv : mesh.uvs)
+                    placed.uvs.push_back(glm::dvec2(glm::dmat3(placed.material.uv_transform) * glm::dvec3(uv, 1.0)));
+            scene.object_meshes.push_back(std::move(placed));
             for (const auto& p : scene.objects.back().positions) lowest = std::min(lowest, p.y);
         }
         // A millimetre of slack: models resting on the floor often sit a rounding error below it.
@@ -525,6 +570,47 @@ dvec3 barycentric(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c
     return {1.0 - v - w, v, w};
 }
 
+/// For each surface of a composite's model, its index among the object meshes (assemble() puts
+/// the object surfaces into the model in scene.objects' order); -1 for the others.
+std::vector<int> object_surface_meshes(const RadiosityModel& model) {
+    std::vector<int> mesh(model.surfaces().size(), -1);
+    for (std::size_t i = 0, k = 0; i < model.surfaces().size(); ++i)
+        if (model.surfaces()[i].group == SurfaceGroup::Object) mesh[i] = int(k++);
+    return mesh;
+}
+
+/// The objects' diffuse radiance where a camera ray meets them: the solved radiosity over π, or
+/// for a textured material its colour times the texture at the hit times the solved irradiance
+/// over π. (The solve gave the surface its texture's mean colour, so the light it sends into the
+/// scene is right on the whole; the texture varies it across the surface.)
+class ObjectDiffuse {
+public:
+    ObjectDiffuse(const PreparedScene& scene, const RadiositySolution& solution)
+        : solution_(solution), meshes_(scene.object_meshes), surface_mesh_(object_surface_meshes(solution.model())) {}
+
+    dvec3 radiance(const PatchHit& hit) const {
+        const RadiosityModel& model = solution_.model();
+        const RadiosityPatch& patch = model.patches()[hit.patch];
+        const int m = surface_mesh_[patch.surface];
+        const ObjectMesh* mesh = m >= 0 ? &meshes_[std::size_t(m)] : nullptr;
+        if (!mesh || !mesh->texture) return solution_.radiosity_at(hit) / std::numbers::pi;
+        // The hit, and its weights in the mesh triangle the patch was cut from.
+        const RadiositySurface& surface = model.surfaces()[patch.surface];
+        const std::uint32_t* corner = &surface.indices[3 * std::size_t(patch.triangle)];
+        dvec3 p(0.0);
+        for (int k = 0; k < 3; ++k) p += hit.barycentric[k] * model.vertices()[patch.vertices[k]];
+        const dvec3 w = barycentric(p, surface.positions[corner[0]], surface.positions[corner[1]], surface.positions[corner[2]]);
+        const glm::dvec2 uv = w.x * mesh->uvs[corner[0]] + w.y * mesh->uvs[corner[1]] + w.z * mesh->uvs[corner[2]];
+        return dvec3(mesh->material.diffuse) * sample_rgb(mesh->texture->image, uv) * solution_.irradiance_at(hit) /
+               std::numbers::pi;
+    }
+
+private:
+    const RadiositySolution& solution_;
+    const std::vector<ObjectMesh>& meshes_;
+    std::vector<int> surface_mesh_;
+};
+
 /// The objects' Blinn-Phong specular (the first paper's shading model, the second paper's future
 /// work; Blinn 1977, "Models of Light Reflection for Computer Synthesized Pictures"), lit by the
 /// lamps' light parts as area emitters and by the distant probe's lights, with shadow rays through
@@ -536,10 +622,7 @@ class ObjectSpecular {
 public:
     ObjectSpecular(const CompositeJob& job, const PreparedScene& scene, const RadiosityModel& model, double distant_weight)
         : model_(model), meshes_(scene.object_meshes) {
-        // assemble() puts the object surfaces into the model in scene.objects' order.
-        surface_mesh_.assign(model.surfaces().size(), -1);
-        for (std::size_t i = 0, k = 0; i < model.surfaces().size(); ++i)
-            if (model.surfaces()[i].group == SurfaceGroup::Object) surface_mesh_[i] = int(k++);
+        surface_mesh_ = object_surface_meshes(model);
         lamps_ = lamp_samples(model, job.specular_lamp_samples);
         if (job.distant && job.specular_probe_lights > 0) {
             ExtractionOptions options;
@@ -743,13 +826,15 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
     }
 
     // Inside: supersampled rays give the mask's coverage and the objects' radiance, premultiplied:
-    // diffuse B / π (Lambertian exitance to radiance) plus the specular highlights.
+    // diffuse B / π (Lambertian exitance to radiance; textured where the material is) plus the
+    // specular highlights.
     progress.begin("shading");
     const int s = job.supersampling;
     const bool any_object = !scene.objects.empty();
     const bool shiny = std::any_of(scene.object_meshes.begin(), scene.object_meshes.end(), [](const ObjectMesh& m) {
         return m.material.specular.r > 0.0f || m.material.specular.g > 0.0f || m.material.specular.b > 0.0f;
     });
+    const ObjectDiffuse diffuse(scene, with);
     std::optional<ObjectSpecular> specular;
     if (shiny) specular.emplace(job, scene, model, chosen.distant_weight);
     if (specular && !specular->lit()) specular.reset();
@@ -763,7 +848,7 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
                     const auto hit = model.trace(camera.origin(), direction);
                     if (!hit || model.patches()[hit->patch].group != SurfaceGroup::Object) continue;
                     ++covered;
-                    radiance += with.radiosity_at(*hit) / std::numbers::pi;
+                    radiance += diffuse.radiance(*hit);
                     if (specular) radiance += specular->radiance(*hit, direction, scratch);
                 }
             const float coverage = float(covered) / float(s * s);

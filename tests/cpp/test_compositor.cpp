@@ -536,3 +536,65 @@ TEST(CompositorOutput, AFailedExrWriteLeavesNoPartialFile) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A 1.4 m square facing up, matte, its material's colour times a texture whose left half (u < 0.5,
+/// towards -x) is red and right half green; or without the texture and the colour its mean.
+ibl::Scene textured_quad(bool textured) {
+    ibl::Scene scene;
+    scene.materials.push_back({});
+    scene.materials[0].name = "painted";
+    scene.materials[0].specular = glm::vec3(0.0f);
+    scene.materials[0].diffuse = textured ? glm::vec3(1.0f) : glm::vec3(0.5f, 0.5f, 0.0f);
+    ibl::Mesh mesh;
+    mesh.name = "quad";
+    add_quad(mesh, dvec3(0.0, shiny::kQuadHeight, 0.3), dvec3(0.7, 0, 0), dvec3(0, 0, 0.7), dvec3(0, 1, 0));
+    for (const auto& p : mesh.positions) mesh.uvs.push_back({(p.x + 0.7f) / 1.4f, (p.z - 0.3f + 0.7f) / 1.4f});
+    if (textured) {
+        ibl::Texture texture;
+        texture.image = ibl::Image(8, 8, 3);
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) texture.image.pixel(x, y)[x < 4 ? 0 : 1] = 1.0f;
+        scene.textures.push_back(std::move(texture));
+        scene.materials[0].diffuse_texture = 0;
+    }
+    scene.meshes.push_back(std::move(mesh));
+    return scene;
+}
+
+}  // namespace
+
+// A textured object is shaded with its texture's colour at each point, lit by the solved light:
+// with the texture's mean as its albedo the solve is the untextured quad's, so the red half shows
+// twice the untextured red and no green, the green half the reverse.
+TEST(CompositorTexture, ObjectsShowTheirDiffuseTexture) {
+    auto run = [](bool textured) {
+        ibl::CompositeJob job = base_job(true, true, false);
+        job.supersampling = 1;
+        job.objects.push_back({"quad", textured_quad(textured), {}});
+        return ibl::composite(job);
+    };
+    const ibl::CompositeResult textured = run(true), plain = run(false);
+    const ibl::CompositeJob probe_job = base_job(false, false, false);
+    int red = 0, green = 0;
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            const dvec3 p = shiny::quad_point(probe_job, x, y);
+            const double u = (p.x + 0.7) / 1.4, v = (p.z - 0.3 + 0.7) / 1.4;
+            if (textured.mask.pixel(x, y)[0] < 1.0f || v < 0.1 || v > 0.9) continue;
+            const float* t = textured.object.pixel(x, y);
+            const float* q = plain.object.pixel(x, y);
+            if (u > 0.1 && u < 0.4) {
+                ++red;
+                EXPECT_NEAR(t[0], 2.0f * q[0], 0.02f * q[0]) << x << ", " << y;
+                EXPECT_LT(t[1], 0.01f * t[0]) << x << ", " << y;
+            } else if (u > 0.6 && u < 0.9) {
+                ++green;
+                EXPECT_NEAR(t[1], 2.0f * q[1], 0.02f * q[1]) << x << ", " << y;
+                EXPECT_LT(t[0], 0.01f * t[1]) << x << ", " << y;
+            }
+        }
+    EXPECT_GT(red, 20);
+    EXPECT_GT(green, 20);
+}

@@ -130,7 +130,8 @@ using CompositeProgress = std::function<void(const std::string& stage, double fr
 
 /// Builds the radiosity scene (floor, lamps, objects, distant hemisphere), solves it with and
 /// without the objects and composes. Objects are shaded from the solved light: diffuse radiance
-/// B / π where the pixel's rays meet them, plus Blinn-Phong specular from the lamps' light parts
+/// B / π where the pixel's rays meet them (their colour texture times E / π where they have one),
+/// plus Blinn-Phong specular from the lamps' light parts
 /// and the distant probe's lights, with shadow rays. Throws ibl::Error naming the job field for a
 /// local image whose size is not image_size, a camera that sees no floor, an object that reaches
 /// below the floor, a lamp without a light part or whose light part is outside the image, and
