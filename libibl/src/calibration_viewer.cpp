@@ -355,12 +355,8 @@ void CalibrationViewer::draw_batches(const Overlay& overlay, const glm::mat4& to
 }
 
 void CalibrationViewer::draw() {
-    int width = 0, height = 0;
-    glfwGetFramebufferSize(window_, &width, &height);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glViewport(0, 0, width, height);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    const glm::ivec2 window_size = detail::clear_window(window_);
+    const int width = window_size.x, height = window_size.y;
     if (width < 1 || height < 1) return;  // minimised
     // The image as large as fits, its aspect kept; the overlay uses the same viewport, so its
     // normalised device coordinates are the image's.

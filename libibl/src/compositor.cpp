@@ -21,6 +21,7 @@
 #include "ibl/error.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/log.hpp"
+#include "barycentric.hpp"
 #include "image_file_output.hpp"
 #include "parallel_for.hpp"
 
@@ -560,16 +561,6 @@ std::vector<EmitterSample> lamp_samples(const RadiosityModel& model, int count) 
     return samples;
 }
 
-/// Barycentric weights of p's projection onto the plane of triangle (a, b, c).
-dvec3 barycentric(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c) {
-    const dvec3 e1 = b - a, e2 = c - a, d = p - a;
-    const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
-    const double det = d11 * d22 - d12 * d12;
-    const double v = (d22 * glm::dot(d, e1) - d12 * glm::dot(d, e2)) / det;
-    const double w = (d11 * glm::dot(d, e2) - d12 * glm::dot(d, e1)) / det;
-    return {1.0 - v - w, v, w};
-}
-
 /// For each surface of a composite's model, its index among the object meshes (assemble() puts
 /// the object surfaces into the model in scene.objects' order); -1 for the others.
 std::vector<int> object_surface_meshes(const RadiosityModel& model) {
@@ -599,7 +590,7 @@ public:
         const std::uint32_t* corner = &surface.indices[3 * std::size_t(patch.triangle)];
         dvec3 p(0.0);
         for (int k = 0; k < 3; ++k) p += hit.barycentric[k] * model.vertices()[patch.vertices[k]];
-        const dvec3 w = barycentric(p, surface.positions[corner[0]], surface.positions[corner[1]], surface.positions[corner[2]]);
+        const dvec3 w = detail::barycentric(p, surface.positions[corner[0]], surface.positions[corner[1]], surface.positions[corner[2]]);
         const glm::dvec2 uv = w.x * mesh->uvs[corner[0]] + w.y * mesh->uvs[corner[1]] + w.z * mesh->uvs[corner[2]];
         return dvec3(mesh->material.diffuse) * sample_rgb(mesh->texture->image, uv) * solution_.irradiance_at(hit) /
                std::numbers::pi;
@@ -736,7 +727,7 @@ private:
                 const RadiositySurface& surface = model_.surfaces()[patch.surface];
                 const std::uint32_t* triangle = &surface.indices[3 * std::size_t(patch.triangle)];
                 for (int k = 0; k < 3; ++k) {
-                    const dvec3 w = glm::max(barycentric(vertices[patch.vertices[k]], surface.positions[triangle[0]],
+                    const dvec3 w = glm::max(detail::barycentric(vertices[patch.vertices[k]], surface.positions[triangle[0]],
                                                          surface.positions[triangle[1]], surface.positions[triangle[2]]),
                                              dvec3(0.0));
                     dvec3 n(0.0);

@@ -48,6 +48,16 @@ Window open_window(int width, int height, const char* title) {
     return window;
 }
 
+glm::ivec2 clear_window(GLFWwindow* window) {
+    glm::ivec2 size(0);
+    glfwGetFramebufferSize(window, &size.x, &size.y);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glViewport(0, 0, size.x, size.y);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    return size;
+}
+
 Image read_window(int width, int height) {
     std::vector<unsigned char> rows(std::size_t(width) * std::size_t(height) * 3);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);

@@ -7,6 +7,8 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <glm/vec2.hpp>
+
 #include "ibl/image.hpp"
 
 namespace ibl::detail {
@@ -34,6 +36,10 @@ using Window = std::unique_ptr<GLFWwindow, WindowDeleter>;
 /// are drawn elsewhere or need none). Throws ibl::Error for a size below 1 and when the display
 /// gives no such context.
 Window open_window(int width, int height, const char* title);
+
+/// Draws to the window's own framebuffer, the viewport all of it, cleared black; returns its size
+/// in pixels (0 while the window is minimised).
+glm::ivec2 clear_window(GLFWwindow* window);
 
 /// The window's back buffer as a display-encoded RGB image, row 0 at the top.
 Image read_window(int width, int height);

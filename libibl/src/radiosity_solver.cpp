@@ -25,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "barycentric.hpp"
 #include "form_factors.hpp"
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
@@ -71,16 +72,6 @@ private:
 
 /// Irradiance deposited at a node's three corners, linear over it; a patch's own deposits are uniform.
 using CornerIrradiance = std::array<dvec3, 3>;
-
-/// Weights of a, b, c at p (in their plane).
-dvec3 barycentric(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c) {
-    const dvec3 e1 = b - a, e2 = c - a, d = p - a;
-    const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
-    const double p1 = glm::dot(d, e1), p2 = glm::dot(d, e2);
-    const double det = d11 * d22 - d12 * d12;
-    const double v = (d22 * p1 - d12 * p2) / det, w = (d11 * p2 - d12 * p1) / det;
-    return {1.0 - v - w, v, w};
-}
 
 /// Largest relative departure of the factor from linear over a node (at its centroid) for which it
 /// is interpolated from the corners rather than refined.
@@ -180,7 +171,7 @@ void push_down(const detail::PatchMesh& mesh, std::uint32_t index, const CornerI
         const detail::PatchTreeNode& child = mesh.nodes[node.first_child + c];
         CornerIrradiance at_child;
         for (int k = 0; k < 3; ++k) {
-            const dvec3 w = barycentric(child.corners[k], node.corners[0], node.corners[1], node.corners[2]);
+            const dvec3 w = detail::barycentric(child.corners[k], node.corners[0], node.corners[1], node.corners[2]);
             at_child[k] = w.x * total[0] + w.y * total[1] + w.z * total[2];
         }
         push_down(mesh, node.first_child + c, at_child, deposits, irradiance);

@@ -260,12 +260,8 @@ void Viewer::display() {
 }
 
 void Viewer::present() {
-    int width = 0, height = 0;
-    glfwGetFramebufferSize(window_, &width, &height);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glViewport(0, 0, width, height);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    const glm::ivec2 window_size = detail::clear_window(window_);
+    const int width = window_size.x, height = window_size.y;
     if (display_framebuffer_) {
         // Image row 0 (the top) went into GL's row 0 (the bottom): the blit turns it upright, and
         // stretches the last frame over a resized window until the next one is rendered.
