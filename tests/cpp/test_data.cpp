@@ -6,8 +6,6 @@
 
 namespace ibl::test {
 
-namespace {
-
 bool in_ci() {
     const char* ci = std::getenv("CI");
     return ci && std::string(ci) == "true";
@@ -20,6 +18,8 @@ void report_missing(const std::string& what) {
     }
     GTEST_SKIP() << what << " missing";
 }
+
+namespace {
 
 std::filesystem::path require(const std::filesystem::path& p) {
     if (std::filesystem::exists(p)) return p;

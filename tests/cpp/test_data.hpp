@@ -21,6 +21,13 @@ std::filesystem::path blender_probe(const std::string& name);
 /// $CI is "true" (CI installs every peer tool the tests compare against).
 bool require_program(const std::string& program);
 
+/// True when $CI is "true".
+bool in_ci();
+
+/// Skips the calling test because `what` is missing, or fails it when $CI is "true" (CI installs
+/// everything the tests need, so a missing piece there is a failure, not a reason to skip).
+void report_missing(const std::string& what);
+
 /// A fresh empty directory for a test's outputs.
 std::filesystem::path scratch_dir(const std::string& test_name);
 

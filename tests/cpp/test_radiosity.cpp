@@ -467,27 +467,35 @@ private:
     double emitter_area_ = 0.0;
 };
 
-// The solver against an independent path tracer on the box-under-a-lamp scene: floor radiosity
-// at points lit, in the box's umbra (bounced light only), beside it and lit by the box's
-// reflection. Measured: lit points within 0.4%, the umbra's 2e-4 W/m² within 8%.
-TEST(RadiosityPathTraced, FloorAroundABoxMatchesMonteCarlo) {
-    const std::vector<RadiositySurface> surfaces = lamp_scene();
+/// Solves the scene (patch 0.05 m, threshold 1e-5) and compares the floor radiosity at the
+/// points with PathTracedIrradiance's, 20 000 paths a point: within 3% (meshing, substructuring
+/// and the tracer's noise) plus a thousandth of the lit floor's.
+void expect_floor_matches_path_tracing(const std::vector<RadiositySurface>& surfaces, const std::vector<dvec3>& points,
+                                       unsigned seed) {
     const ibl::RadiosityModel model(surfaces, 0.05);
     ibl::RadiositySolveOptions options;
     options.threshold = 1e-5;
     const ibl::RadiositySolution solution = model.solve(options);
     const PathTracedIrradiance traced(model, surfaces);
-    std::mt19937 rng(7);
+    std::mt19937 rng(seed);
     const dvec3 up(0, 1, 0);
-    for (const dvec3& x : {dvec3(-1.2, 0, 0.5), dvec3(-0.5, 0, 0), dvec3(0.5, 0, 0), dvec3(0.7, 0, 0.1),
-                           dvec3(1.3, 0, 0), dvec3(0.4, 0, 0.9), dvec3(-0.4, 0, -1.1)}) {
+    for (const dvec3& x : points) {
         const auto b = solution.radiosity_at(x, up);
         ASSERT_TRUE(b.has_value());
-        const double reference = 0.5 * traced(x + 1e-6 * up, up, 20000, rng);
+        const double reference = 0.5 * traced(x + 1e-6 * up, up, 20000, rng);  // floor albedo 0.5
         std::cout << "floor (" << x.x << ", " << x.z << "): radiosity " << b->g << ", path traced " << reference << "\n";
-        // 3% (meshing, substructuring and the tracer's noise) plus a thousandth of the lit floor's.
         EXPECT_NEAR(b->g, reference, 0.03 * reference + 2e-4);
     }
+}
+
+// The solver against an independent path tracer on the box-under-a-lamp scene: floor radiosity
+// at points lit, in the box's umbra (bounced light only), beside it and lit by the box's
+// reflection. Measured: lit points within 0.4%, the umbra's 2e-4 W/m² within 8%.
+TEST(RadiosityPathTraced, FloorAroundABoxMatchesMonteCarlo) {
+    expect_floor_matches_path_tracing(lamp_scene(),
+                                      {dvec3(-1.2, 0, 0.5), dvec3(-0.5, 0, 0), dvec3(0.5, 0, 0), dvec3(0.7, 0, 0.1),
+                                       dvec3(1.3, 0, 0), dvec3(0.4, 0, 0.9), dvec3(-0.4, 0, -1.1)},
+                                      7);
 }
 
 ibl::Probe uniform_probe(float radiance) {
@@ -501,21 +509,10 @@ ibl::Probe uniform_probe(float radiance) {
 TEST(RadiosityPathTraced, FloorUnderSkyAndLampMatchesMonteCarlo) {
     std::vector<RadiositySurface> surfaces = lamp_scene();
     surfaces.push_back(ibl::distant_hemisphere(uniform_probe(0.1f)));
-    const ibl::RadiosityModel model(surfaces, 0.05);
-    ibl::RadiositySolveOptions options;
-    options.threshold = 1e-5;
-    const ibl::RadiositySolution solution = model.solve(options);
-    const PathTracedIrradiance traced(model, surfaces);
-    std::mt19937 rng(11);
-    const dvec3 up(0, 1, 0);
-    for (const dvec3& x : {dvec3(-1.2, 0, 0.5), dvec3(-0.35, 0, 0), dvec3(0.35, 0, 0), dvec3(0.7, 0, 0.1),
-                           dvec3(1.3, 0, 0), dvec3(0.0, 0, 0.32), dvec3(-0.4, 0, -1.1)}) {
-        const auto b = solution.radiosity_at(x, up);
-        ASSERT_TRUE(b.has_value());
-        const double reference = 0.5 * traced(x + 1e-6 * up, up, 20000, rng);
-        std::cout << "floor (" << x.x << ", " << x.z << "): radiosity " << b->g << ", path traced " << reference << "\n";
-        EXPECT_NEAR(b->g, reference, 0.03 * reference + 2e-4);
-    }
+    expect_floor_matches_path_tracing(surfaces,
+                                      {dvec3(-1.2, 0, 0.5), dvec3(-0.35, 0, 0), dvec3(0.35, 0, 0), dvec3(0.7, 0, 0.1),
+                                       dvec3(1.3, 0, 0), dvec3(0.0, 0, 0.32), dvec3(-0.4, 0, -1.1)},
+                                      11);
 }
 
 TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {

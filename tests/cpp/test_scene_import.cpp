@@ -27,21 +27,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Why a model of Debian's assimp-testmodels is absent: skipped on a developer's machine, failed
-// in CI, the same rule as test_data.hpp.
-void report_missing_assimp_model(const fs::path& path) {
-    const char* ci = std::getenv("CI");
-    if (ci && std::string(ci) == "true") {
-        ADD_FAILURE() << "missing " << path << " (install assimp-testmodels)";
-        return;
-    }
-    GTEST_SKIP() << path << " missing (install assimp-testmodels)";
-}
-
+/// A model of Debian's assimp-testmodels; empty, with the test skipped or failed in CI
+/// (test_data.hpp's rule), when it is absent.
 fs::path assimp_model(const std::string& relative) {
     const fs::path path = fs::path("/usr/share/assimp/models") / relative;
     if (fs::exists(path)) return path;
-    report_missing_assimp_model(path);
+    ibl::test::report_missing(path.string() + " (install assimp-testmodels)");
     return {};
 }
 

@@ -13,10 +13,7 @@
 
 namespace {
 
-bool in_ci() {
-    const char* ci = std::getenv("CI");
-    return ci && std::string(ci) == "true";
-}
+using ibl::test::in_ci;
 
 // True when this build reads VRML (it has VTK). CI installs VTK, so there a build without it is a
 // failure, not a reason to skip.

@@ -17,12 +17,9 @@
 
 #include <gtest/gtest.h>
 
-namespace ibl::test {
+#include "test_data.hpp"
 
-inline bool in_ci() {
-    const char* ci = std::getenv("CI");
-    return ci && std::string(ci) == "true";
-}
+namespace ibl::test {
 
 /// Reads one line from `fd` within `seconds`; empty on timeout or end of file.
 inline std::string read_line(int fd, int seconds) {

@@ -6,6 +6,7 @@ set to the checkout (tests/CMakeLists.txt does both).
 
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -16,14 +17,23 @@ import ibl
 BLENDER_PROBES = pathlib.Path("/usr/share/blender/datafiles/studiolights/world")
 
 
-def _require(path: pathlib.Path) -> pathlib.Path:
-    """The path when it exists; otherwise skips the test, or fails it in CI (CI=true), which must
-    never pass by testing nothing."""
-    if path.exists():
-        return path
+# The virtual server's screen is larger than any window here, so nothing is clipped or covered.
+XVFB_RUN = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
+
+
+def _missing(what: str) -> None:
+    """Skips the test for want of `what`, or fails it in CI (CI=true installs everything the
+    tests need, and must never pass by testing nothing)."""
     if os.environ.get("CI") == "true":
-        pytest.fail(f"test data missing in CI: {path}")
-    pytest.skip(f"test data missing: {path}")
+        pytest.fail(f"{what} missing in CI")
+    pytest.skip(f"{what} missing")
+
+
+def _require(path: pathlib.Path) -> pathlib.Path:
+    """The path when it exists; otherwise the test is skipped, or failed in CI."""
+    if not path.exists():
+        _missing(f"test data {path}")
+    return path
 
 
 @pytest.fixture(scope="session")
@@ -48,11 +58,49 @@ def blender_probe():
 
 
 @pytest.fixture
+def require_file():
+    """require_file(path): the path, or the test skipped (failed in CI) when it does not exist."""
+    return _require
+
+
+@pytest.fixture
+def require_programs():
+    """require_programs("pfsin", ...): skips the test unless every program is on PATH (fails in CI)."""
+
+    def require(*names):
+        missing = [name for name in names if shutil.which(name) is None]
+        if missing:
+            _missing("programs " + ", ".join(missing))
+
+    return require
+
+
+def _cli_environment() -> dict:
+    """The environment in which `python -m ibl` finds this package."""
+    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
+
+
+@pytest.fixture
+def run_cli_on_display(require_programs):
+    """run_cli_on_display("view", path, ...): `python -m ibl ARGS` under xvfb-run (its own X
+    server, DISPLAY unset), the CompletedProcess."""
+    require_programs("xvfb-run")
+    env = _cli_environment()
+    env.pop("DISPLAY", None)
+
+    def run(*args, timeout=600):
+        return subprocess.run([*XVFB_RUN, sys.executable, "-m", "ibl", *map(str, args)], capture_output=True,
+                              text=True, env=env, timeout=timeout)
+
+    return run
+
+
+@pytest.fixture
 def run_cli():
     """run_cli("info", path): runs `python -m ibl` with this interpreter, returns the CompletedProcess."""
 
-    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
+    env = _cli_environment()
 
     def run(*args, cwd=None):
         return subprocess.run([sys.executable, "-m", "ibl", *map(str, args)], capture_output=True, text=True,

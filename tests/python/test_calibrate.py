@@ -3,11 +3,7 @@
 
 import json
 import math
-import os
 import pathlib
-import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -15,7 +11,6 @@ import pytest
 import ibl
 
 SIZE = (320, 240)
-XVFB_RUN = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
 
 
 def known_camera() -> ibl.Camera:
@@ -109,18 +104,10 @@ def test_solve_only_errors_exit_2_naming_the_field(tmp_path, run_cli):
     assert "Traceback" not in result.stderr
 
 
-def test_the_window_saves_a_nudged_camera(tmp_path):
-    if shutil.which("xvfb-run") is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail("xvfb-run missing in CI")
-        pytest.skip("xvfb-run missing")
+def test_the_window_saves_a_nudged_camera(tmp_path, run_cli_on_display):
     path = write_job(tmp_path, 8)
-    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
-    env.pop("DISPLAY", None)
-    result = subprocess.run([*XVFB_RUN, sys.executable, "-m", "ibl", "calibrate", str(path), "--frames", "3",
-                             "--keys", "d\\n", "--screenshot", str(tmp_path / "shot.png")],
-                            capture_output=True, text=True, env=env, timeout=300)
+    result = run_cli_on_display("calibrate", path, "--frames", "3", "--keys", "d\\n", "--screenshot",
+                                tmp_path / "shot.png", timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("calibrating: A/D orbit")
     assert f"saved the camera into {path}" in result.stdout

@@ -5,8 +5,6 @@ RGB; we compare the displayed luminance: the luminance of each result clamped to
 with sRGB, in 8-bit code values (docs/tone-mapping.md, "Peer comparison").
 """
 
-import os
-import shutil
 import subprocess
 
 import numpy as np
@@ -15,16 +13,6 @@ import pytest
 import ibl
 
 PEER_TOOLS = ("pfsin", "pfsout", "pfstmo_reinhard02", "pfstmo_drago03")
-
-
-def require_programs(*names):
-    """Skips unless every program is on PATH; fails instead in CI (CI=true installs them)."""
-    missing = [name for name in names if shutil.which(name) is None]
-    if not missing:
-        return
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"programs missing in CI: {', '.join(missing)}")
-    pytest.skip(f"programs missing: {', '.join(missing)}")
 
 
 def srgb(v):
@@ -223,7 +211,7 @@ def displayed_luminance_difference(ours, theirs, source):
 
 
 @pytest.mark.parametrize("relative,resample_to", PEER_PROBES)
-def test_agrees_with_pfstmo_on_real_probes(data_file, tmp_path, relative, resample_to):
+def test_agrees_with_pfstmo_on_real_probes(data_file, require_programs, tmp_path, relative, resample_to):
     require_programs(*PEER_TOOLS)
     image = peer_input(data_file, relative, resample_to)
     for op, params, command, (median, p95, p99) in PEER_CASES:
@@ -235,7 +223,7 @@ def test_agrees_with_pfstmo_on_real_probes(data_file, tmp_path, relative, resamp
             f"{relative} {op} {params}: median {got[0]:.2f}, p95 {got[1]:.2f}, p99 {got[2]:.2f} code values")
 
 
-def test_pfstmo_depends_on_units_and_we_do_not(data_file, tmp_path):
+def test_pfstmo_depends_on_units_and_we_do_not(data_file, require_programs, tmp_path):
     """pfstmo's log average adds an absolute delta (1e-5 reinhard02, 1e-4 drago03): on a probe stored
     in small units (grace_latlong's log average is about 1e-3) its result shifts; ours does not."""
     require_programs(*PEER_TOOLS)

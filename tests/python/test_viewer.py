@@ -3,7 +3,6 @@ scripted keys, its last frame written as a PNG and checked; and the error withou
 
 import os
 import pathlib
-import shutil
 import subprocess
 import sys
 
@@ -13,34 +12,12 @@ import pytest
 import ibl
 
 MODELS = pathlib.Path("/usr/share/assimp/models")
-# The virtual server's screen is larger than any window here, so nothing is clipped or covered.
-XVFB_RUN = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
-
-
-def _require(path: pathlib.Path) -> pathlib.Path:
-    if path.exists():
-        return path
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"missing in CI: {path}")
-    pytest.skip(f"missing: {path}")
 
 
 @pytest.fixture
-def view():
+def view(run_cli_on_display):
     """view(*args): `python -m ibl view ARGS` under xvfb-run, the CompletedProcess."""
-    if shutil.which("xvfb-run") is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail("xvfb-run missing in CI")
-        pytest.skip("xvfb-run missing")
-    package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([package_root, os.environ.get("PYTHONPATH", "")])}
-    env.pop("DISPLAY", None)
-
-    def run(*args):
-        return subprocess.run([*XVFB_RUN, sys.executable, "-m", "ibl", "view", *map(str, args)],
-                              capture_output=True, text=True, env=env, timeout=600)
-
-    return run
+    return lambda *args: run_cli_on_display("view", *args)
 
 
 def display_image(path) -> np.ndarray:
@@ -49,8 +26,8 @@ def display_image(path) -> np.ndarray:
         return np.array(ibl.read_image(path).image.array)
 
 
-def test_views_a_model_under_a_probe_and_writes_the_last_frame(view, blender_probe, tmp_path):
-    model = _require(MODELS / "OBJ" / "spider.obj")
+def test_views_a_model_under_a_probe_and_writes_the_last_frame(view, blender_probe, require_file, tmp_path):
+    model = require_file(MODELS / "OBJ" / "spider.obj")
     out = tmp_path / "view.png"
     done = view(model, "--probe", blender_probe("courtyard"), "--frames", "3", "--size", "320x240",
                 "--screenshot", out)
@@ -65,8 +42,8 @@ def test_views_a_model_under_a_probe_and_writes_the_last_frame(view, blender_pro
     assert np.abs(centre - corner).max() > 0.02  # a model stands in front of the background
 
 
-def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, tmp_path):
-    model = _require(MODELS / "OBJ" / "spider.obj")
+def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, require_file, tmp_path):
+    model = require_file(MODELS / "OBJ" / "spider.obj")
     out = tmp_path / "view.png"
     done = view(model, "--probe", blender_probe("courtyard"), "--probe", blender_probe("sunset"),
                 "--frames", "5", "--size", "160x120", "--keys", "pm-s", "--no-background", "--screenshot", out)
