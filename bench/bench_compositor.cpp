@@ -5,9 +5,7 @@
 // weights and with "auto" ones (which adds the calibration solves), at two patch sizes. Prints
 // figures; passes or fails nothing.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -15,24 +13,12 @@
 #include <ibl/compositor.hpp>
 #include <ibl/parallel.hpp>
 
+#include "gradient_sky.hpp"
 #include "test_shapes.hpp"
 
 namespace {
 
 using glm::dvec3;
-
-/// A probe whose sky brightens towards the zenith, over a dim ground.
-ibl::Probe sky_probe() {
-    ibl::Image image(256, 128, 3);
-    for (int y = 0; y < image.height(); ++y)
-        for (int x = 0; x < image.width(); ++x) {
-            const double cos_theta = std::cos(std::numbers::pi * (y + 0.5) / image.height());
-            const double l = cos_theta > 0.0 ? 0.5 + 1.5 * cos_theta : 0.05;
-            float* p = image.pixel(x, y);
-            p[0] = float(0.8 * l), p[1] = float(0.9 * l), p[2] = float(1.0 * l);
-        }
-    return ibl::Probe(std::move(image), ibl::ProbeLayout::LatLong);
-}
 
 /// The scene without its objects at near weight 20 and floor albedo 0.5; `photograph`: the local
 /// image (else a grey stand-in).
@@ -50,7 +36,7 @@ ibl::CompositeJob empty_job(double patch_size, const ibl::Image* photograph) {
     job.camera.vertical_fov_degrees = 50.0;
     job.floor.size = glm::dvec2(4.0);
     job.patch_size = patch_size;
-    job.distant = sky_probe();
+    job.distant = ibl::bench::gradient_sky();
     ibl::CompositeLamp lamp;
     lamp.source = "lamp";
     lamp.model = ibl::test::lamp_model();

@@ -3,14 +3,15 @@
 // of a sky probe (256 triangles). Prints patches, shooting patches, shooting steps, the unshot share
 // reached and seconds, with and without the box (the two solves a composite needs). Prints figures;
 // passes or fails nothing.
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include <ibl/parallel.hpp>
 #include <ibl/probe.hpp>
 #include <ibl/radiosity.hpp>
+
+#include "gradient_sky.hpp"
 
 namespace {
 
@@ -24,19 +25,6 @@ RadiositySurface quad(const char* name, SurfaceGroup group, const dvec3& o, cons
     s.positions = {o, o + u, o + u + v, o + v};
     s.indices = {0, 1, 2, 0, 2, 3};
     return s;
-}
-
-/// A probe whose sky brightens towards the zenith, over a dim ground.
-ibl::Probe sky_probe() {
-    ibl::Image image(256, 128, 3);
-    for (int y = 0; y < image.height(); ++y)
-        for (int x = 0; x < image.width(); ++x) {
-            const double cos_theta = std::cos(std::numbers::pi * (y + 0.5) / image.height());
-            float* p = image.pixel(x, y);
-            const double l = cos_theta > 0.0 ? 0.5 + 1.5 * cos_theta : 0.05;
-            p[0] = float(0.8 * l), p[1] = float(0.9 * l), p[2] = float(1.0 * l);
-        }
-    return ibl::Probe(std::move(image), ibl::ProbeLayout::LatLong);
 }
 
 std::vector<RadiositySurface> room(const ibl::Probe& probe) {
@@ -77,7 +65,7 @@ int main() {
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // Figures appear as each solve ends.
     ibl::set_thread_count(0);
     std::printf("radiosity, %d threads, threshold 1e-3\n", ibl::thread_count());
-    const ibl::Probe probe = sky_probe();
+    const ibl::Probe probe = ibl::bench::gradient_sky();
     const auto surfaces = room(probe);
     // Patch sizes for about 5k, 20k and 80k patches (≈ 405 m² / s² over the room's quads; meshing
     // rounds each triangle's split up to whole shooting patches).
