@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 
-# Every tests/cpp/test_*.cpp is one GoogleTest file of the single test binary.
-file(GLOB IBL_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
+# Every tests/cpp/<stage>/test_*.cpp is one GoogleTest file of the single test binary; the folders
+# mirror libibl/src's stages, and tests/cpp itself holds what the tests share.
+file(GLOB IBL_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*/test_*.cpp)
 add_executable(ibl_tests ${IBL_CPP_TESTS} cpp/test_data.cpp)
 # epoxy: test_gpu_tone_mapping.cpp makes its own textures and framebuffers.
 target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main PkgConfig::epoxy)
@@ -16,6 +17,14 @@ endif()
 # GLContext.ChildWithoutDriver runs only as the child process of GLContext.NoDriverGivesAClearError.
 gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GLContext.ChildWithoutDriver"
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_TEST_ENVIRONMENT}")
+
+# The stage check itself must be able to fail: a tree with an include from core up to render.
+add_test(NAME stage_check_refuses_upward_include
+  COMMAND ${CMAKE_COMMAND} -DMANIFEST=${CMAKE_CURRENT_SOURCE_DIR}/stage_check/upward/stages.txt
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/stage_check/upward
+          -P ${PROJECT_SOURCE_DIR}/libibl/cmake/check_stages.cmake)
+set_tests_properties(stage_check_refuses_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/core/low.cpp \\(stage core\\) includes \"render/high.hpp\" of stage render, which core does not depend on.*include/ibl/loose.hpp belongs to no stage|include/ibl/loose.hpp belongs to no stage.*src/core/low.cpp \\(stage core\\) includes \"render/high.hpp\" of stage render")
 
 if(IBL_BUILD_PYTHON)
   # The Python suite runs against the freshly built package in the build tree.

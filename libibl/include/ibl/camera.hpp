@@ -4,8 +4,8 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "ibl/bounds.hpp"
 #include "ibl/export.hpp"
-#include "ibl/light_rig.hpp"
 
 namespace ibl {
 

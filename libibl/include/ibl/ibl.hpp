@@ -1,6 +1,7 @@
 #pragma once
 // The whole public API of libibl.
 #include "ibl/calibration_viewer.hpp"
+#include "ibl/bounds.hpp"
 #include "ibl/camera.hpp"
 #include "ibl/camera_calibration.hpp"
 #include "ibl/color.hpp"
@@ -27,6 +28,7 @@
 #include "ibl/radiosity.hpp"
 #include "ibl/renderer.hpp"
 #include "ibl/scene.hpp"
+#include "ibl/sky.hpp"
 #include "ibl/spherical_harmonics.hpp"
 #include "ibl/tone_mapping.hpp"
 #include "ibl/viewer.hpp"

@@ -4,6 +4,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "ibl/bounds.hpp"
 #include "ibl/export.hpp"
 #include "ibl/light_set.hpp"
 
@@ -20,13 +21,6 @@ enum class LightPlacement {
 
 IBL_API std::string_view placement_name(LightPlacement placement) noexcept;  ///< "directional", "sphere", "hemisphere", "box"
 IBL_API LightPlacement parse_placement(std::string_view name);
-
-/// Axis-aligned bounds of a scene, in world units (metres).
-struct Bounds {
-    glm::dvec3 min{-1.0};
-    glm::dvec3 max{1.0};
-    glm::dvec3 center() const noexcept { return (min + max) * 0.5; }
-};
 
 /// A light placed in the world, ready for a renderer.
 struct PlacedLight {

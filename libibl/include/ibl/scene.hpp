@@ -11,10 +11,10 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "ibl/bounds.hpp"
 #include "ibl/camera.hpp"
 #include "ibl/export.hpp"
 #include "ibl/image.hpp"
-#include "ibl/light_rig.hpp"
 
 namespace ibl {
 

@@ -2,7 +2,7 @@
 // The last tone mapping pass: each operator's curve (tonemap_curves.glsl) on each pixel, with the
 // image-wide constants the host derived from the statistics passes (tone_parameters.hpp), as
 // tone_map applies them on the CPU (tone_mapping.cpp). Writes display-encoded values.
-#include "tonemap_curves.glsl"
+#include "tonemap/tonemap_curves.glsl"
 
 out vec4 colour;
 

@@ -6,7 +6,7 @@
 // is, as the CPU does.
 layout(local_size_x = 16, local_size_y = 16) in;
 
-#include "tonemap_curves.glsl"
+#include "tonemap/tonemap_curves.glsl"
 
 uniform ivec2 size;
 uniform float sharpening_over_s2;  // 2^phi a / s^2

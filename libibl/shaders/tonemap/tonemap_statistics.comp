@@ -5,8 +5,8 @@
 // read neighbouring pixels.
 layout(local_size_x = 256) in;
 
-#include "tonemap_curves.glsl"
-#include "tonemap_statistics.glsl"
+#include "tonemap/tonemap_curves.glsl"
+#include "tonemap/tonemap_statistics.glsl"
 
 uniform sampler2D hdr;
 uniform ivec2 size;

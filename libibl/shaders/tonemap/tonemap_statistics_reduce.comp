@@ -3,7 +3,7 @@
 // back (32 bytes) to raise the CPU's errors and derive the operators' constants.
 layout(local_size_x = 256) in;
 
-#include "tonemap_statistics.glsl"
+#include "tonemap/tonemap_statistics.glsl"
 
 uniform uint record_count;
 

@@ -3,12 +3,10 @@
 // error names the file and the field, e.g. "job.json: lamps[0].model: ...", because a job is
 // written by hand and its author needs to find the line.
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <glm/trigonometric.hpp>
-#include <nlohmann/json.hpp>
 
+#include "core/json_field.hpp"
 #include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
@@ -17,93 +15,11 @@
 namespace ibl {
 namespace {
 
-using Json = nlohmann::json;
+using detail::Json;
+using detail::JsonField;
+using detail::naming;
 
-/// One JSON value and the path that led to it, so that any complaint can say where it is.
-class Field {
-public:
-    Field(const std::string& file, const Json& value, std::string path) : file_(file), value_(value), path_(std::move(path)) {}
-
-    [[noreturn]] void fail(const std::string& problem) const { throw Error(file_ + ": " + path_ + ": " + problem); }
-
-    const std::string& path() const noexcept { return path_; }
-    const Json& json() const noexcept { return value_; }
-    bool is_string() const noexcept { return value_.is_string(); }
-
-    bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
-    Field operator[](const char* key) const {
-        if (!value_.is_object()) fail("expected an object");
-        if (!value_.contains(key)) Field(file_, value_, join(key)).fail("missing");
-        return Field(file_, value_.at(key), join(key));
-    }
-    Field operator[](std::size_t i) const { return Field(file_, value_.at(i), path_ + "[" + std::to_string(i) + "]"); }
-    std::size_t size() const {
-        if (!value_.is_array()) fail("expected an array");
-        return value_.size();
-    }
-
-    double number() const {
-        if (!value_.is_number()) fail(std::string("expected a number, got ") + value_.type_name());
-        const double x = value_.get<double>();
-        if (!std::isfinite(x)) fail("not a finite number");
-        return x;
-    }
-    double positive() const {
-        const double x = number();
-        if (!(x > 0.0)) fail("must be positive, got " + value_.dump());
-        return x;
-    }
-    int integer(int lo, int hi) const {
-        if (!value_.is_number_integer() || value_.get<long long>() < lo || value_.get<long long>() > hi)
-            fail("expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + value_.dump());
-        return value_.get<int>();
-    }
-    std::string string() const {
-        if (!value_.is_string()) fail(std::string("expected a string, got ") + value_.type_name());
-        return value_.get<std::string>();
-    }
-    template <int N>
-    glm::vec<N, double> vec() const {
-        if (!value_.is_array() || value_.size() != N) fail("expected " + std::to_string(N) + " numbers");
-        glm::vec<N, double> v;
-        for (int k = 0; k < N; ++k) v[k] = (*this)[std::size_t(k)].number();
-        return v;
-    }
-    std::vector<std::string> strings() const {
-        std::vector<std::string> out;
-        for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());
-        return out;
-    }
-    /// A weight: a number ≥ 0 or "auto" (empty).
-    std::optional<double> weight() const {
-        if (value_.is_string()) {
-            if (value_.get<std::string>() != "auto") fail("expected a number or \"auto\", got " + value_.dump());
-            return std::nullopt;
-        }
-        const double x = number();
-        if (x < 0.0) fail("must not be negative");
-        return x;
-    }
-
-private:
-    std::string join(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
-
-    const std::string& file_;
-    const Json& value_;
-    std::string path_;
-};
-
-/// Runs a loader and puts the field in front of its error (the loaders name only the file).
-template <typename F>
-auto naming(const Field& field, F&& load) {
-    try {
-        return load();
-    } catch (const Error& e) {
-        field.fail(e.what());
-    }
-}
-
-Placement read_placement(const Field& f) {
+Placement read_placement(const JsonField& f) {
     Placement p;
     if (f.has("translation")) p.translation = f["translation"].vec<3>();
     if (f.has("rotation_y_degrees")) p.rotation_y_degrees = f["rotation_y_degrees"].number();
@@ -112,13 +28,13 @@ Placement read_placement(const Field& f) {
 }
 
 /// camera.points: [{"pixel": [x, y], "world": [x, y, z]}, ...], pixels row 0 at the top.
-std::vector<PointPair> read_points(const Field& points) {
+std::vector<PointPair> read_points(const JsonField& points) {
     std::vector<PointPair> pairs;
     for (std::size_t i = 0; i < points.size(); ++i) pairs.push_back({points[i]["pixel"].vec<2>(), points[i]["world"].vec<3>()});
     return pairs;
 }
 
-Scene read_model(const Field& f, const std::filesystem::path& folder, std::string& source) {
+Scene read_model(const JsonField& f, const std::filesystem::path& folder, std::string& source) {
     const std::filesystem::path path = folder / f.string();
     source = path.filename().string();
     return naming(f, [&] { return load_scene(path); });
@@ -128,25 +44,16 @@ Scene read_model(const Field& f, const std::filesystem::path& folder, std::strin
 
 CompositeJob load_composite_job(const std::filesystem::path& path) {
     const std::string file = path.filename().string();
-    std::ifstream in(path);
-    if (!in) throw Error(path.string() + ": cannot open the job file");
-    std::stringstream text;
-    text << in.rdbuf();
-    Json doc;
-    try {
-        doc = Json::parse(text.str());
-    } catch (const Json::parse_error& e) {
-        throw Error(file + ": not valid JSON: " + e.what());
-    }
-    const Field root(file, doc, "");
+    const Json doc = detail::read_json_file(path, "job file");
+    const JsonField root(file, doc, "");
     const std::filesystem::path folder = path.parent_path();
 
     CompositeJob job;
     job.name = file;
-    const Field local = root["local_image"];
+    const JsonField local = root["local_image"];
     job.local = naming(local, [&] { return read_image(folder / local.string()).image; });
 
-    const Field camera = root["camera"];
+    const JsonField camera = root["camera"];
     // With point pairs the pose and field of view may be left out: given, they start the solve
     // (or, with "solve": false, are the camera the points only check).
     const bool points = camera.has("points");
@@ -157,7 +64,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (camera.has("up")) job.camera.up = camera["up"].vec<3>();
     if (camera.has("image_size")) {
-        const Field size = camera["image_size"];
+        const JsonField size = camera["image_size"];
         if (size.size() != 2) size.fail("expected [width, height]");
         job.image_size = glm::ivec2(size[std::size_t(0)].integer(1, 1 << 16), size[std::size_t(1)].integer(1, 1 << 16));
     }
@@ -165,7 +72,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     if ((fov_given && focal_given) || (!fov_given && !focal_given && !points))
         camera.fail("give one of vertical_fov_degrees and focal_length_px");
     if (fov_given) {
-        const Field fov = camera["vertical_fov_degrees"];
+        const JsonField fov = camera["vertical_fov_degrees"];
         job.camera.vertical_fov_degrees = fov.positive();
         if (job.camera.vertical_fov_degrees >= 180.0) fov.fail("must be below 180");
     } else if (focal_given) {
@@ -179,7 +86,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const glm::ivec2 size = job.image_size ? *job.image_size : glm::ivec2(job.local.width(), job.local.height());
         bool solve = true;
         if (camera.has("solve")) {
-            const Field flag = camera["solve"];
+            const JsonField flag = camera["solve"];
             if (!flag.json().is_boolean()) flag.fail(std::string("expected true or false, got ") + flag.json().type_name());
             solve = flag.json().get<bool>();
             if (!solve && !posed) flag.fail("false needs the camera's position, target and field of view to check the points against");
@@ -195,27 +102,27 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
 
     if (root.has("distant")) {
-        const Field distant = root["distant"];
+        const JsonField distant = root["distant"];
         ProbeLoadOptions options;
         if (distant.has("rotation_degrees")) options.rotation_degrees = distant["rotation_degrees"].number();
         if (distant.has("layout")) {
-            const Field layout = distant["layout"];
+            const JsonField layout = distant["layout"];
             options.layout = naming(layout, [&] { return parse_layout(layout.string()); });
             // A layout the image cannot hold is the layout field's fault, not the image's.
-            const Field image = distant["image"];
+            const JsonField image = distant["image"];
             const ImageFile probe_file = naming(image, [&] { return read_image(folder / image.string()); });
             naming(layout, [&] {
                 check_layout_size(*options.layout, probe_file.image.width(), probe_file.image.height(), image.string());
                 return 0;
             });
         }
-        const Field image = distant["image"];
+        const JsonField image = distant["image"];
         job.distant = naming(image, [&] { return Probe::load(folder / image.string(), options); });
         if (distant.has("position")) job.probe_position = distant["position"].vec<3>();
     }
 
     if (root.has("objects")) {
-        const Field objects = root["objects"];
+        const JsonField objects = root["objects"];
         for (std::size_t i = 0; i < objects.size(); ++i) {
             CompositeObject object;
             object.model = read_model(objects[i]["model"], folder, object.source);
@@ -224,7 +131,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         }
     }
     if (root.has("lamps")) {
-        const Field lamps = root["lamps"];
+        const JsonField lamps = root["lamps"];
         for (std::size_t i = 0; i < lamps.size(); ++i) {
             CompositeLamp lamp;
             lamp.model = read_model(lamps[i]["model"], folder, lamp.source);
@@ -235,7 +142,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         }
     }
     if (root.has("floor")) {
-        const Field floor = root["floor"];
+        const JsonField floor = root["floor"];
         if (floor.has("height")) job.floor.height = floor["height"].number();
         if (floor.has("center")) job.floor.center = floor["center"].vec<2>();
         if (floor.has("size")) {
@@ -243,19 +150,19 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
             if (!(job.floor.size.x > 0.0 && job.floor.size.y > 0.0)) floor["size"].fail("must be positive");
         }
         if (floor.has("albedo")) {
-            const Field albedo = floor["albedo"];
+            const JsonField albedo = floor["albedo"];
             job.floor.albedo = albedo.vec<3>();
             for (int c = 0; c < 3; ++c)
                 if ((*job.floor.albedo)[c] < 0.0 || (*job.floor.albedo)[c] >= 1.0) albedo.fail("each channel must lie in [0, 1)");
         }
     }
     if (root.has("weights")) {
-        const Field weights = root["weights"];
+        const JsonField weights = root["weights"];
         if (weights.has("near")) job.near_weight = weights["near"].weight();
         if (weights.has("distant")) job.distant_weight = weights["distant"].weight();
     }
     if (root.has("radiosity")) {
-        const Field radiosity = root["radiosity"];
+        const JsonField radiosity = root["radiosity"];
         if (radiosity.has("patch_size")) job.patch_size = radiosity["patch_size"].positive();
         if (radiosity.has("threshold")) {
             job.threshold = radiosity["threshold"].positive();
@@ -265,9 +172,9 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (root.has("supersampling")) job.supersampling = root["supersampling"].integer(1, 16);
     if (root.has("specular")) {
-        const Field specular = root["specular"];
+        const JsonField specular = root["specular"];
         if (specular.has("probe_lights")) {
-            const Field lights = specular["probe_lights"];
+            const JsonField lights = specular["probe_lights"];
             job.specular_probe_lights = lights.integer(0, 4096);
             if ((job.specular_probe_lights & (job.specular_probe_lights - 1)) != 0)
                 lights.fail("median cut needs 0 or a power of two, got " + lights.json().dump());

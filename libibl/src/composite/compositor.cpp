@@ -21,9 +21,9 @@
 #include "ibl/error.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/log.hpp"
-#include "barycentric.hpp"
-#include "image_file_output.hpp"
-#include "parallel_for.hpp"
+#include "core/barycentric.hpp"
+#include "core/image_file_output.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl {
 

@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
-#include "mesh_tangents.hpp"
+#include "scene/mesh_tangents.hpp"
 
 namespace ibl::demo {
 

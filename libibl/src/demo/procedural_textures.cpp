@@ -14,7 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "ibl/color.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl::demo {
 

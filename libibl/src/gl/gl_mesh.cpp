@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "ibl/error.hpp"
-#include "mesh_tangents.hpp"
+#include "scene/mesh_tangents.hpp"
 
 namespace ibl::detail {
 namespace {

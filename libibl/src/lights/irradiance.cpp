@@ -11,7 +11,7 @@
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "latlong_grid.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 #include "radiance_moments.hpp"
 
 namespace ibl {

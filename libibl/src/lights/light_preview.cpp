@@ -14,7 +14,7 @@
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl {
 

@@ -17,7 +17,7 @@
 #include "latlong_grid.hpp"
 #include "light_methods.hpp"
 #include "nearest_site.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl::detail {
 

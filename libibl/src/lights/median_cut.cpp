@@ -18,7 +18,7 @@
 #include "latlong_grid.hpp"
 #include "light_methods.hpp"
 #include "radiance_moments.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl::detail {
 

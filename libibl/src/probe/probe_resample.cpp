@@ -2,7 +2,7 @@
 
 #include "ibl/error.hpp"
 #include "ibl/probe.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 #include "rotation.hpp"
 
 namespace ibl {

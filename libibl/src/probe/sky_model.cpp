@@ -28,9 +28,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "ibl/demo_scene.hpp"
+#include "ibl/sky.hpp"
 #include "ibl/error.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl {
 

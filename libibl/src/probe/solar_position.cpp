@@ -13,7 +13,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "ibl/demo_scene.hpp"
+#include "ibl/sky.hpp"
 #include "ibl/error.hpp"
 
 namespace ibl {

@@ -9,7 +9,7 @@
 
 #include "form_factors.hpp"
 #include "ibl/error.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace ibl {
 

@@ -25,11 +25,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "barycentric.hpp"
+#include "core/barycentric.hpp"
 #include "form_factors.hpp"
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 #include "radiosity_model.hpp"
 
 namespace ibl {

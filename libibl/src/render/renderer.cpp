@@ -13,12 +13,12 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 
-#include "gl_framebuffer.hpp"
-#include "gl_mesh.hpp"
-#include "gl_name.hpp"
-#include "gl_program.hpp"
-#include "gl_state_guard.hpp"
-#include "gl_texture.hpp"
+#include "gl/gl_framebuffer.hpp"
+#include "gl/gl_mesh.hpp"
+#include "gl/gl_name.hpp"
+#include "gl/gl_program.hpp"
+#include "gl/gl_state_guard.hpp"
+#include "gl/gl_texture.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "shadow_plan.hpp"
@@ -96,9 +96,9 @@ void bind_texture(GLint unit, GLenum target, GLuint texture) {
 
 struct Renderer::Impl {
     RenderOptions options;
-    detail::GLProgram shading{"blinn_phong.vert", "blinn_phong.frag"};
-    detail::GLProgram depth{"shadow_depth.vert", "shadow_depth.frag"};
-    detail::GLProgram background{"background.vert", "background.frag"};
+    detail::GLProgram shading{"render/blinn_phong.vert", "render/blinn_phong.frag"};
+    detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
+    detail::GLProgram background{"render/background.vert", "render/background.frag"};
     GLName empty_vertex_array = detail::make_vertex_array();  // the background triangle has no attributes
 
     // The scene.

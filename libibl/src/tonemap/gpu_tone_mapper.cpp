@@ -15,9 +15,9 @@
 
 #include <epoxy/gl.h>
 
-#include "gl_name.hpp"
-#include "gl_program.hpp"
-#include "gl_state_guard.hpp"
+#include "gl/gl_name.hpp"
+#include "gl/gl_program.hpp"
+#include "gl/gl_state_guard.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "tone_parameters.hpp"
@@ -122,12 +122,12 @@ detail::GLName make_level_zero_sampler() {
 }  // namespace
 
 struct GpuToneMapper::Impl {
-    detail::GLProgram statistics{"tonemap_statistics.comp"};
-    detail::GLProgram statistics_reduce{"tonemap_statistics_reduce.comp"};
-    detail::GLProgram percentile{"tonemap_percentile.comp"};
-    detail::GLProgram blur{"tonemap_blur.comp"};
-    detail::GLProgram activity{"tonemap_activity.comp"};
-    detail::GLProgram curves{"tonemap.vert", "tonemap.frag"};
+    detail::GLProgram statistics{"tonemap/tonemap_statistics.comp"};
+    detail::GLProgram statistics_reduce{"tonemap/tonemap_statistics_reduce.comp"};
+    detail::GLProgram percentile{"tonemap/tonemap_percentile.comp"};
+    detail::GLProgram blur{"tonemap/tonemap_blur.comp"};
+    detail::GLProgram activity{"tonemap/tonemap_activity.comp"};
+    detail::GLProgram curves{"tonemap/tonemap.vert", "tonemap/tonemap.frag"};
     detail::GLName empty_vertex_array = detail::make_vertex_array();
     // Level 0, unfiltered: a caller's texture counts as complete through it whatever its own
     // filter and mipmaps (texelFetch of an incomplete texture reads black).

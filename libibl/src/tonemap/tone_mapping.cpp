@@ -13,7 +13,7 @@
 
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 #include "tone_curves.hpp"
 #include "tone_parameters.hpp"
 #include "tonemap_local.hpp"

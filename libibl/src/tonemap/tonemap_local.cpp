@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <numbers>
 
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 #include "tone_curves.hpp"
 
 namespace ibl::detail {

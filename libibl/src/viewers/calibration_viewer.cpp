@@ -19,8 +19,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "gl_name.hpp"
-#include "gl_program.hpp"
+#include "gl/gl_name.hpp"
+#include "gl/gl_program.hpp"
 #include "glfw_window.hpp"
 #include "ibl/camera_calibration.hpp"
 #include "ibl/compositor.hpp"
@@ -221,8 +221,8 @@ private:
     Camera camera_;
     bool saved_ = false;
 
-    detail::GLProgram image_program_{"calibration_image.vert", "calibration_image.frag"};
-    detail::GLProgram overlay_program_{"calibration_overlay.vert", "calibration_overlay.frag"};
+    detail::GLProgram image_program_{"viewers/calibration_image.vert", "viewers/calibration_image.frag"};
+    detail::GLProgram overlay_program_{"viewers/calibration_overlay.vert", "viewers/calibration_overlay.frag"};
     detail::GLName image_texture_ = detail::make_texture();
     detail::GLName empty_vertex_array_ = detail::make_vertex_array();
     detail::GLName overlay_vertex_array_ = detail::make_vertex_array();

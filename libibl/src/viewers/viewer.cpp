@@ -11,7 +11,7 @@
 
 #include <epoxy/gl.h>
 
-#include "gl_name.hpp"
+#include "gl/gl_name.hpp"
 #include "glfw_window.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"

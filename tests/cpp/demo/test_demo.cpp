@@ -17,6 +17,7 @@
 #include "ibl/image_io.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/probe_stats.hpp"
+#include "ibl/sky.hpp"
 
 namespace {
 

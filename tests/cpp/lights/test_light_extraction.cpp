@@ -19,7 +19,7 @@
 #include "ibl/probe_stats.hpp"
 #include "test_data.hpp"
 // Internal and header-only: the exact search Lloyd relaxation runs, checked against a linear scan.
-#include "../../libibl/src/nearest_site.hpp"
+#include "../../../libibl/src/lights/nearest_site.hpp"
 #include "test_support.hpp"
 
 using ibl::test::uniform_image;

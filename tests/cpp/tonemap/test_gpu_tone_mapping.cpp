@@ -24,6 +24,7 @@
 #include <ibl/log.hpp>
 #include <ibl/probe.hpp>
 #include <ibl/renderer.hpp>
+#include <ibl/sky.hpp>
 #include <ibl/tone_mapping.hpp>
 
 #include "test_data.hpp"

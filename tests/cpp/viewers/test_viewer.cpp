@@ -20,6 +20,7 @@
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/log.hpp"
+#include "ibl/sky.hpp"
 #include "ibl/viewer.hpp"
 #include "test_data.hpp"
 #include "virtual_display.hpp"

@@ -1,0 +1,9 @@
+# Compositing into photographs (second paper): the job, calibration, object shading, the compositor.
+ibl_stage(composite
+  DEPENDS lights radiosity scene
+  PUBLIC_HEADERS compositor.hpp camera_calibration.hpp
+  SOURCES
+    camera_calibration.cpp
+    composite_job.cpp
+    compositor.cpp
+  LINKS PkgConfig::OpenImageIO nlohmann_json::nlohmann_json)

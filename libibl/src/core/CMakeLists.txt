@@ -1,0 +1,18 @@
+# Errors, the log, threads, images and their files, JSON fields, hashing, spherical harmonics,
+# colour and bounds: what every other stage stands on.
+ibl_stage(core
+  PUBLIC_HEADERS error.hpp export.hpp log.hpp parallel.hpp image.hpp image_io.hpp color.hpp file_hash.hpp spherical_harmonics.hpp bounds.hpp
+  SOURCES
+    error.cpp
+    file_hash.cpp
+    image.cpp
+    image_io.cpp
+    json_field.cpp
+    log.cpp
+    parallel.cpp
+    spherical_harmonics.cpp
+    barycentric.hpp
+    image_file_output.hpp
+    json_field.hpp
+    parallel_for.hpp
+  LINKS PkgConfig::OpenImageIO OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json)

@@ -1,0 +1,109 @@
+#pragma once
+// Reading hand-written JSON files (job files, light sets): every value carries the path that led
+// to it, so any complaint names the file and the field ("job.json: lamps[0].model: missing"); the
+// file's author needs to find the line.
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ibl/error.hpp"
+
+namespace ibl::detail {
+
+using Json = nlohmann::json;
+
+/// The parsed contents of a JSON file. Throws ibl::Error "<path>: cannot open the <what>" or
+/// "<file name>: not valid JSON: ..." (the parser's words give the line and column).
+Json read_json_file(const std::filesystem::path& path, const std::string& what);
+
+/// One JSON value and the path that led to it, so that any complaint can say where it is.
+class JsonField {
+public:
+    JsonField(const std::string& file, const Json& value, std::string path) : file_(file), value_(value), path_(std::move(path)) {}
+
+    [[noreturn]] void fail(const std::string& problem) const { throw Error(file_ + ": " + path_ + ": " + problem); }
+
+    const std::string& path() const noexcept { return path_; }
+    const Json& json() const noexcept { return value_; }
+    bool is_string() const noexcept { return value_.is_string(); }
+
+    bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
+    JsonField operator[](const char* key) const {
+        if (!value_.is_object()) fail("expected an object");
+        if (!value_.contains(key)) JsonField(file_, value_, join(key)).fail("missing");
+        return JsonField(file_, value_.at(key), join(key));
+    }
+    JsonField operator[](std::size_t i) const { return JsonField(file_, value_.at(i), path_ + "[" + std::to_string(i) + "]"); }
+    std::size_t size() const {
+        if (!value_.is_array()) fail("expected an array");
+        return value_.size();
+    }
+
+    double number() const {
+        if (!value_.is_number()) fail(std::string("expected a number, got ") + value_.type_name());
+        const double x = value_.get<double>();
+        if (!std::isfinite(x)) fail("not a finite number");
+        return x;
+    }
+    double positive() const {
+        const double x = number();
+        if (!(x > 0.0)) fail("must be positive, got " + value_.dump());
+        return x;
+    }
+    int integer(int lo, int hi) const {
+        if (!value_.is_number_integer() || value_.get<long long>() < lo || value_.get<long long>() > hi)
+            fail("expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + value_.dump());
+        return value_.get<int>();
+    }
+    std::string string() const {
+        if (!value_.is_string()) fail(std::string("expected a string, got ") + value_.type_name());
+        return value_.get<std::string>();
+    }
+    template <int N>
+    glm::vec<N, double> vec() const {
+        if (!value_.is_array() || value_.size() != N) fail("expected " + std::to_string(N) + " numbers");
+        glm::vec<N, double> v;
+        for (int k = 0; k < N; ++k) v[k] = (*this)[std::size_t(k)].number();
+        return v;
+    }
+    std::vector<std::string> strings() const {
+        std::vector<std::string> out;
+        for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());
+        return out;
+    }
+    /// A weight: a number ≥ 0 or "auto" (empty).
+    std::optional<double> weight() const {
+        if (value_.is_string()) {
+            if (value_.get<std::string>() != "auto") fail("expected a number or \"auto\", got " + value_.dump());
+            return std::nullopt;
+        }
+        const double x = number();
+        if (x < 0.0) fail("must not be negative");
+        return x;
+    }
+
+private:
+    std::string join(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
+
+    const std::string& file_;
+    const Json& value_;
+    std::string path_;
+};
+
+/// Runs a loader and puts the field in front of its error (the loaders name only the file).
+template <typename F>
+auto naming(const JsonField& field, F&& load) {
+    try {
+        return load();
+    } catch (const Error& e) {
+        field.fail(e.what());
+    }
+}
+
+}  // namespace ibl::detail

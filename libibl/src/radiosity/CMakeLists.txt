@@ -1,0 +1,16 @@
+# Radiosity: patches, form factors, visibility, the distant hemisphere and the solver (second paper).
+ibl_stage(radiosity
+  DEPENDS probe
+  PUBLIC_HEADERS radiosity.hpp
+  SOURCES
+    distant_hemisphere.cpp
+    form_factors.cpp
+    patch_mesh.cpp
+    radiosity_model.cpp
+    radiosity_solver.cpp
+    ray_caster.cpp
+    form_factors.hpp
+    patch_mesh.hpp
+    radiosity_model.hpp
+    ray_caster.hpp
+  LINKS Threads::Threads)

@@ -1,0 +1,3 @@
+#pragma once
+#include "ibl/high_api.hpp"
+#include "ibl/low.hpp"
