@@ -12,12 +12,15 @@ set_target_properties(_ibl PROPERTIES
   BUILD_RPATH "$<TARGET_FILE_DIR:ibl>"
   INSTALL_RPATH "$ORIGIN/../../..")
 
-file(GLOB IBL_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/ibl/*.py
-     ${CMAKE_CURRENT_SOURCE_DIR}/python/ibl/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/python/ibl/py.typed)
+# Recursive, with paths relative to ibl/, so subpackages (ibl/cli/) keep their folder in the build
+# tree and in the installed package.
+set(IBL_PY_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python/ibl)
+file(GLOB_RECURSE IBL_PY_FILES CONFIGURE_DEPENDS RELATIVE ${IBL_PY_SOURCE_DIR}
+     ${IBL_PY_SOURCE_DIR}/*.py ${IBL_PY_SOURCE_DIR}/*.pyi ${IBL_PY_SOURCE_DIR}/py.typed)
 foreach(f ${IBL_PY_FILES})
-  get_filename_component(n ${f} NAME)
-  configure_file(${f} ${IBL_PYTHON_BUILD_DIR}/ibl/${n} COPYONLY)
+  configure_file(${IBL_PY_SOURCE_DIR}/${f} ${IBL_PYTHON_BUILD_DIR}/ibl/${f} COPYONLY)
+  get_filename_component(folder ${f} DIRECTORY)
+  install(FILES ${IBL_PY_SOURCE_DIR}/${f} DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/ibl/${folder})
 endforeach()
 
 install(TARGETS _ibl LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/ibl)
-install(FILES ${IBL_PY_FILES} DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/ibl)
