@@ -1,0 +1,151 @@
+"""What several commands share: progress on stderr, number and vector formats, the probe and size
+arguments, output checks and the camera choice."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from typing import Sequence
+
+import ibl
+
+LAYOUT_NAMES = [ibl.layout_name(layout) for layout in ibl.all_layouts()]
+METHOD_NAMES = [ibl.method_name(method) for method in ibl.LightMethod.__members__.values()]
+TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
+DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
+CAMERA_FORM = '"px,py,pz:tx,ty,tz[:fov]"'
+MAX_RENDER_SIZE = 16384
+
+
+def stage(message: str) -> None:
+    """Reports progress on stderr (stdout carries the results)."""
+    print(message, file=sys.stderr, flush=True)
+
+
+def azimuth_elevation(direction: Sequence[float]) -> tuple[float, float]:
+    """Azimuth (from -Z towards +X, about +Y) and elevation of a unit world direction, in degrees."""
+    x, y, z = direction
+    return math.degrees(math.atan2(x, -z)), math.degrees(math.asin(max(-1.0, min(1.0, y))))
+
+
+def format_vector(v: Sequence[float], digits: int = 3) -> str:
+    return "(" + ", ".join(f"{c:+.{digits}f}" for c in v) + ")"
+
+
+def format_rgb(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{c:.4g}" for c in v) + ")"
+
+
+def load_probe(args: argparse.Namespace) -> ibl.Probe:
+    stage(f"loading {args.probe}...")
+    return ibl.Probe.load(args.probe, layout=args.layout, rotation=args.rotation,
+                          flip_vertical=args.flip_vertical)
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive whole number, got {text}")
+    return value
+
+
+def add_probe_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("probe", metavar="PROBE", help="probe file (.hdr, .exr, .pfm, .tif, .png, ...)")
+    parser.add_argument("--layout", choices=LAYOUT_NAMES,
+                        help="the probe's layout (default: from the EXR envmap attribute or the aspect ratio)")
+    parser.add_argument("--rotation", type=float, default=0.0, metavar="DEG",
+                        help="turn the probe about +Y, counter-clockwise seen from above (degrees)")
+    parser.add_argument("--flip-vertical", action="store_true",
+                        help="the file stores its bottom row first (e.g. pbrt-v2's grace_latlong.exr)")
+
+
+def key_value(text: str) -> float | str:
+    """--key: a number, or "auto" for Reinhard's estimate."""
+    if text == "auto":
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number or 'auto', got {text}") from None
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """--size WxH: two whole numbers from 1 to MAX_RENDER_SIZE (the renderer refuses what the GL
+    driver cannot hold)."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts) if len(parts) == 2 else (None, None)
+    except ValueError:
+        width = height = None
+    if width is None:
+        raise ibl.Error(f"--size {text}: expected WIDTHxHEIGHT, e.g. 1280x720")
+    if not (1 <= width <= MAX_RENDER_SIZE and 1 <= height <= MAX_RENDER_SIZE):
+        raise ibl.Error(f"--size {text}: width and height must be 1 to {MAX_RENDER_SIZE} pixels")
+    return width, height
+
+
+def parse_vector(text: str) -> tuple[float, float, float] | None:
+    values = text.split(",")
+    if len(values) != 3:
+        return None
+    try:
+        vector = tuple(float(v) for v in values)
+    except ValueError:
+        return None
+    return vector if all(math.isfinite(v) for v in vector) else None
+
+
+def choose_camera(spec: str | None, scene: ibl.Scene, what: str) -> ibl.Camera:
+    """--camera NAME (one of the model's cameras) or "px,py,pz:tx,ty,tz[:fov]"; without it the
+    model's first camera, else a three-quarter view framing the bounds."""
+    names = [camera.name for camera in scene.cameras]
+    if spec is None:
+        return scene.cameras[0] if len(scene.cameras) else ibl.Camera.framing(scene.bounds())
+    if spec in names:
+        return scene.cameras[names.index(spec)]
+    parts = spec.split(":")
+    position = parse_vector(parts[0])
+    target = parse_vector(parts[1]) if len(parts) in (2, 3) else None
+    fov = 45.0
+    if len(parts) == 3:
+        try:
+            fov = float(parts[2])
+        except ValueError:
+            fov = math.nan
+    if position is None or target is None or not 0.0 < fov < 180.0:
+        cameras = f"{what} has cameras: {', '.join(names)}" if names else f"{what} has no cameras"
+        raise ibl.Error(f"--camera {spec}: expected a camera name or {CAMERA_FORM} (position, target, "
+                        f"vertical field of view in degrees, 0 to 180; default 45); {cameras}")
+    if position == target:
+        raise ibl.Error(f"--camera {spec}: the position and the target coincide")
+    return ibl.Camera(position=position, target=target, vertical_fov_degrees=fov, name="command line")
+
+
+def check_output(path: str, extensions: tuple[str, ...], what: str) -> None:
+    """Fails before any work when an output cannot be written: wrong kind of file, no such folder."""
+    if os.path.splitext(path)[1].lower() not in extensions:
+        raise ibl.Error(f"{path}: {what} must be {', '.join(extensions)}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ibl.Error(f"{path}: the folder {folder} does not exist")
+
+
+class Clock:
+    """Progress of one stage on stderr: "loading model x.obj..." then its result and seconds."""
+
+    def __init__(self, message: str) -> None:
+        stage(f"{message}...")
+        self.start = time.perf_counter()
+
+    def done(self, detail: str = "") -> float:
+        seconds = time.perf_counter() - self.start
+        stage(f"  {detail + ', ' if detail else ''}{seconds:.2f} s")
+        return seconds
+
+
+def print_camera_fit(fit: ibl.CameraFit) -> None:
+    print(f"camera against {len(fit.pairs)} points: RMS {fit.rms_px:.2f} px, worst {fit.worst_px:.2f} px "
+          f"(points[{fit.worst}])")

@@ -1,0 +1,89 @@
+"""`view`: a model lit by probes in a window."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+import ibl
+
+from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output,
+                     choose_camera, parse_size, positive_int, stage)
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    """The GLFW viewer on a model (default: the demo cloister) lit by one or more probes (default:
+    the built-in sky); keys and options in docs/viewer.md."""
+    width, height = parse_size(args.size)
+    if args.screenshot:
+        check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+    if args.model is None:
+        clock = Clock("building the demo cloister")
+        scene, what = ibl.make_demo_scene(), "the demo scene"
+    else:
+        if not os.path.exists(args.model):
+            raise ibl.Error(f"{args.model}: no such file")
+        clock = Clock(f"loading model {args.model}")
+        scene, what = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale), args.model
+    clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles")
+    camera = choose_camera(args.camera, scene, what)
+    probes = []
+    for path in args.probe or []:
+        clock = Clock(f"loading probe {path}")
+        probes.append(ibl.Probe.load(path, layout=args.layout, rotation=args.rotation))
+        clock.done(f"{probes[-1].width} x {probes[-1].height} {ibl.layout_name(probes[-1].layout)}")
+    if not probes:
+        probes.append(ibl.make_sky_probe())
+    stage("viewing: drag to orbit, shift- or middle-drag to pan, wheel to zoom; P probe, M method, +/- lights, "
+          "S shadows, B background, [ ] exposure, R reset, Esc quit")
+    summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
+                             placement=args.placement, shadows=args.shadows != 0,
+                             shadowed_lights=args.shadows if args.shadows != 0 else 16,
+                             background=args.background, msaa_samples=args.msaa, exposure=args.exposure,
+                             gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
+                             keys=args.keys)
+    print(f"{summary.frames} frames; {summary.title}")
+    if args.screenshot:
+        print(f"wrote {args.screenshot}")
+    return 0
+
+
+def register(commands) -> None:
+    view = commands.add_parser(
+        "view", help="look at a model in a window",
+        description="Opens a window on a model (default: the built-in demo cloister) lit by lights found in a "
+                    "probe (default: the built-in sky). Left drag orbits, shift- or middle-drag pans, the wheel "
+                    "zooms; P next probe, M next light method, + and - double or halve the lights, S shadows, "
+                    "B background, [ and ] exposure, R reset the camera, Esc or Q quit. The title shows the "
+                    "frame time. Needs a display (DISPLAY, or run under xvfb-run).")
+    view.add_argument("model", metavar="MODEL", nargs="?",
+                      help="model file: .3ds, .obj, .gltf/.glb, .ply, .stl, .wrl (default: the demo cloister)")
+    view.add_argument("--up-axis", choices=["x", "y", "z"], help="the model's up axis (default: the format's)")
+    view.add_argument("--scale", type=float, default=0.0, help="multiply the model's lengths (default: as they are)")
+    view.add_argument("--probe", action="append", metavar="PROBE",
+                      help="light probe; repeat it to switch between probes with P (default: the built-in sky)")
+    view.add_argument("--layout", choices=LAYOUT_NAMES, help="the probes' layout (default: detected)")
+    view.add_argument("--rotation", type=float, default=0.0, metavar="DEG", help="turn the probes about +Y (degrees)")
+    view.add_argument("--method", choices=METHOD_NAMES, default="median-cut", help="light method at the start")
+    view.add_argument("--lights", type=positive_int, default=0, metavar="N",
+                      help="lights at the start (default: the method's; median-cut takes the power of two below)")
+    view.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
+                      default="directional", help="where the lights go around the model (default directional)")
+    view.add_argument("--shadows", type=int, default=16, metavar="N",
+                      help="shadow maps for the strongest N lights while shadows are on (default 16; -1 all; "
+                           "0 starts with shadows off)")
+    view.add_argument("--msaa", type=positive_int, default=4, metavar="N", help="MSAA samples (default 4)")
+    view.add_argument("--size", default="1280x720", metavar="WxH", help="window size (default 1280x720)")
+    view.add_argument("--camera", metavar="NAME|VIEW",
+                      help=f"one of the model's cameras by name, or {CAMERA_FORM} (default: the model's first, "
+                           "else a three-quarter view); R returns to it")
+    view.add_argument("--background", action=argparse.BooleanOptionalAction, default=True,
+                      help="draw the probe behind the model (default on)")
+    view.add_argument("--exposure", type=float, default=0.0, metavar="STOPS",
+                      help="exposure compensation after auto exposure (default 0)")
+    view.add_argument("--gamma", type=float, default=1.8, metavar="G", help="display gamma (default 1.8)")
+    view.add_argument("--frames", type=positive_int, default=0, metavar="N", help="close after N frames")
+    view.add_argument("--screenshot", metavar="FILE", help="write the last frame as shown (.png, .jpg, .tif)")
+    view.add_argument("--keys", default="", metavar="KEYS",
+                      help="keys typed one after each frame, e.g. 'm+s' (scripted runs without a person)")
+    view.set_defaults(run=cmd_view)
