@@ -26,6 +26,7 @@
 #include "ibl/probe_mapping.hpp"
 #include "ibl/probe_stats.hpp"
 #include "ibl/radiosity.hpp"
+#include "ibl/render_job.hpp"
 #include "ibl/renderer.hpp"
 #include "ibl/scene.hpp"
 #include "ibl/sky.hpp"

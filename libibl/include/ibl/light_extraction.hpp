@@ -44,6 +44,10 @@ struct ExtractionOptions {
 
 IBL_API int default_light_count(LightMethod method) noexcept;
 
+/// Throws ibl::Error for options extract_lights refuses (a count below 0, a median cut count
+/// that is not a power of two, a separation outside [0, 180), ...), before any probe is read.
+IBL_API void validate(const ExtractionOptions& options);
+
 /// Finds lights in a probe and the residual ambient they leave. Throws ibl::Error for invalid
 /// options (a count below 1, a non-power-of-two median cut). A count above the number of pixels
 /// that can hold a light is clamped with a warning.

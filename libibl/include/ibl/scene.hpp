@@ -110,4 +110,8 @@ struct SceneLoadOptions {
 /// dropped and counted in a warning.
 IBL_API Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
+/// The view a scene is shown from when nobody chose one: its first camera (the one a 3DS file's
+/// author saved), else a three-quarter view framing its bounds (Camera::framing).
+IBL_API Camera default_camera(const Scene& scene);
+
 }  // namespace ibl

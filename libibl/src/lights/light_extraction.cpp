@@ -56,11 +56,16 @@ int clamp_light_count(int count, long long capacity, const char* method, const P
 
 namespace {
 
-void check_options(const ExtractionOptions& o, int count) {
+int resolved_count(const ExtractionOptions& o) { return o.count == 0 ? default_light_count(o.method) : o.count; }
+
+}  // namespace
+
+void validate(const ExtractionOptions& o) {
+    const int count = resolved_count(o);
     if (o.count < 0) throw Error("light count must be at least 1 (or 0 for the method's default), got " + std::to_string(o.count));
     if (o.method == LightMethod::MedianCut && !std::has_single_bit(unsigned(count))) {
         const unsigned below = std::bit_floor(unsigned(count));
-        throw Error("median-cut makes 2^k lights; --count " + std::to_string(count) +
+        throw Error("median-cut makes 2^k lights; " + std::to_string(count) +
                     " is not a power of two (try " + std::to_string(below) + " or " + std::to_string(2 * below) + ")");
     }
     if (!(o.separation_degrees >= 0.0 && o.separation_degrees < 180.0))
@@ -71,11 +76,9 @@ void check_options(const ExtractionOptions& o, int count) {
                     std::to_string(o.working_width));
 }
 
-}  // namespace
-
 LightSet extract_lights(const Probe& probe, const ExtractionOptions& options) {
-    const int count = options.count == 0 ? default_light_count(options.method) : options.count;
-    check_options(options, count);
+    validate(options);
+    const int count = resolved_count(options);
 
     LightSet set;
     set.method = method_name(options.method);

@@ -1,9 +1,11 @@
 # Rendering: the Blinn-Phong renderer, its shadow maps, and the render job every front end calls.
 ibl_stage(render
   DEPENDS lights gl demo tonemap
-  PUBLIC_HEADERS renderer.hpp
+  PUBLIC_HEADERS renderer.hpp render_job.hpp
   SOURCES
+    render_job.cpp
+    render_job_json.cpp
     renderer.cpp
     shadow_plan.cpp
     shadow_plan.hpp
-  LINKS PkgConfig::epoxy)
+  LINKS PkgConfig::epoxy nlohmann_json::nlohmann_json)

@@ -32,4 +32,8 @@ std::size_t Scene::vertex_count() const noexcept {
     return n;
 }
 
+Camera default_camera(const Scene& scene) {
+    return scene.cameras.empty() ? Camera::framing(scene.bounds()) : scene.cameras.front();
+}
+
 }  // namespace ibl

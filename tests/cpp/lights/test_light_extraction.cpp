@@ -380,7 +380,7 @@ TEST(LightExtraction, BadOptionsAreRefused) {
         ibl::extract_lights(probe, o);
         FAIL() << "no error";
     } catch (const ibl::Error& e) {
-        EXPECT_EQ(std::string(e.what()), "median-cut makes 2^k lights; --count 49 is not a power of two (try 32 or 64)");
+        EXPECT_EQ(std::string(e.what()), "median-cut makes 2^k lights; 49 is not a power of two (try 32 or 64)");
     }
     o = {};
     o.method = ibl::LightMethod::Brightest;

@@ -1,0 +1,248 @@
+#include "ibl/render_job.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string_view>
+#include <vector>
+
+#include <glm/trigonometric.hpp>
+
+#include "ibl/color.hpp"
+#include "ibl/demo_scene.hpp"
+#include "ibl/error.hpp"
+#include "ibl/gl_context.hpp"
+#include "ibl/gpu_tone_mapper.hpp"
+#include "ibl/image_io.hpp"
+#include "ibl/probe_stats.hpp"
+
+namespace ibl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// printf into a std::string (GCC 12 has no std::format).
+template <typename... Args>
+std::string format(const char* pattern, Args... args) {
+    const int size = std::snprintf(nullptr, 0, pattern, args...);
+    std::string out(std::size_t(std::max(size, 0)), '\0');
+    std::snprintf(out.data(), out.size() + 1, pattern, args...);
+    return out;
+}
+
+std::string vector_text(const glm::dvec3& v, int digits) {
+    return format("(%+.*f, %+.*f, %+.*f)", digits, v.x, digits, v.y, digits, v.z);
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+/// An output must be of a kind the job writes, into a folder that exists: found before any work.
+template <std::size_t N>
+void check_output(const std::filesystem::path& path, const char* const (&extensions)[N], const std::string& what) {
+    if (path.empty()) return;
+    const std::string ext = lower_extension(path);
+    if (std::find(std::begin(extensions), std::end(extensions), std::string_view(ext)) == std::end(extensions)) {
+        std::string list;
+        for (const char* e : extensions) list += (list.empty() ? "" : ", ") + std::string(e);
+        throw Error(path.string() + ": " + what + " must be " + list);
+    }
+    const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+    if (!std::filesystem::is_directory(folder))
+        throw Error(path.string() + ": the folder " + folder.string() + " does not exist");
+}
+
+/// "px,py,pz:tx,ty,tz[:fov]", or empty when `text` is not written that way.
+std::optional<Camera> parse_view(const std::string& text) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    for (std::size_t colon; (colon = text.find(':', start)) != std::string::npos; start = colon + 1)
+        parts.push_back(text.substr(start, colon - start));
+    parts.push_back(text.substr(start));
+    if (parts.size() != 2 && parts.size() != 3) return std::nullopt;
+    const auto numbers = [](const std::string& part, std::size_t count) -> std::optional<std::vector<double>> {
+        std::vector<double> values;
+        std::size_t begin = 0;
+        while (begin <= part.size()) {
+            const std::size_t comma = std::min(part.find(',', begin), part.size());
+            const std::string item = part.substr(begin, comma - begin);
+            char* end = nullptr;
+            const double x = std::strtod(item.c_str(), &end);
+            if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(x)) return std::nullopt;
+            values.push_back(x);
+            begin = comma + 1;
+        }
+        if (values.size() != count) return std::nullopt;
+        return values;
+    };
+    const auto position = numbers(parts[0], 3), target = numbers(parts[1], 3);
+    const auto fov = parts.size() == 3 ? numbers(parts[2], 1) : std::optional<std::vector<double>>{{45.0}};
+    if (!position || !target || !fov || !((*fov)[0] > 0.0 && (*fov)[0] < 180.0)) return std::nullopt;
+    Camera camera;
+    camera.name = "command line";
+    camera.position = {(*position)[0], (*position)[1], (*position)[2]};
+    camera.target = {(*target)[0], (*target)[1], (*target)[2]};
+    camera.vertical_fov_degrees = (*fov)[0];
+    return camera;
+}
+
+/// Reports each stage's start and end to the job's progress callback.
+class Stages {
+public:
+    Stages(const RenderProgress& progress, int count) : progress_(progress), count_(count) {}
+
+    void start(std::string stage) {
+        step_ = RenderStep{std::move(stage), false, {}, 0.0, double(index_) / count_};
+        started_ = Clock::now();
+        if (progress_) progress_(step_);
+    }
+    /// Ends the current stage; returns its seconds.
+    double done(std::string detail = {}) {
+        step_.done = true;
+        step_.detail = std::move(detail);
+        step_.seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+        ++index_;
+        if (progress_) progress_(step_);
+        return step_.seconds;
+    }
+
+private:
+    const RenderProgress& progress_;
+    int count_;
+    int index_ = 0;
+    RenderStep step_;
+    Clock::time_point started_;
+};
+
+constexpr int job_stages = 8;  // model, probe, lights, context, upload, render, tone map, write
+
+}  // namespace
+
+void validate(const RenderJob& job) {
+    const RenderOptions& r = job.render;
+    if (r.width < 1 || r.height < 1 || r.width > max_render_size || r.height > max_render_size)
+        throw Error("render size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
+                    ": width and height must be 1 to " + std::to_string(max_render_size) + " pixels");
+    try {
+        validate(job.lights);
+    } catch (const Error& e) {
+        throw Error(std::string("lights: ") + e.what());
+    }
+    try {
+        validate(job.tone);
+    } catch (const Error& e) {
+        throw Error(std::string("tone: ") + e.what());
+    }
+    if (!job.probe.empty() && !std::filesystem::exists(job.probe)) throw Error(job.probe.string() + ": no such file");
+    if (!job.model.empty() && !std::filesystem::exists(job.model)) throw Error(job.model.string() + ": no such file");
+    check_output(job.image, render_display_extensions, "the display image");
+    check_output(job.hdr, render_hdr_extensions, "the linear HDR image");
+}
+
+Camera job_camera(const RenderJob& job, const Scene& scene) {
+    if (job.view) return *job.view;
+    if (job.camera.empty()) return default_camera(scene);
+    for (const Camera& camera : scene.cameras)
+        if (camera.name == job.camera) return camera;
+    if (std::optional<Camera> view = parse_view(job.camera)) {
+        if (view->position == view->target) throw Error("camera " + job.camera + ": the position and the target coincide");
+        return *view;
+    }
+    std::string names;
+    for (const Camera& camera : scene.cameras) names += (names.empty() ? "" : ", ") + camera.name;
+    throw Error("camera " + job.camera +
+                ": expected a camera name or \"px,py,pz:tx,ty,tz[:fov]\" (position, target, vertical field of "
+                "view in degrees, 0 to 180; default 45); " +
+                (names.empty() ? "the model has no cameras" : "the model has cameras: " + names));
+}
+
+RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress) {
+    validate(job);
+    const auto started = Clock::now();
+    Stages stages(progress, job_stages);
+
+    Scene scene;
+    std::string model;
+    if (job.model.empty()) {
+        stages.start("building the demo cloister");
+        scene = make_demo_scene();
+        model = "the demo scene";
+    } else {
+        stages.start("loading model " + job.model.string());
+        scene = load_scene(job.model, job.model_options);
+        model = job.model.string();
+    }
+    const Bounds bounds = scene.bounds();
+    stages.done(format("%zu meshes, %zu triangles, %zu materials, %zu textures, %zu cameras; bounds %s to %s m",
+                       scene.meshes.size(), scene.triangle_count(), scene.materials.size(), scene.textures.size(),
+                       scene.cameras.size(), vector_text(bounds.min, 2).c_str(), vector_text(bounds.max, 2).c_str()));
+    const Camera camera = job_camera(job, scene);
+
+    std::optional<Probe> probe;
+    if (job.probe.empty()) {
+        const SkyOptions& s = job.sky;
+        stages.start(format("making the sky for %04d-%02d-%02d %05.2f h UTC at %g N, %g E, turbidity %g", s.year, s.month,
+                            s.day, s.hour_utc, s.latitude_degrees, s.longitude_degrees, s.turbidity));
+        probe = make_sky_probe(s);
+        probe->set_rotation_degrees(job.probe_options.rotation_degrees);
+    } else {
+        stages.start("loading probe " + job.probe.string());
+        probe = Probe::load(job.probe, job.probe_options);
+    }
+    const glm::dvec3 brightest = compute_statistics(*probe).brightest_direction;
+    stages.done(format("%d x %d %s, brightest at azimuth %.0f deg, elevation %.0f deg", probe->width(), probe->height(),
+                       std::string(layout_name(probe->layout())).c_str(),
+                       glm::degrees(std::atan2(brightest.x, -brightest.z)),
+                       glm::degrees(std::asin(std::clamp(brightest.y, -1.0, 1.0)))));
+
+    const int count = job.lights.count > 0 ? job.lights.count : default_light_count(job.lights.method);
+    stages.start(format("extracting %d lights (%s)", count, std::string(method_name(job.lights.method)).c_str()));
+    LightSet lights = extract_lights(*probe, job.lights);
+    LightRig rig = place_lights(lights, bounds, job.rig);
+    const int placed = int(rig.lights.size());
+    const int shadowed = job.render.shadowed_lights < 0 ? placed : std::min(job.render.shadowed_lights, placed);
+    stages.done(format("%zu lights placed %s, %d of them shadowed", lights.lights.size(),
+                       std::string(placement_name(job.rig.placement)).c_str(), shadowed));
+
+    RenderOptions options = job.render;
+    options.background = job.background.value_or(job.probe.empty());
+    stages.start("creating the OpenGL context");
+    const std::unique_ptr<HeadlessGLContext> context = HeadlessGLContext::create();
+    std::string gl = context->description();
+    stages.done(gl);
+
+    Renderer renderer(options);
+    stages.start("uploading the scene");
+    renderer.set_scene(scene);
+    renderer.set_lights(rig);
+    if (options.background) renderer.set_probe(*probe);
+    stages.done(format("%zu vertices, %zu textures", scene.vertex_count(), scene.textures.size()));
+
+    stages.start(format("rendering %d x %d (%d lights, %d shadow maps of %d^2, %dx MSAA%s)", options.width,
+                        options.height, placed, shadowed, options.shadow_map_size, options.msaa_samples,
+                        options.background ? ", background" : ""));
+    Image hdr = renderer.render(camera);
+    const double render_seconds = stages.done();
+
+    // The renderer's own GLSL pass, in the context the frame was drawn in.
+    stages.start("tone mapping (" + std::string(tone_operator_name(job.tone.op)) + ", on the GPU)");
+    Image display = GpuToneMapper().apply(hdr, job.tone);
+    const LuminanceStatistics luminance = luminance_statistics(hdr);
+    stages.done(format("log-average luminance %.3g, 99th percentile %.3g", luminance.log_average, luminance.high));
+
+    stages.start("writing");
+    if (!job.image.empty()) write_image(display, job.image, ImageEncoding::Encoded);
+    if (!job.hdr.empty()) write_image(hdr, job.hdr, ImageEncoding::Linear);
+    stages.done();
+
+    return RenderJobResult{std::move(model), std::move(*probe), std::move(lights), std::move(rig), camera, shadowed,
+                           std::move(hdr), std::move(display), std::move(gl), render_seconds,
+                           std::chrono::duration<double>(Clock::now() - started).count()};
+}
+
+}  // namespace ibl

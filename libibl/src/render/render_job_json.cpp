@@ -1,0 +1,169 @@
+// The render job file (docs/render-job.md): JSON whose fields are RenderJob's, by the same names.
+// A field left out keeps RenderJob's default; an unknown field is an error, since it is most
+// often a misspelt one whose value would silently not apply.
+#include <initializer_list>
+#include <string_view>
+
+#include "core/json_field.hpp"
+#include "ibl/error.hpp"
+#include "ibl/probe_layout.hpp"
+#include "ibl/render_job.hpp"
+
+namespace ibl {
+namespace {
+
+using detail::Json;
+using detail::JsonField;
+using detail::naming;
+
+/// Fails on a key of `object` that is not among `known`.
+void only(const JsonField& object, std::initializer_list<std::string_view> known) {
+    if (!object.json().is_object()) object.fail("expected an object");
+    for (const auto& [key, value] : object.json().items()) {
+        bool found = false;
+        for (std::string_view k : known) found = found || k == key;
+        if (found) continue;
+        std::string list;
+        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        object[key.c_str()].fail("unknown field (expected one of: " + list + ")");
+    }
+}
+
+bool boolean(const JsonField& f) {
+    if (!f.json().is_boolean()) f.fail(std::string("expected true or false, got ") + f.json().type_name());
+    return f.json().get<bool>();
+}
+
+void read_model_options(const JsonField& f, SceneLoadOptions& o) {
+    only(f, {"up_axis", "scale", "crease_angle_degrees"});
+    if (f.has("up_axis")) {
+        const std::string axis = f["up_axis"].string();
+        if (axis.size() != 1) f["up_axis"].fail("expected \"x\", \"y\" or \"z\", got \"" + axis + "\"");
+        o.up_axis = axis[0];
+    }
+    if (f.has("scale")) o.scale = f["scale"].positive();
+    if (f.has("crease_angle_degrees")) o.crease_angle_degrees = f["crease_angle_degrees"].number();
+}
+
+void read_probe_options(const JsonField& f, ProbeLoadOptions& o) {
+    only(f, {"layout", "rotation_degrees", "flip_vertical"});
+    if (f.has("layout")) o.layout = naming(f["layout"], [&] { return parse_layout(f["layout"].string()); });
+    if (f.has("rotation_degrees")) o.rotation_degrees = f["rotation_degrees"].number();
+    if (f.has("flip_vertical")) o.flip_vertical = boolean(f["flip_vertical"]);
+}
+
+void read_sky(const JsonField& f, SkyOptions& o) {
+    only(f, {"latitude_degrees", "longitude_degrees", "year", "month", "day", "hour_utc", "turbidity", "ground_albedo",
+             "width"});
+    if (f.has("latitude_degrees")) o.latitude_degrees = f["latitude_degrees"].number();
+    if (f.has("longitude_degrees")) o.longitude_degrees = f["longitude_degrees"].number();
+    if (f.has("year")) o.year = f["year"].integer(1, 9999);
+    if (f.has("month")) o.month = f["month"].integer(1, 12);
+    if (f.has("day")) o.day = f["day"].integer(1, 31);
+    if (f.has("hour_utc")) o.hour_utc = f["hour_utc"].number();
+    if (f.has("turbidity")) o.turbidity = f["turbidity"].number();
+    if (f.has("ground_albedo")) o.ground_albedo = f["ground_albedo"].number();
+    if (f.has("width")) o.width = f["width"].integer(16, max_render_size);
+}
+
+void read_lights(const JsonField& f, ExtractionOptions& o) {
+    only(f, {"method", "count", "separation_degrees", "iterations", "working_width"});
+    if (f.has("method")) o.method = naming(f["method"], [&] { return parse_method(f["method"].string()); });
+    if (f.has("count")) o.count = f["count"].integer(0, 1 << 20);
+    if (f.has("separation_degrees")) o.separation_degrees = f["separation_degrees"].number();
+    if (f.has("iterations")) o.iterations = f["iterations"].integer(0, 10000);
+    if (f.has("working_width")) o.working_width = f["working_width"].integer(0, max_render_size);
+}
+
+void read_rig(const JsonField& f, RigOptions& o) {
+    only(f, {"placement", "radius_factor"});
+    if (f.has("placement")) o.placement = naming(f["placement"], [&] { return parse_placement(f["placement"].string()); });
+    if (f.has("radius_factor")) o.radius_factor = f["radius_factor"].positive();
+}
+
+void read_render(const JsonField& f, RenderOptions& o) {
+    only(f, {"width", "height", "shadowed_lights", "shadow_map_size", "msaa_samples"});
+    if (f.has("width")) o.width = f["width"].integer(1, max_render_size);
+    if (f.has("height")) o.height = f["height"].integer(1, max_render_size);
+    if (f.has("shadowed_lights")) o.shadowed_lights = f["shadowed_lights"].integer(-1, 1 << 20);
+    if (f.has("shadow_map_size")) o.shadow_map_size = f["shadow_map_size"].integer(1, max_render_size);
+    if (f.has("msaa_samples")) o.msaa_samples = f["msaa_samples"].integer(1, 64);
+}
+
+Camera read_view(const JsonField& f) {
+    only(f, {"name", "position", "target", "up", "vertical_fov_degrees"});
+    Camera camera;
+    camera.name = f.has("name") ? f["name"].string() : "job";
+    camera.position = f["position"].vec<3>();
+    camera.target = f["target"].vec<3>();
+    if (f.has("up")) camera.up = f["up"].vec<3>();
+    if (f.has("vertical_fov_degrees")) {
+        camera.vertical_fov_degrees = f["vertical_fov_degrees"].number();
+        if (!(camera.vertical_fov_degrees > 0.0 && camera.vertical_fov_degrees < 180.0))
+            f["vertical_fov_degrees"].fail("must be between 0 and 180 degrees");
+    }
+    if (camera.position == camera.target) f.fail("the position and the target coincide");
+    return camera;
+}
+
+void read_tone(const JsonField& f, ToneMapOptions& o) {
+    only(f, {"op", "exposure", "auto_exposure", "key", "white", "phi", "epsilon", "scales", "bias", "gamma",
+             "saturation"});
+    if (f.has("op")) o.op = naming(f["op"], [&] { return parse_tone_operator(f["op"].string()); });
+    if (f.has("exposure")) o.exposure = f["exposure"].number();
+    if (f.has("auto_exposure")) o.auto_exposure = boolean(f["auto_exposure"]);
+    if (f.has("key")) {
+        if (f["key"].is_string()) {
+            if (f["key"].string() != "auto") f["key"].fail("expected a number or \"auto\"");
+            o.auto_key = true;
+        } else {
+            o.key = f["key"].positive();
+        }
+    }
+    if (f.has("white")) o.white = f["white"].number();
+    if (f.has("phi")) o.phi = f["phi"].positive();
+    if (f.has("epsilon")) o.epsilon = f["epsilon"].positive();
+    if (f.has("scales")) o.scales = f["scales"].integer(1, 12);
+    if (f.has("bias")) o.bias = f["bias"].positive();
+    if (f.has("gamma")) o.gamma = f["gamma"].positive();
+    if (f.has("saturation")) o.saturation = f["saturation"].number();
+    naming(f, [&] { validate(o); });
+}
+
+}  // namespace
+
+RenderJob load_render_job(const std::filesystem::path& path) {
+    const std::string file = path.filename().string();
+    const Json doc = detail::read_json_file(path, "job file");
+    const JsonField root(file, doc, "");
+    only(root, {"model", "model_options", "probe", "probe_options", "sky", "lights", "rig", "render", "background",
+                "camera", "tone", "image", "hdr"});
+    const std::filesystem::path folder = path.parent_path();
+    const auto file_field = [&](const char* key) {
+        const std::filesystem::path named = root[key].string();
+        if (named.empty()) root[key].fail("empty file name");
+        return named.is_absolute() ? named : folder / named;
+    };
+
+    RenderJob job;
+    if (root.has("model")) job.model = file_field("model");
+    if (root.has("model_options")) read_model_options(root["model_options"], job.model_options);
+    if (root.has("probe")) job.probe = file_field("probe");
+    if (root.has("probe_options")) read_probe_options(root["probe_options"], job.probe_options);
+    if (root.has("sky")) read_sky(root["sky"], job.sky);
+    if (root.has("lights")) read_lights(root["lights"], job.lights);
+    if (root.has("rig")) read_rig(root["rig"], job.rig);
+    if (root.has("render")) read_render(root["render"], job.render);
+    if (root.has("background")) job.background = boolean(root["background"]);
+    if (root.has("camera")) {
+        if (root["camera"].is_string()) job.camera = root["camera"].string();
+        else job.view = read_view(root["camera"]);
+    }
+    if (root.has("tone")) read_tone(root["tone"], job.tone);
+    if (root.has("image")) job.image = file_field("image");
+    if (root.has("hdr")) job.hdr = file_field("hdr");
+    if (root.has("lights")) naming(root["lights"], [&] { validate(job.lights); });
+    return job;
+}
+
+}  // namespace ibl
