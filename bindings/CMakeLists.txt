@@ -4,7 +4,19 @@ find_package(pybind11 REQUIRED CONFIG)
 # The package is assembled in the build tree (ibl/*.py plus the extension) so tests and the
 # command line run it from there: PYTHONPATH=<build>/python.
 set(IBL_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
-pybind11_add_module(_ibl MODULE src/module.cpp)
+pybind11_add_module(_ibl MODULE
+  src/module.cpp
+  src/bind_core.cpp
+  src/bind_probe.cpp
+  src/bind_lights.cpp
+  src/bind_scene.cpp
+  src/bind_gl.cpp
+  src/bind_render.cpp
+  src/bind_tonemap.cpp
+  src/bind_radiosity.cpp
+  src/bind_composite.cpp
+  src/bind_viewers.cpp
+  src/bind_demo.cpp)
 target_link_libraries(_ibl PRIVATE ibl::ibl)
 target_compile_definitions(_ibl PRIVATE IBL_VERSION="${PROJECT_VERSION}")
 set_target_properties(_ibl PROPERTIES
