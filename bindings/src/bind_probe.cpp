@@ -6,11 +6,11 @@
 #include <string>
 
 #include "bind.hpp"
-#include "ibl/demo_scene.hpp"
 #include "ibl/probe.hpp"
 #include "ibl/probe_layout.hpp"
 #include "ibl/probe_mapping.hpp"
 #include "ibl/probe_stats.hpp"
+#include "ibl/sky.hpp"
 
 namespace {
 
@@ -117,6 +117,13 @@ layout's own frame (a Probe adds its rotation). Positions are continuous: pixel 
             "direction. Sums to 4 pi.")
         .def("valid", &ibl::ProbeMapping::valid, "position"_a,
              "True when a position lies in the pixel grid and holds a direction.");
+
+    py::class_<ibl::ProbeLoadOptions>(m, "ProbeLoadOptions", "How Probe.load reads a probe file (RenderJob.probe_options).")
+        .def(py::init<>())
+        .def_readwrite("layout", &ibl::ProbeLoadOptions::layout, "A ProbeLayout, or None to detect it.")
+        .def_readwrite("rotation_degrees", &ibl::ProbeLoadOptions::rotation_degrees,
+                       "Rotation about +Y, counter-clockwise seen from above.")
+        .def_readwrite("flip_vertical", &ibl::ProbeLoadOptions::flip_vertical, "The file stores its bottom row first.");
 
     py::class_<ibl::Probe>(m, "Probe", R"doc(
 A light probe: linear RGB radiance over the sphere of directions, its layout, and where it sits

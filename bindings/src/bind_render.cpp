@@ -1,8 +1,9 @@
-// RenderOptions and the Renderer.
+// RenderOptions, the Renderer and the render job.
 #include <memory>
 #include <string>
 
 #include "bind.hpp"
+#include "ibl/render_job.hpp"
 #include "ibl/renderer.hpp"
 
 void bind_render(py::module_& m) {
@@ -103,4 +104,80 @@ on, and never from two threads at once.
             const auto& o = r.renderer->options();
             return "<ibl.Renderer " + std::to_string(o.width) + "x" + std::to_string(o.height) + ">";
         });
+
+    py::class_<ibl::RenderJob>(m, "RenderJob", R"doc(
+The whole render — model (None: the demo cloister), probe (None: the built-in sky), lights, their
+placement, shadows, size, camera, tone mapping, files — as one value that run_render_job runs, the
+same for the command line, the demo, FreeCAD and VTK. Fields are those of a job file
+(docs/render-job.md); nested options (render, lights, rig, sky, tone, model_options,
+probe_options) are changed in place: job.render.width = 640.)doc")
+        .def(py::init<>())
+        .def_readwrite("model", &ibl::RenderJob::model, "Model file; None renders the built-in demo cloister.")
+        .def_readwrite("model_options", &ibl::RenderJob::model_options, "SceneLoadOptions.")
+        .def_readwrite("probe", &ibl::RenderJob::probe, "Probe file; None lights with the built-in sky of `sky`.")
+        .def_readwrite("probe_options", &ibl::RenderJob::probe_options,
+                       "ProbeLoadOptions; their rotation turns the built-in sky too.")
+        .def_readwrite("sky", &ibl::RenderJob::sky, "SkyOptions of the built-in sky.")
+        .def_readwrite("lights", &ibl::RenderJob::lights, "ExtractionOptions (count 0: the method's default).")
+        .def_readwrite("rig", &ibl::RenderJob::rig, "RigOptions: where the lights go.")
+        .def_readwrite("render", &ibl::RenderJob::render, "RenderOptions (its background is replaced by `background`).")
+        .def_readwrite("background", &ibl::RenderJob::background,
+                       "Draw the probe behind the model; None: on for the built-in sky, off for a probe file.")
+        .def_readwrite("view", &ibl::RenderJob::view, "A Camera to render from, or None.")
+        .def_readwrite("camera", &ibl::RenderJob::camera,
+                       "Without `view`: one of the model's cameras by name, or \"px,py,pz:tx,ty,tz[:fov]\"; empty: the "
+                       "model's first camera, else a three-quarter view.")
+        .def_readwrite("tone", &ibl::RenderJob::tone, "ToneMapOptions of the display image (default aces, auto-exposed).")
+        .def_readwrite("image", &ibl::RenderJob::image, "Display image to write (.png, .jpg, .tif), or None.")
+        .def_readwrite("hdr", &ibl::RenderJob::hdr, "Linear HDR image to write (.exr, .hdr, .pfm), or None.");
+
+    py::class_<ibl::RenderStep>(m, "RenderStep", "One step of a running render job (see run_render_job).")
+        .def_readonly("stage", &ibl::RenderStep::stage, "What the stage does, e.g. 'loading probe sky.exr'.")
+        .def_readonly("done", &ibl::RenderStep::done, "False when the stage starts, True when it has ended.")
+        .def_readonly("detail", &ibl::RenderStep::detail, "At the end: what it made.")
+        .def_readonly("seconds", &ibl::RenderStep::seconds, "At the end: how long it took.")
+        .def_readonly("fraction", &ibl::RenderStep::fraction, "Share of the job's stages done before this one.");
+
+    py::class_<ibl::RenderJobResult>(m, "RenderJobResult", "What run_render_job made.")
+        .def_readonly("model", &ibl::RenderJobResult::model, "The model's file, or 'the demo scene'.")
+        .def_readonly("probe", &ibl::RenderJobResult::probe, "The Probe (or sky) the lights came from.")
+        .def_readonly("lights", &ibl::RenderJobResult::lights, "The LightSet.")
+        .def_readonly("rig", &ibl::RenderJobResult::rig, "The LightRig as placed.")
+        .def_readonly("camera", &ibl::RenderJobResult::camera, "The Camera it rendered from.")
+        .def_readonly("shadowed_lights", &ibl::RenderJobResult::shadowed_lights, "Lights with a shadow map.")
+        .def_readonly("hdr", &ibl::RenderJobResult::hdr, "Linear HDR Image, row 0 at the top.")
+        .def_readonly("display", &ibl::RenderJobResult::display, "Tone-mapped, display-encoded Image.")
+        .def_readonly("gl", &ibl::RenderJobResult::gl, "The OpenGL renderer and version it ran on.")
+        .def_readonly("render_seconds", &ibl::RenderJobResult::render_seconds, "Seconds of the render itself.")
+        .def_readonly("total_seconds", &ibl::RenderJobResult::total_seconds, "Seconds of the whole job.");
+
+    m.def("validate", py::overload_cast<const ibl::RenderJob&>(&ibl::validate), "job"_a,
+          "Checks what can be checked without reading a file or making a GL context (sizes, counts, outputs); raises "
+          "ibl.Error naming the job's field.");
+    m.def("job_camera", &ibl::job_camera, "job"_a, "scene"_a,
+          "The Camera the job renders `scene` from; raises ibl.Error listing the model's cameras for an unknown name.");
+    m.def("load_render_job", &ibl::load_render_job, "path"_a,
+          "Reads a render job file (JSON, docs/render-job.md); relative paths are taken from its folder. Raises "
+          "ibl.Error naming the file and the field.");
+    m.def(
+        "run_render_job",
+        [](const ibl::RenderJob& job, const py::object& progress) {
+            ibl::RenderProgress report;
+            if (!progress.is_none()) {
+                if (!PyCallable_Check(progress.ptr())) throw py::type_error("progress: expected a callable taking a RenderStep");
+                // The job runs without the GIL; the call takes it back (see composite_job).
+                report = [&progress](const ibl::RenderStep& step) {
+                    py::gil_scoped_acquire gil;
+                    progress(step);
+                };
+            }
+            py::gil_scoped_release release;
+            return ibl::run_render_job(job, report);
+        },
+        "job"_a, "progress"_a = py::none(), R"doc(
+Runs a RenderJob: loads or builds the model and the probe, extracts and places the lights, renders
+on a headless OpenGL context of its own (EGL), tone maps on the GPU, writes the job's files, and
+returns a RenderJobResult. progress, when given, is called with a RenderStep as each stage starts
+and ends; an exception it raises stops the job and is raised from here. Raises ibl.Error for bad
+input (naming the file or the field) and when no GL driver can give a context.)doc");
 }

@@ -256,6 +256,16 @@ references into the scene: scene.meshes[0].material = 1 changes it.)doc")
                    " materials, " + std::to_string(s.textures.size()) + " textures>";
         });
 
+    py::class_<ibl::SceneLoadOptions>(m, "SceneLoadOptions", "How load_scene reads a model (RenderJob.model_options).")
+        .def(py::init<>())
+        .def_readwrite("up_axis", &ibl::SceneLoadOptions::up_axis,
+                       "The file's up axis, 'x', 'y' or 'z'; None takes the format's (+Z for 3DS, +Y for OBJ/glTF).")
+        .def_readwrite("scale", &ibl::SceneLoadOptions::scale, "Multiplies every length; 0 keeps the file's units.")
+        .def_readwrite("crease_angle_degrees", &ibl::SceneLoadOptions::crease_angle_degrees,
+                       "Smooth normals are split where faces meet at more than this angle.");
+    m.def("default_camera", &ibl::default_camera, "scene"_a,
+          "The view a scene is shown from when nobody chose one: its first camera, else a three-quarter view of its "
+          "bounds (Camera.framing).");
     m.def(
         "load_scene",
         [](const std::filesystem::path& path, std::optional<std::string> up_axis, double scale, double crease_angle) {

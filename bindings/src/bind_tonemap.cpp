@@ -71,6 +71,22 @@ void bind_tonemap(py::module_& m) {
           "Reinhard's (JGT 2002) key estimate from a LuminanceStatistics.");
 
     const ibl::ToneMapOptions d;
+    py::class_<ibl::ToneMapOptions>(m, "ToneMapOptions",
+                                    "Parameters of a tone mapping (the keywords of tonemap, as one value; RenderJob.tone).")
+        .def(py::init<>())
+        .def_readwrite("op", &ibl::ToneMapOptions::op, "The ToneOperator.")
+        .def_readwrite("exposure", &ibl::ToneMapOptions::exposure, "Stops (gamma, exposure, aces, neutral, drago).")
+        .def_readwrite("auto_exposure", &ibl::ToneMapOptions::auto_exposure,
+                       "First scale the log-average luminance to `key` (gamma, exposure, aces, neutral).")
+        .def_readwrite("key", &ibl::ToneMapOptions::key, "Reinhard's key a (and auto_exposure's target).")
+        .def_readwrite("auto_key", &ibl::ToneMapOptions::auto_key, "Estimate the key from the image (reinhard*).")
+        .def_readwrite("white", &ibl::ToneMapOptions::white, "reinhard: L_white in key-scaled units; 0 takes the largest.")
+        .def_readwrite("phi", &ibl::ToneMapOptions::phi, "reinhard-local: sharpening.")
+        .def_readwrite("epsilon", &ibl::ToneMapOptions::epsilon, "reinhard-local: activity threshold.")
+        .def_readwrite("scales", &ibl::ToneMapOptions::scales, "reinhard-local: number of scales.")
+        .def_readwrite("bias", &ibl::ToneMapOptions::bias, "drago: bias.")
+        .def_readwrite("gamma", &ibl::ToneMapOptions::gamma, "gamma: display gamma.")
+        .def_readwrite("saturation", &ibl::ToneMapOptions::saturation, "Colour of the luminance operators.");
     m.def(
         "tonemap",
         [](const ImageOrArray& image, const EnumOrName<ibl::ToneOperator>& op, double exposure, bool auto_exposure,

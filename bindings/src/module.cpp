@@ -14,8 +14,8 @@ PYBIND11_MODULE(_ibl, m) {
     bind_lights(m);
     bind_scene(m);
     bind_gl(m);
-    bind_render(m);
     bind_tonemap(m);
+    bind_render(m);
     bind_radiosity(m);
     bind_composite(m);
     bind_viewers(m);
