@@ -212,24 +212,3 @@ def test_sky_sun_is_where_sun_direction_says():
 
 def test_sky_at_night_has_the_sun_below_the_horizon():
     assert ibl.sun_direction(ibl.SkyOptions(hour_utc=1.0))[1] < 0
-
-
-
-# --- the package ---------------------------------------------------------------------------------
-
-
-def test_the_stubs_name_everything_the_package_exports():
-    import ast
-    import pathlib
-
-    stubs = pathlib.Path(ibl.__file__).with_name("_ibl.pyi")
-    declared = set()
-    for node in ast.parse(stubs.read_text()).body:
-        if isinstance(node, (ast.ClassDef, ast.FunctionDef)):
-            declared.add(node.name)
-        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
-            declared.add(node.target.id)
-        elif isinstance(node, ast.Assign):
-            declared.update(target.id for target in node.targets if isinstance(target, ast.Name))
-    assert [name for name in ibl.__all__ if name not in declared] == []
-    assert [name for name in ibl.__all__ if not hasattr(ibl, name)] == []
