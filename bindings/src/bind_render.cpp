@@ -1,10 +1,28 @@
 // RenderOptions, the Renderer and the render job.
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bind.hpp"
 #include "ibl/render_job.hpp"
 #include "ibl/renderer.hpp"
+
+namespace {
+
+// The job's files read as None when empty, so Python says "no file" the way it does elsewhere.
+auto optional_path(std::filesystem::path ibl::RenderJob::*field) {
+    return [field](const ibl::RenderJob& job) {
+        return job.*field == std::filesystem::path() ? std::nullopt : std::optional(job.*field);
+    };
+}
+auto set_optional_path(std::filesystem::path ibl::RenderJob::*field) {
+    return [field](ibl::RenderJob& job, const std::optional<std::filesystem::path>& path) {
+        job.*field = path.value_or(std::filesystem::path());
+    };
+}
+
+}  // namespace
 
 void bind_render(py::module_& m) {
     const ibl::RenderOptions d;
@@ -105,6 +123,7 @@ on, and never from two threads at once.
             return "<ibl.Renderer " + std::to_string(o.width) + "x" + std::to_string(o.height) + ">";
         });
 
+    m.attr("max_render_size") = ibl::max_render_size;
     py::class_<ibl::RenderJob>(m, "RenderJob", R"doc(
 The whole render — model (None: the demo cloister), probe (None: the built-in sky), lights, their
 placement, shadows, size, camera, tone mapping, files — as one value that run_render_job runs, the
@@ -112,9 +131,11 @@ same for the command line, the demo, FreeCAD and VTK. Fields are those of a job 
 (docs/render-job.md); nested options (render, lights, rig, sky, tone, model_options,
 probe_options) are changed in place: job.render.width = 640.)doc")
         .def(py::init<>())
-        .def_readwrite("model", &ibl::RenderJob::model, "Model file; None renders the built-in demo cloister.")
+        .def_property("model", optional_path(&ibl::RenderJob::model), set_optional_path(&ibl::RenderJob::model),
+                      "Model file; None renders the built-in demo cloister.")
         .def_readwrite("model_options", &ibl::RenderJob::model_options, "SceneLoadOptions.")
-        .def_readwrite("probe", &ibl::RenderJob::probe, "Probe file; None lights with the built-in sky of `sky`.")
+        .def_property("probe", optional_path(&ibl::RenderJob::probe), set_optional_path(&ibl::RenderJob::probe),
+                      "Probe file; None lights with the built-in sky of `sky`.")
         .def_readwrite("probe_options", &ibl::RenderJob::probe_options,
                        "ProbeLoadOptions; their rotation turns the built-in sky too.")
         .def_readwrite("sky", &ibl::RenderJob::sky, "SkyOptions of the built-in sky.")
@@ -128,8 +149,10 @@ probe_options) are changed in place: job.render.width = 640.)doc")
                        "Without `view`: one of the model's cameras by name, or \"px,py,pz:tx,ty,tz[:fov]\"; empty: the "
                        "model's first camera, else a three-quarter view.")
         .def_readwrite("tone", &ibl::RenderJob::tone, "ToneMapOptions of the display image (default aces, auto-exposed).")
-        .def_readwrite("image", &ibl::RenderJob::image, "Display image to write (.png, .jpg, .tif), or None.")
-        .def_readwrite("hdr", &ibl::RenderJob::hdr, "Linear HDR image to write (.exr, .hdr, .pfm), or None.");
+        .def_property("image", optional_path(&ibl::RenderJob::image), set_optional_path(&ibl::RenderJob::image),
+                      "Display image to write (.png, .jpg, .tif), or None.")
+        .def_property("hdr", optional_path(&ibl::RenderJob::hdr), set_optional_path(&ibl::RenderJob::hdr),
+                      "Linear HDR image to write (.exr, .hdr, .pfm), or None.");
 
     py::class_<ibl::RenderStep>(m, "RenderStep", "One step of a running render job (see run_render_job).")
         .def_readonly("stage", &ibl::RenderStep::stage, "What the stage does, e.g. 'loading probe sky.exr'.")

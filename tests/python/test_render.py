@@ -3,6 +3,7 @@ a uniform probe, the context's lifetime and thread rules, the command line end t
 and on a real model, and its bad input. Images are written under pytest's tmp_path; a person can
 look at them there."""
 
+import json
 import math
 import os
 import pathlib
@@ -259,6 +260,51 @@ def test_render_demo_courtyard_has_the_sky_up(run_cli, tmp_path):
     assert (ground[:, 1] > ground[:, 2]).mean() > 0.5  # grass and paving below, not sky
 
 
+def test_render_job_file_gives_the_flags_picture(run_cli, blender_probe, tmp_path):
+    flags = tmp_path / "flags.exr"
+    probe = blender_probe("sunset")
+    result = run_cli("render", "--probe", probe, "--rotation", "30", "--method", "lloyd", "--lights", "24",
+                     "--shadows", "-1", "--shadow-map", "512", "--size", "96x54", "--camera", "courtyard",
+                     "--tonemap", "reinhard", "--out", tmp_path / "flags.png", "--exr", flags)
+    assert result.returncode == 0, result.stderr
+    job = tmp_path / "job.json"
+    job.write_text(json.dumps({
+        "probe": str(probe), "probe_options": {"rotation_degrees": 30},
+        "lights": {"method": "lloyd", "count": 24},
+        "render": {"width": 96, "height": 54, "shadowed_lights": -1, "shadow_map_size": 512},
+        "camera": "courtyard", "tone": {"op": "reinhard", "auto_exposure": True},
+        "image": "job.png", "hdr": "job.exr"}))
+    result = run_cli("render", "--job", job)
+    assert result.returncode == 0, result.stderr
+    assert f"wrote {tmp_path / 'job.png'}" in result.stdout  # relative to the job file's folder
+    assert np.array_equal(read(tmp_path / "job.exr"), read(flags))
+    assert np.array_equal(read(tmp_path / "job.png"), read(tmp_path / "flags.png"))
+    # Only where the images go may be said beside a job file.
+    assert_user_error(run_cli("render", "--job", job, "--size", "64x64"), "--size cannot be given beside it")
+    job.write_text(json.dumps({"lights": {"count": 49}}))
+    assert_user_error(run_cli("render", "--job", job, "--out", tmp_path / "x.png"),
+                      "job.json: lights: median-cut makes 2^k lights; 49 is not a power of two")
+
+
+def test_render_job_from_python_reports_every_stage(tmp_path):
+    job = ibl.RenderJob()
+    job.render.width, job.render.height = 64, 36
+    job.render.shadow_map_size = 256
+    job.lights.count = 8
+    job.sky.width = 64
+    job.hdr = tmp_path / "render.exr"
+    assert job.image is None and job.model is None
+    steps = []
+    result = ibl.run_render_job(job, progress=steps.append)
+    assert [s.done for s in steps] == [False, True] * 8
+    assert [s.fraction for s in steps[::2]] == [i / 8 for i in range(8)]
+    assert result.model == "the demo scene" and len(result.lights) == 8
+    assert np.array_equal(read(tmp_path / "render.exr"), np.asarray(result.hdr))
+    job.lights.count = 6
+    with pytest.raises(ibl.Error, match="lights: median-cut makes 2.k lights; 6 is not a power of two"):
+        ibl.validate(job)
+
+
 def test_render_real_model_with_a_probe(run_cli, data_file, blender_probe, tmp_path):
     png, exr = tmp_path / "cornell.png", tmp_path / "cornell.exr"
     result = run_cli("render", data_file(CORNELL), "--probe", blender_probe("sunrise"), "--size", "160x120",
@@ -306,7 +352,7 @@ def test_render_bad_input_exits_2_with_clear_messages(run_cli, tmp_path):
     assert_user_error(run_cli("render", "--size", "big", "--out", out), "WIDTHxHEIGHT")
     assert_user_error(run_cli("render", "--camera", "1,2:3", "--out", out),
                       "px,py,pz:tx,ty,tz[:fov]", "overview, courtyard")
-    assert_user_error(run_cli("render", "--lights", "49", "--out", out), "--lights 49", "32 or 64")
+    assert_user_error(run_cli("render", "--lights", "49", "--out", out), "lights: median-cut", "49", "32 or 64")
     assert_user_error(run_cli("render", "--out", tmp_path / "x.exr"), "display image")
     assert_user_error(run_cli("render", "--out", tmp_path / "no" / "x.png"), "does not exist")
     assert_user_error(run_cli("render", "--sky-date", "21.6.2026", "--out", out), "YYYY-MM-DD")

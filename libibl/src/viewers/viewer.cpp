@@ -111,7 +111,7 @@ Viewer* viewer_of(GLFWwindow* window) { return static_cast<Viewer*>(glfwGetWindo
 
 Viewer::Viewer(GLFWwindow* window, const Scene& scene, const std::vector<Probe>& probes, const ViewerOptions& options)
     : window_(window), scene_(scene), probes_(probes), options_(options), bounds_(scene.bounds()),
-      home_(options.camera ? *options.camera : scene.cameras.empty() ? Camera::framing(bounds_) : scene.cameras.front()),
+      home_(options.camera ? *options.camera : default_camera(scene)),
       orbit_(home_), method_(options.method),
       count_(std::clamp(options.light_count > 0 ? options.light_count : default_light_count(options.method), 1, max_light_count)),
       shadows_(options.shadows), background_(options.background), exposure_(options.exposure),

@@ -17,7 +17,6 @@ METHOD_NAMES = [ibl.method_name(method) for method in ibl.LightMethod.__members_
 TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
 DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
 CAMERA_FORM = '"px,py,pz:tx,ty,tz[:fov]"'
-MAX_RENDER_SIZE = 16384
 
 
 def stage(message: str) -> None:
@@ -73,7 +72,7 @@ def key_value(text: str) -> float | str:
 
 
 def parse_size(text: str) -> tuple[int, int]:
-    """--size WxH: two whole numbers from 1 to MAX_RENDER_SIZE (the renderer refuses what the GL
+    """--size WxH: two whole numbers from 1 to ibl.max_render_size (the renderer refuses what the GL
     driver cannot hold)."""
     parts = text.lower().split("x")
     try:
@@ -82,46 +81,17 @@ def parse_size(text: str) -> tuple[int, int]:
         width = height = None
     if width is None:
         raise ibl.Error(f"--size {text}: expected WIDTHxHEIGHT, e.g. 1280x720")
-    if not (1 <= width <= MAX_RENDER_SIZE and 1 <= height <= MAX_RENDER_SIZE):
-        raise ibl.Error(f"--size {text}: width and height must be 1 to {MAX_RENDER_SIZE} pixels")
+    if not (1 <= width <= ibl.max_render_size and 1 <= height <= ibl.max_render_size):
+        raise ibl.Error(f"--size {text}: width and height must be 1 to {ibl.max_render_size} pixels")
     return width, height
 
 
-def parse_vector(text: str) -> tuple[float, float, float] | None:
-    values = text.split(",")
-    if len(values) != 3:
-        return None
-    try:
-        vector = tuple(float(v) for v in values)
-    except ValueError:
-        return None
-    return vector if all(math.isfinite(v) for v in vector) else None
-
-
-def choose_camera(spec: str | None, scene: ibl.Scene, what: str) -> ibl.Camera:
+def choose_camera(spec: str | None, scene: ibl.Scene) -> ibl.Camera:
     """--camera NAME (one of the model's cameras) or "px,py,pz:tx,ty,tz[:fov]"; without it the
-    model's first camera, else a three-quarter view framing the bounds."""
-    names = [camera.name for camera in scene.cameras]
-    if spec is None:
-        return scene.cameras[0] if len(scene.cameras) else ibl.Camera.framing(scene.bounds())
-    if spec in names:
-        return scene.cameras[names.index(spec)]
-    parts = spec.split(":")
-    position = parse_vector(parts[0])
-    target = parse_vector(parts[1]) if len(parts) in (2, 3) else None
-    fov = 45.0
-    if len(parts) == 3:
-        try:
-            fov = float(parts[2])
-        except ValueError:
-            fov = math.nan
-    if position is None or target is None or not 0.0 < fov < 180.0:
-        cameras = f"{what} has cameras: {', '.join(names)}" if names else f"{what} has no cameras"
-        raise ibl.Error(f"--camera {spec}: expected a camera name or {CAMERA_FORM} (position, target, "
-                        f"vertical field of view in degrees, 0 to 180; default 45); {cameras}")
-    if position == target:
-        raise ibl.Error(f"--camera {spec}: the position and the target coincide")
-    return ibl.Camera(position=position, target=target, vertical_fov_degrees=fov, name="command line")
+    model's first camera, else a three-quarter view framing the bounds: the render job's rule."""
+    job = ibl.RenderJob()
+    job.camera = spec or ""
+    return ibl.job_camera(job, scene)
 
 
 def check_output(path: str, extensions: tuple[str, ...], what: str) -> None:

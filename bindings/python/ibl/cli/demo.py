@@ -25,7 +25,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from . import build_parser  # here, not at the top: the package imports this module while it loads
     render_args = build_parser().parse_args(["render", "--out", png, "--exr", exr, "--size", args.size])
     made = render_job(render_args)
-    probe, lights = made["probe"], made["lights"]
+    probe, lights = made.probe, made.lights
     print()
     print_lights(probe, lights, ibl.sphere_normals(ERROR_NORMALS))
     print()

@@ -3,19 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import os
-import time
 
 import ibl
 
-from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, TONE_OPERATORS, Clock,
-                     azimuth_elevation, check_output, choose_camera, format_vector, key_value, parse_size,
-                     positive_int)
+from .common import CAMERA_FORM, LAYOUT_NAMES, METHOD_NAMES, TONE_OPERATORS, key_value, parse_size, positive_int, stage
 
-# The operator the renderer's pictures are tone mapped with unless --tonemap says otherwise, and
-# how it is exposed: see RENDER_TONEMAP_HELP.
+# The operator the renderer's pictures are tone mapped with unless --tonemap says otherwise (how
+# it is exposed: tone_options).
 DEFAULT_RENDER_TONEMAP = "aces"
-FLOAT_EXTENSIONS = (".exr", ".hdr", ".pfm")
 
 
 def sky_options(args: argparse.Namespace) -> ibl.SkyOptions:
@@ -44,113 +39,108 @@ def sky_options(args: argparse.Namespace) -> ibl.SkyOptions:
                           turbidity=args.turbidity)
 
 
-def tonemap_parameters(args: argparse.Namespace) -> dict:
-    """ibl.tonemap's keyword arguments from render's tone mapping options. The renderer's units
-    are absolute (the built-in sky's kcd/m^2 put a sunlit wall near 30), so the operators that
-    take an exposure get auto exposure (log average to the key) unless --no-auto-exposure."""
-    params: dict = {}
-    if args.exposure is not None:
-        params["exposure"] = args.exposure
-    if args.white is not None:
-        params["white"] = args.white
-    if args.gamma is not None:
-        params["gamma"] = args.gamma
+def tone_options(args: argparse.Namespace) -> ibl.ToneMapOptions:
+    """The display image's tone mapping from render's options. The renderer's units are absolute
+    (the built-in sky's kcd/m^2 put a sunlit wall near 30), so the operators that take an exposure
+    get auto exposure (log average to the key) unless --no-auto-exposure."""
+    tone = ibl.ToneMapOptions()
+    tone.op = ibl.parse_tone_operator(args.tonemap)
+    tone.auto_exposure = args.auto_exposure
+    for name in ("exposure", "white", "gamma"):
+        if getattr(args, name) is not None:
+            setattr(tone, name, getattr(args, name))
     if args.key == "auto":
-        params["auto_key"] = True
+        tone.auto_key = True
     elif args.key is not None:
-        params["key"] = args.key
-    params["auto_exposure"] = args.auto_exposure
-    return params
+        tone.key = args.key
+    return tone
 
 
-def render_job(args: argparse.Namespace) -> dict:
-    """The whole render: model, probe, lights, GL context, upload, render, tone map, write.
-    Returns what it made (probe, lights, files) for the demo to add to."""
+def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
+    """The render job the command line's options describe (the C++ job checks the rest)."""
+    job = ibl.RenderJob()
     width, height = parse_size(args.size)
-    check_output(args.out, DISPLAY_EXTENSIONS, "--out (the display image)")
+    job.render.width, job.render.height = width, height
+    job.render.shadowed_lights = args.shadows
+    job.render.shadow_map_size = args.shadow_map
+    job.render.msaa_samples = args.msaa
+    job.background = args.background
+    if args.model is not None:
+        job.model = args.model
+    job.model_options.up_axis = args.up_axis
+    job.model_options.scale = args.scale
+    if args.probe is None:
+        job.sky = sky_options(args)
+    else:
+        job.probe = args.probe
+    if args.layout is not None:
+        job.probe_options.layout = ibl.parse_layout(args.layout)
+    job.probe_options.rotation_degrees = args.rotation
+    job.probe_options.flip_vertical = args.flip_vertical
+    job.lights.method = ibl.parse_method(args.method)
+    job.lights.count = args.lights
+    job.lights.separation_degrees = args.separation
+    job.rig.placement = ibl.parse_placement(args.placement)
+    job.camera = args.camera or ""
+    job.tone = tone_options(args)
+    job.image = args.out
+    job.hdr = args.exr
+    return job
+
+
+# The render options a --job file brings itself; only where its output goes may be changed beside it.
+JOB_OVERRIDES = ("job", "out", "exr", "threads", "run", "command", "parser_defaults")
+
+
+def job_from_file(args: argparse.Namespace, parser_defaults: dict) -> ibl.RenderJob:
+    given = [name for name, value in vars(args).items()
+             if name not in JOB_OVERRIDES and value != parser_defaults.get(name)]
+    if given:
+        flags = ", ".join("--" + name.replace("_", "-") if name != "model" else "MODEL" for name in given)
+        raise ibl.Error(f"--job {args.job}: the job file sets the render; {flags} cannot be given beside it "
+                        "(only --out, --exr and --threads can)")
+    job = ibl.load_render_job(args.job)
+    if args.out:
+        job.image = args.out
     if args.exr:
-        check_output(args.exr, FLOAT_EXTENSIONS, "--exr (the linear HDR image)")
+        job.hdr = args.exr
+    if job.image is None and job.hdr is None:
+        raise ibl.Error(f"--job {args.job}: the job names no output: give --out (or \"image\" in the job)")
+    return job
+
+
+def print_step(step: ibl.RenderStep) -> None:
+    """Progress on stderr as each stage starts ("loading model x.obj...") and ends (what it made, seconds)."""
+    if step.done:
+        stage(f"  {step.detail + ', ' if step.detail else ''}{step.seconds:.2f} s")
+    else:
+        stage(f"{step.stage}...")
+
+
+def render_job(args: argparse.Namespace) -> ibl.RenderJobResult:
+    """The whole render through libibl's C++ render job: model, probe, lights, GL context, upload,
+    render, tone map, write."""
+    if args.job:
+        job = job_from_file(args, args.parser_defaults)
+    else:
+        if not args.out:
+            raise ibl.Error("render: --out FILE is required (the display image), or --job JOB")
+        job = job_from_arguments(args)
     if args.threads is not None:
         ibl.set_thread_count(args.threads)
-    if args.method == "median-cut" and args.lights & (args.lights - 1):
-        below = 1 << (args.lights.bit_length() - 1)
-        raise ibl.Error(f"--lights {args.lights}: median-cut makes 2^k lights; try {below} or {2 * below}")
-    tone = tonemap_parameters(args)
-    if args.background is None:
-        args.background = args.probe is None  # the built-in sky is the scene's own
-    sky = sky_options(args) if args.probe is None else None
-    started = time.perf_counter()
-
-    if args.model is None:
-        clock = Clock("building the demo cloister")
-        scene = ibl.make_demo_scene()
-        what = "the demo scene"
-    else:
-        if not os.path.exists(args.model):
-            raise ibl.Error(f"{args.model}: no such file")
-        clock = Clock(f"loading model {args.model}")
-        scene = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale)
-        what = args.model
-    bounds = scene.bounds()
-    clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles, {len(scene.materials)} materials, "
-               f"{len(scene.textures)} textures, {len(scene.cameras)} cameras; bounds "
-               f"{format_vector(bounds.min, 2)} to {format_vector(bounds.max, 2)} m")
-    camera = choose_camera(args.camera, scene, what)
-
-    if sky is None:
-        clock = Clock(f"loading probe {args.probe}")
-        probe = ibl.Probe.load(args.probe, layout=args.layout, rotation=args.rotation,
-                               flip_vertical=args.flip_vertical)
-    else:
-        clock = Clock(f"making the sky for {sky.year:04d}-{sky.month:02d}-{sky.day:02d} {sky.hour_utc:05.2f} h UTC at "
-                      f"{sky.latitude_degrees:g} N, {sky.longitude_degrees:g} E, turbidity {sky.turbidity:g}")
-        probe = ibl.make_sky_probe(sky)
-        probe.rotation_degrees = args.rotation
-    azimuth, elevation = azimuth_elevation(ibl.compute_statistics(probe).brightest_direction)
-    clock.done(f"{probe.width} x {probe.height} {ibl.layout_name(probe.layout)}, brightest at azimuth "
-               f"{azimuth:.0f} deg, elevation {elevation:.0f} deg")
-
-    count = args.lights or ibl.default_light_count(ibl.parse_method(args.method))
-    clock = Clock(f"extracting {count} lights ({args.method})")
-    lights = ibl.extract_lights(probe, method=args.method, count=count, separation_degrees=args.separation)
-    rig = ibl.place_lights(lights, bounds, args.placement)
-    shadowed = len(rig) if args.shadows < 0 else min(args.shadows, len(rig))
-    clock.done(f"{len(lights)} lights placed {args.placement}, {shadowed} of them shadowed")
-
-    clock = Clock("creating the OpenGL context")
-    with ibl.HeadlessGLContext.create() as gl:
-        clock.done(gl.description)
-        options = ibl.RenderOptions(width=width, height=height, shadowed_lights=args.shadows,
-                                    shadow_map_size=args.shadow_map, msaa_samples=args.msaa,
-                                    background=args.background)
-        renderer = ibl.Renderer(options)
-        clock = Clock("uploading the scene")
-        renderer.set_scene(scene)
-        renderer.set_lights(rig)
-        if args.background:
-            renderer.set_probe(probe)
-        clock.done(f"{scene.vertex_count()} vertices, {len(scene.textures)} textures")
-        clock = Clock(f"rendering {width} x {height} ({len(rig)} lights, {shadowed} shadow maps of "
-                      f"{args.shadow_map}^2, {args.msaa}x MSAA{', background' if args.background else ''})")
-        hdr = renderer.render(camera)
-        render_seconds = clock.done()
-        # The renderer's own GLSL pass, in the context the frame was drawn in.
-        clock = Clock(f"tone mapping ({args.tonemap}, on the GPU)")
-        display = ibl.tonemap(hdr, args.tonemap, gpu=gl, **tone)
-        stats = ibl.luminance_statistics(hdr)
-        clock.done(f"log-average luminance {stats.log_average:.3g}, 99th percentile {stats.high:.3g}")
-
-    clock = Clock("writing")
-    ibl.write_image(display, args.out, ibl.ImageEncoding.Encoded)
-    if args.exr:
-        ibl.write_image(hdr, args.exr, ibl.ImageEncoding.Linear)
-    clock.done()
-    print(f"wrote {args.out} ({width} x {height}, {what}, camera '{camera.name}', {len(rig)} {args.method} lights, "
-          f"tone mapped {args.tonemap}; rendered in {render_seconds:.2f} s, "
-          f"{time.perf_counter() - started:.1f} s in all)")
-    if args.exr:
-        print(f"wrote {args.exr} (linear HDR RGB)")
-    return {"probe": probe, "lights": lights, "scene": scene, "hdr": hdr}
+    result = ibl.run_render_job(job, progress=print_step)
+    method = ibl.method_name(job.lights.method)
+    outputs = [str(path) for path in (job.image, job.hdr) if path is not None]
+    size = f"{job.render.width} x {job.render.height}"
+    if job.image is not None:
+        print(f"wrote {job.image} ({size}, {result.model}, camera '{result.camera.name}', {len(result.rig)} {method} "
+              f"lights, tone mapped {ibl.tone_operator_name(job.tone.op)}; rendered in {result.render_seconds:.2f} s, "
+              f"{result.total_seconds:.1f} s in all)")
+    if job.hdr is not None:
+        print(f"wrote {job.hdr} (linear HDR RGB)")
+    if not outputs:
+        print(f"rendered {size} in {result.render_seconds:.2f} s (no file written)")
+    return result
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -217,8 +207,8 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     tone.add_argument("--white", type=float, metavar="L", help="reinhard: key-scaled luminance that maps to white")
     tone.add_argument("--gamma", type=float, metavar="G", help="gamma: display gamma (default 1.8)")
     out = parser.add_argument_group("output")
-    out.add_argument("--out", required=True, metavar="FILE",
-                     help="display image: .png, .jpg, .tif")
+    out.add_argument("--out", metavar="FILE",
+                     help="display image: .png, .jpg, .tif (required unless the --job file names one)")
     out.add_argument("--exr", metavar="FILE", help="also write the linear HDR image (.exr, .hdr, .pfm)")
 
 
@@ -230,4 +220,8 @@ def register(commands) -> None:
                     "headless OpenGL context; writes a tone-mapped display image and, with --exr, the linear HDR "
                     "image. Progress and timings go to stderr.")
     add_render_arguments(render)
+    render.add_argument("--job", metavar="JOB",
+                        help="a render job file (.json, docs/render-job.md) instead of the options above; "
+                             "--out and --exr may still say where the images go")
     render.set_defaults(run=cmd_render)
+    render.set_defaults(parser_defaults={action.dest: action.default for action in render._actions})

@@ -19,14 +19,14 @@ def cmd_view(args: argparse.Namespace) -> int:
         check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
     if args.model is None:
         clock = Clock("building the demo cloister")
-        scene, what = ibl.make_demo_scene(), "the demo scene"
+        scene = ibl.make_demo_scene()
     else:
         if not os.path.exists(args.model):
             raise ibl.Error(f"{args.model}: no such file")
         clock = Clock(f"loading model {args.model}")
-        scene, what = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale), args.model
+        scene = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale)
     clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles")
-    camera = choose_camera(args.camera, scene, what)
+    camera = choose_camera(args.camera, scene)
     probes = []
     for path in args.probe or []:
         clock = Clock(f"loading probe {path}")
