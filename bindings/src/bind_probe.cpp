@@ -24,7 +24,7 @@ void bind_probe(py::module_& m) {
         .value("LatLong", ibl::ProbeLayout::LatLong,
                "Equirectangular, 2:1; centre -Z, three quarters across +X, row 0 up (+Y).")
         .value("Angular", ibl::ProbeLayout::Angular,
-               "Debevec's angular map, 1:1; centre +Z, radius linear in angle from +Z.")
+               "Debevec's angular map, 1:1; centre -Z, radius linear in angle from -Z.")
         .value("MirrorBall", ibl::ProbeLayout::MirrorBall,
                "Photograph of a mirror sphere, 1:1, seen by a camera looking down -Z.")
         .value("VerticalCross", ibl::ProbeLayout::VerticalCross,

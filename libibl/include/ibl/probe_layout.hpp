@@ -8,7 +8,7 @@
 namespace ibl {
 
 /// How a light probe image stores the sphere of directions. Each layout's exact convention is
-/// written beside its map in src/probe_mapping.cpp and in docs/probes.md.
+/// written beside its map in src/probe/probe_mapping.cpp and in docs/probes.md.
 enum class ProbeLayout {
     LatLong,          ///< Equirectangular, 2:1; centre -Z, three quarters across +X, row 0 up (+Y).
     Angular,          ///< Debevec's angular map, 1:1; centre -Z, radius linear in angle from -Z.

@@ -1,4 +1,4 @@
-// Each tone mapping operator's per-pixel curve, line for line as libibl/src/tone_curves.hpp has it
+// Each tone mapping operator's per-pixel curve, line for line as libibl/src/tonemap/tone_curves.hpp has it
 // for the CPU (the citations are there too), so the two passes agree to the rounding of their
 // arithmetic. Included by the tone mapping shaders; image-wide figures come in as arguments.
 // `precise` keeps the compiler from fusing multiplies and adds where the CPU rounds each one:

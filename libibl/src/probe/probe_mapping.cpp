@@ -29,7 +29,7 @@ using std::numbers::pi;
 // b = 1 - 2y/h (up); the radius r = |(a, b)| <= 1 is proportional to the angle θ = π r from -Z, so
 // the centre looks down -Z, right is +X, up is +Y, and the rim is +Z:
 //   d = (a/r sin θ, b/r sin θ, -cos θ).
-// (Checked against Debevec's own cross of the same probe: tests/cpp/test_probe.cpp.)
+// (Checked against Debevec's own cross of the same probe: tests/cpp/probe/test_probe.cpp.)
 //
 // Mirror ball: the same disc and orientation with the radial law of a mirror sphere seen from
 // far away, r = sin(θ/2) (the normal at r makes θ/2 with the view axis, the reflection θ). This
