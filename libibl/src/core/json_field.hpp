@@ -27,7 +27,10 @@ class JsonField {
 public:
     JsonField(const std::string& file, const Json& value, std::string path) : file_(file), value_(value), path_(std::move(path)) {}
 
-    [[noreturn]] void fail(const std::string& problem) const { throw Error(file_ + ": " + path_ + ": " + problem); }
+    /// Throws "<file>: <path>: <problem>" ("<file>: <problem>" for the document itself).
+    [[noreturn]] void fail(const std::string& problem) const {
+        throw Error(file_ + ": " + (path_.empty() ? "" : path_ + ": ") + problem);
+    }
 
     const std::string& path() const noexcept { return path_; }
     const Json& json() const noexcept { return value_; }
@@ -41,11 +44,19 @@ public:
     }
     JsonField operator[](std::size_t i) const { return JsonField(file_, value_.at(i), path_ + "[" + std::to_string(i) + "]"); }
     std::size_t size() const {
-        if (!value_.is_array()) fail("expected an array");
+        if (!value_.is_array()) fail(std::string("expected an array, got ") + value_.type_name());
         return value_.size();
+    }
+    /// The member names of an object.
+    std::vector<std::string> keys() const {
+        if (!value_.is_object()) fail("expected an object");
+        std::vector<std::string> out;
+        for (const auto& item : value_.items()) out.push_back(item.key());
+        return out;
     }
 
     double number() const {
+        // nlohmann reads NaN and infinity only as null or strings; both fail here.
         if (!value_.is_number()) fail(std::string("expected a number, got ") + value_.type_name());
         const double x = value_.get<double>();
         if (!std::isfinite(x)) fail("not a finite number");
@@ -56,11 +67,16 @@ public:
         if (!(x > 0.0)) fail("must be positive, got " + value_.dump());
         return x;
     }
-    int integer(int lo, int hi) const {
-        if (!value_.is_number_integer() || value_.get<long long>() < lo || value_.get<long long>() > hi)
-            fail("expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + value_.dump());
-        return value_.get<int>();
+    double non_negative() const {
+        const double x = number();
+        if (x < 0.0) fail("must not be negative, got " + value_.dump());
+        return x;
     }
+    int integer(int lo, int hi) const {
+        return integer_in(lo, hi, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+    }
+    /// A size or a count: an integer from 0 to 10⁹ (which any int holds).
+    int count() const { return integer_in(0, 1'000'000'000, "a non-negative integer"); }
     std::string string() const {
         if (!value_.is_string()) fail(std::string("expected a string, got ") + value_.type_name());
         return value_.get<std::string>();
@@ -83,12 +99,15 @@ public:
             if (value_.get<std::string>() != "auto") fail("expected a number or \"auto\", got " + value_.dump());
             return std::nullopt;
         }
-        const double x = number();
-        if (x < 0.0) fail("must not be negative");
-        return x;
+        return non_negative();
     }
 
 private:
+    int integer_in(long long lo, long long hi, const std::string& expected) const {
+        if (!value_.is_number_integer() || value_.get<long long>() < lo || value_.get<long long>() > hi)
+            fail("expected " + expected + ", got " + value_.dump());
+        return value_.get<int>();
+    }
     std::string join(const char* key) const { return path_.empty() ? std::string(key) : path_ + "." + key; }
 
     const std::string& file_;

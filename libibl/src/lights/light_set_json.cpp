@@ -9,14 +9,19 @@
 
 #include <unistd.h>
 
+#include <glm/vec4.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/json_field.hpp"
 #include "ibl/error.hpp"
 #include "ibl/light_set.hpp"
 
 namespace ibl {
 
 namespace {
+
+using detail::JsonField;
+using detail::naming;
 
 // Keeps the keys in the order the schema lists them, so files read well.
 using Json = nlohmann::ordered_json;
@@ -82,146 +87,74 @@ Json to_json(const LightSet& set) {
 
 // --- reading ---------------------------------------------------------------------------------
 
-// Reads typed values out of a parsed document; every failure names the source and the JSON path
-// of the field, e.g. "lights.json: lights[3].direction: expected 3 numbers".
-class JsonReader {
-public:
-    explicit JsonReader(const std::string& what) : what_(what) {}
-
-    [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-        throw Error(what_ + ": " + (field.empty() ? "" : field + ": ") + problem);
-    }
-
-    const Json& member(const Json& object, const std::string& object_field, const char* key) const {
-        const std::string field = join(object_field, key);
-        if (!object.is_object()) fail(object_field, "expected an object");
-        const auto it = object.find(key);
-        if (it == object.end()) fail(field, "missing");
-        return *it;
-    }
-
-    double number(const Json& value, const std::string& field) const {
-        // nlohmann reads NaN and infinity only as null or strings; both fail here.
-        if (!value.is_number()) fail(field, "expected a number, got " + kind(value));
-        const double x = value.get<double>();
-        if (!std::isfinite(x)) fail(field, "number is not finite");
-        return x;
-    }
-
-    double non_negative(const Json& value, const std::string& field) const {
-        const double x = number(value, field);
-        if (x < 0.0) fail(field, "must not be negative, got " + value.dump());
-        return x;
-    }
-
-    int count(const Json& value, const std::string& field) const {
-        if (!value.is_number_integer() || value.get<long long>() < 0 || value.get<long long>() > 1'000'000'000)
-            fail(field, "expected a non-negative integer, got " + value.dump());
-        return value.get<int>();
-    }
-
-    std::string string(const Json& value, const std::string& field) const {
-        if (!value.is_string()) fail(field, "expected a string, got " + kind(value));
-        return value.get<std::string>();
-    }
-
-    const Json& array(const Json& value, const std::string& field) const {
-        if (!value.is_array()) fail(field, "expected an array, got " + kind(value));
-        return value;
-    }
-
-    glm::dvec3 vec3(const Json& value, const std::string& field) const {
-        if (!value.is_array() || value.size() != 3) fail(field, "expected 3 numbers");
-        return {number(value[0], field + "[0]"), number(value[1], field + "[1]"), number(value[2], field + "[2]")};
-    }
-
-    static std::string join(const std::string& object_field, const char* key) {
-        return object_field.empty() ? std::string(key) : object_field + "." + key;
-    }
-
-private:
-    static std::string kind(const Json& value) { return value.type_name(); }
-
-    const std::string& what_;
-};
-
-Light read_light(const JsonReader& in, const Json& value, const std::string& field) {
+// Every failure names the source and the JSON path of the field, e.g. "lights.json:
+// lights[3].direction: expected 3 numbers" (core/json_field.hpp).
+Light read_light(const JsonField& field) {
     Light light;
-    light.direction = in.vec3(in.member(value, field, "direction"), field + ".direction");
+    const JsonField direction = field["direction"];
+    light.direction = direction.vec<3>();
     const double length = std::sqrt(light.direction.x * light.direction.x + light.direction.y * light.direction.y +
                                     light.direction.z * light.direction.z);
     // Not renormalised: that would break the bit-for-bit round trip of saved sets.
-    if (std::abs(length - 1.0) > 1e-6)
-        in.fail(field + ".direction", "expected a unit vector, its length is " + std::to_string(length));
+    if (std::abs(length - 1.0) > 1e-6) direction.fail("expected a unit vector, its length is " + std::to_string(length));
 
-    const std::string irradiance_field = field + ".irradiance";
-    light.irradiance = in.vec3(in.member(value, field, "irradiance"), irradiance_field);
+    const JsonField irradiance = field["irradiance"];
+    light.irradiance = irradiance.vec<3>();
     if (light.irradiance.r < 0.0 || light.irradiance.g < 0.0 || light.irradiance.b < 0.0)
-        in.fail(irradiance_field, "must not be negative");
-    light.solid_angle = in.non_negative(in.member(value, field, "solid_angle"), field + ".solid_angle");
+        irradiance.fail("must not be negative");
+    light.solid_angle = field["solid_angle"].non_negative();
 
     // A region is optional: hand-written sets may leave it out (the light then stands for its
     // Voronoi cell, as for lights found by Lloyd relaxation).
-    if (const auto it = value.find("region"); it != value.end()) {
-        const std::string region_field = field + ".region";
-        const Json& rects = in.array(*it, region_field);
-        for (std::size_t r = 0; r < rects.size(); ++r) {
-            const std::string rect_field = region_field + "[" + std::to_string(r) + "]";
-            const Json& rect = rects[r];
-            if (!rect.is_array() || rect.size() != 4) in.fail(rect_field, "expected 4 numbers [u0, v0, u1, v1]");
-            double c[4];
-            for (int k = 0; k < 4; ++k) {
-                c[k] = in.number(rect[k], rect_field + "[" + std::to_string(k) + "]");
-                if (c[k] < 0.0 || c[k] > 1.0) in.fail(rect_field, "coordinates must lie in [0, 1]");
-            }
-            if (c[0] > c[2] || c[1] > c[3]) in.fail(rect_field, "expected u0 <= u1 and v0 <= v1");
+    if (field.has("region")) {
+        const JsonField region = field["region"];
+        for (std::size_t r = 0; r < region.size(); ++r) {
+            const JsonField rect = region[r];
+            if (!rect.json().is_array() || rect.json().size() != 4) rect.fail("expected 4 numbers [u0, v0, u1, v1]");
+            const glm::dvec4 c = rect.vec<4>();
+            for (int k = 0; k < 4; ++k)
+                if (c[k] < 0.0 || c[k] > 1.0) rect.fail("coordinates must lie in [0, 1]");
+            if (c[0] > c[2] || c[1] > c[3]) rect.fail("expected u0 <= u1 and v0 <= v1");
             light.region.push_back({c[0], c[1], c[2], c[3]});
         }
     }
     return light;
 }
 
-LightSet from_json(const Json& doc, const JsonReader& in) {
-    if (!doc.is_object()) in.fail("", "expected a JSON object at the top level");
+LightSet from_json(const JsonField& root) {
+    if (!root.json().is_object()) root.fail("expected a JSON object at the top level");
 
-    const std::string format = in.string(in.member(doc, "", "format"), "format");
-    if (format != format_tag) in.fail("format", "expected \"" + std::string(format_tag) + "\", got \"" + format + "\"");
-    const Json& version = in.member(doc, "", "version");
-    if (!version.is_number_integer() || version.get<long long>() != format_version)
-        in.fail("version", "version " + version.dump() + " is not supported (this libibl reads version " +
-                               std::to_string(format_version) + ")");
+    const JsonField format = root["format"];
+    if (format.string() != format_tag)
+        format.fail("expected \"" + std::string(format_tag) + "\", got \"" + format.string() + "\"");
+    const JsonField version = root["version"];
+    if (!version.json().is_number_integer() || version.json().get<long long>() != format_version)
+        version.fail("version " + version.json().dump() + " is not supported (this libibl reads version " +
+                     std::to_string(format_version) + ")");
 
     LightSet set;
-    set.method = in.string(in.member(doc, "", "method"), "method");
+    set.method = root["method"].string();
 
-    const Json& parameters = in.member(doc, "", "parameters");
-    if (!parameters.is_object()) in.fail("parameters", "expected an object");
-    for (const auto& [name, value] : parameters.items())
-        set.parameters[name] = in.number(value, "parameters." + name);
+    const JsonField parameters = root["parameters"];
+    for (const std::string& name : parameters.keys()) set.parameters[name] = parameters[name.c_str()].number();
 
-    const Json& probe = in.member(doc, "", "probe");
-    set.probe_file = in.string(in.member(probe, "probe", "file"), "probe.file");
-    set.probe_sha256 = in.string(in.member(probe, "probe", "sha256"), "probe.sha256");
-    const std::string layout = in.string(in.member(probe, "probe", "layout"), "probe.layout");
-    try {
-        set.probe_layout = parse_layout(layout);
-    } catch (const Error& e) {
-        in.fail("probe.layout", e.what());
-    }
-    set.probe_width = in.count(in.member(probe, "probe", "width"), "probe.width");
-    set.probe_height = in.count(in.member(probe, "probe", "height"), "probe.height");
-    set.probe_rotation_degrees = in.number(in.member(probe, "probe", "rotation_degrees"), "probe.rotation_degrees");
+    const JsonField probe = root["probe"];
+    set.probe_file = probe["file"].string();
+    set.probe_sha256 = probe["sha256"].string();
+    const JsonField layout = probe["layout"];
+    set.probe_layout = naming(layout, [&] { return parse_layout(layout.string()); });
+    set.probe_width = probe["width"].count();
+    set.probe_height = probe["height"].count();
+    set.probe_rotation_degrees = probe["rotation_degrees"].number();
 
-    const Json& lights = in.array(in.member(doc, "", "lights"), "lights");
+    const JsonField lights = root["lights"];
     set.lights.reserve(lights.size());
-    for (std::size_t i = 0; i < lights.size(); ++i)
-        set.lights.push_back(read_light(in, lights[i], "lights[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < lights.size(); ++i) set.lights.push_back(read_light(lights[i]));
 
-    const Json& residual = in.array(in.member(doc, "", "residual_sh"), "residual_sh");
+    const JsonField residual = root["residual_sh"];
     if (residual.size() != set.residual.coefficients.size())
-        in.fail("residual_sh", "expected 9 coefficients, got " + std::to_string(residual.size()));
-    for (std::size_t k = 0; k < residual.size(); ++k)
-        set.residual.coefficients[k] = in.vec3(residual[k], "residual_sh[" + std::to_string(k) + "]");
+        residual.fail("expected 9 coefficients, got " + std::to_string(residual.size()));
+    for (std::size_t k = 0; k < residual.size(); ++k) set.residual.coefficients[k] = residual[k].vec<3>();
     return set;
 }
 
@@ -265,14 +198,13 @@ std::string light_set_to_json(const LightSet& set) {
 }
 
 LightSet light_set_from_json(const std::string& text, const std::string& what) {
-    const JsonReader in(what);
-    Json doc;
+    detail::Json doc;
     try {
-        doc = Json::parse(text);
-    } catch (const Json::exception& e) {  // parse errors, and numbers beyond a double's range
-        in.fail("", std::string("not valid JSON: ") + e.what());
+        doc = detail::Json::parse(text);
+    } catch (const detail::Json::exception& e) {  // parse errors, and numbers beyond a double's range
+        throw Error(what + ": not valid JSON: " + e.what());
     }
-    return from_json(doc, in);
+    return from_json(JsonField(what, doc, ""));
 }
 
 void save_light_set(const LightSet& set, const std::filesystem::path& path) {
