@@ -6,4 +6,6 @@ ibl_stage(composite
     camera_calibration.cpp
     composite_job.cpp
     compositor.cpp
+    pixel_camera.cpp
+    pixel_camera.hpp
   LINKS PkgConfig::OpenImageIO nlohmann_json::nlohmann_json)

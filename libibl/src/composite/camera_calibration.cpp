@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 
 #include "ibl/error.hpp"
+#include "pixel_camera.hpp"
 
 namespace ibl {
 namespace {
@@ -31,24 +31,22 @@ std::string format_pixel(const dvec2& p) {
     return s.str();
 }
 
-/// A pinhole camera in the axes of the computer-vision literature (H&Z §6.1): camera coordinates
-/// are (right, down, forward) · (X − centre), and pixel = principal + focal (x, y) / z.
+/// The local image's pinhole camera (pixel_camera.hpp) in the axes of the computer-vision
+/// literature (H&Z §6.1), the form the refinement steps: camera coordinates are
+/// (right, down, forward) · (X − centre), and pixel = principal + focal (x, y) / z.
 struct Pose {
     dvec3 right, down, forward, centre;
     double focal = 1.0;  // pixels
 };
 
-double focal_of(const Camera& camera, glm::ivec2 size) {
-    return 0.5 * size.y / std::tan(glm::radians(camera.vertical_fov_degrees) * 0.5);
-}
-
 Pose pose_of(const Camera& camera, glm::ivec2 size) {
+    const detail::PixelCamera view(camera, size);
     Pose p;
-    p.forward = glm::normalize(camera.target - camera.position);
-    p.right = glm::normalize(glm::cross(p.forward, camera.up));
-    p.down = -glm::cross(p.right, p.forward);
-    p.centre = camera.position;
-    p.focal = focal_of(camera, size);
+    p.forward = view.forward();
+    p.right = view.right();
+    p.down = -view.up();
+    p.centre = view.origin();
+    p.focal = detail::focal_length_px(camera.vertical_fov_degrees, size.y);
     return p;
 }
 
@@ -57,7 +55,7 @@ Camera camera_of(const Pose& p, glm::ivec2 size, double target_distance) {
     c.position = p.centre;
     c.target = p.centre + p.forward * target_distance;
     c.up = -p.down;
-    c.vertical_fov_degrees = 2.0 * glm::degrees(std::atan(0.5 * size.y / p.focal));
+    c.vertical_fov_degrees = detail::vertical_fov_for_focal_length(p.focal, size.y);
     return c;
 }
 
@@ -350,7 +348,7 @@ std::vector<Pose> surrounding_starts(const std::vector<dvec2>& q, const std::vec
     for (const double fov : {15.0, 25.0, 35.0, 50.0, 65.0, 80.0, 100.0}) {
         Camera camera;
         camera.vertical_fov_degrees = fov;
-        const double distance = world_extent * focal_of(camera, size) / pixel_extent;
+        const double distance = world_extent * detail::focal_length_px(fov, size.y) / pixel_extent;
         for (const dvec3& d : directions) {
             camera.position = centroid + d * distance;
             camera.target = centroid;
@@ -534,17 +532,7 @@ void check_input(const std::vector<PointPair>& pairs, glm::ivec2 size) {
 }  // namespace
 
 std::optional<glm::dvec2> project_to_pixel(const Camera& camera, glm::ivec2 size, const glm::dvec3& world) {
-    // PixelCamera's arithmetic (compositor.cpp), so that a fit's errors are the compositor's.
-    const dvec3 forward = glm::normalize(camera.target - camera.position);
-    const dvec3 right = glm::normalize(glm::cross(forward, camera.up));
-    const dvec3 up = glm::cross(right, forward);
-    const double tan_y = std::tan(glm::radians(camera.vertical_fov_degrees) * 0.5);
-    const double tan_x = tan_y * double(size.x) / double(size.y);
-    const dvec3 d = world - camera.position;
-    const double z = glm::dot(d, forward);
-    if (!(z > 0.0)) return std::nullopt;
-    const double sx = glm::dot(d, right) / (z * tan_x), sy = glm::dot(d, up) / (z * tan_y);
-    return dvec2((sx + 1.0) * 0.5 * size.x, (1.0 - sy) * 0.5 * size.y);
+    return detail::PixelCamera(camera, size).project(world);
 }
 
 CameraFit evaluate_camera(const Camera& camera, const std::vector<PointPair>& pairs, glm::ivec2 size) {

@@ -2,15 +2,12 @@
 // distant probe, the objects, the lamps, the floor, the weights and the radiosity options. Every
 // error names the file and the field, e.g. "job.json: lamps[0].model: ...", because a job is
 // written by hand and its author needs to find the line.
-#include <cmath>
-
-#include <glm/trigonometric.hpp>
-
 #include "core/json_field.hpp"
 #include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/probe_layout.hpp"
+#include "pixel_camera.hpp"
 
 namespace ibl {
 namespace {
@@ -76,10 +73,9 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         job.camera.vertical_fov_degrees = fov.positive();
         if (job.camera.vertical_fov_degrees >= 180.0) fov.fail("must be below 180");
     } else if (focal_given) {
-        // A pinhole of focal length f pixels sees half the image height under atan(h / 2f).
         const double f = camera["focal_length_px"].positive();
         const double h = job.image_size ? job.image_size->y : job.local.height();
-        job.camera.vertical_fov_degrees = 2.0 * glm::degrees(std::atan(0.5 * h / f));
+        job.camera.vertical_fov_degrees = detail::vertical_fov_for_focal_length(f, h);
     }
     if (points) {
         const std::vector<PointPair> pairs = read_points(camera["points"]);

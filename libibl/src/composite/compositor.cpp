@@ -24,6 +24,7 @@
 #include "core/barycentric.hpp"
 #include "core/image_file_output.hpp"
 #include "core/parallel_for.hpp"
+#include "pixel_camera.hpp"
 
 namespace ibl {
 
@@ -48,6 +49,7 @@ bool CompositeLamp::is_light_part(const Mesh& mesh) const {
 
 namespace {
 
+using detail::PixelCamera;
 using glm::dvec3;
 
 [[noreturn]] void fail(const CompositeJob& job, const std::string& field, const std::string& problem) {
@@ -55,41 +57,6 @@ using glm::dvec3;
 }
 
 std::string indexed(const char* list, std::size_t i) { return std::string(list) + "[" + std::to_string(i) + "]"; }
-
-/// The local image's pinhole camera: rays through pixels and the pixel a point projects to.
-class PixelCamera {
-public:
-    PixelCamera(const Camera& camera, int width, int height)
-        : origin_(camera.position), width_(width), height_(height) {
-        forward_ = glm::normalize(camera.target - camera.position);
-        right_ = glm::normalize(glm::cross(forward_, camera.up));
-        up_ = glm::cross(right_, forward_);
-        tan_y_ = std::tan(glm::radians(camera.vertical_fov_degrees) * 0.5);
-        tan_x_ = tan_y_ * double(width) / double(height);
-    }
-
-    const dvec3& origin() const noexcept { return origin_; }
-
-    /// Unit direction through the continuous pixel position (x, y), row 0 at the top.
-    dvec3 ray(double x, double y) const noexcept {
-        const double sx = (2.0 * x / width_ - 1.0) * tan_x_, sy = (1.0 - 2.0 * y / height_) * tan_y_;
-        return glm::normalize(forward_ + sx * right_ + sy * up_);
-    }
-
-    /// The continuous pixel position of a point in front of the camera.
-    std::optional<glm::dvec2> project(const dvec3& p) const noexcept {
-        const dvec3 d = p - origin_;
-        const double depth = glm::dot(d, forward_);
-        if (depth <= 0.0) return std::nullopt;
-        const double sx = glm::dot(d, right_) / (depth * tan_x_), sy = glm::dot(d, up_) / (depth * tan_y_);
-        return glm::dvec2((sx + 1.0) * 0.5 * width_, (1.0 - sy) * 0.5 * height_);
-    }
-
-private:
-    dvec3 origin_, forward_, right_, up_;
-    double tan_x_ = 1.0, tan_y_ = 1.0;
-    int width_, height_;
-};
 
 dvec3 pixel_rgb(const Image& image, int x, int y) {
     const float* p = image.pixel(x, y);
@@ -766,7 +733,7 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
         fail(job, "specular.probe_lights", "median cut needs 0 or a power of two, got " + std::to_string(job.specular_probe_lights));
     if (job.specular_lamp_samples < 0) fail(job, "specular.lamp_samples", "must not be negative");
 
-    const PixelCamera camera(job.camera, width, height);
+    const PixelCamera camera(job.camera, {width, height});
     const dvec3 probe_center =
         job.probe_position.value_or(dvec3(job.floor.center.x, job.floor.height, job.floor.center.y));
     const PreparedScene scene = prepare(job, camera, probe_center);

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "composite/pixel_camera.hpp"
 #include "gl/gl_name.hpp"
 #include "gl/gl_program.hpp"
 #include "glfw_window.hpp"
@@ -60,32 +61,19 @@ dvec3 turn(const dvec3& v, const dvec3& axis, double degrees) {
     return v * std::cos(a) + glm::cross(axis, v) * std::sin(a) + axis * glm::dot(axis, v) * (1.0 - std::cos(a));
 }
 
-struct Axes {
-    dvec3 forward, right, up;
-    double distance;
-};
-
-Axes axes_of(const Camera& c) {
-    Axes a;
-    a.forward = glm::normalize(c.target - c.position);
-    a.right = glm::normalize(glm::cross(a.forward, c.up));
-    a.up = glm::cross(a.right, a.forward);
-    a.distance = glm::length(c.target - c.position);
-    return a;
-}
-
-/// The camera after one key; nullopt for a key that nudges nothing.
-std::optional<Camera> nudged(Camera c, unsigned key) {
+/// The camera after one key on an image of `size` pixels; nullopt for a key that nudges nothing.
+std::optional<Camera> nudged(Camera c, glm::ivec2 size, unsigned key) {
     const bool fine = key >= 'A' && key <= 'Z';
     const double scale = fine ? 0.1 : 1.0;
-    const Axes a = axes_of(c);
+    const detail::PixelCamera view(c, size);
+    const double distance = glm::length(c.target - c.position);
     // Orbit: the camera and its up vector turn about an axis through the target.
     const auto orbit = [&](const dvec3& axis, double degrees) {
         c.position = c.target + turn(c.position - c.target, axis, degrees);
         c.up = turn(c.up, axis, degrees);
     };
     const auto pan = [&](const dvec3& direction) {
-        const double view_height = 2.0 * a.distance * std::tan(glm::radians(c.vertical_fov_degrees) * 0.5);
+        const double view_height = view.view_height(distance);
         c.position += direction * (pan_step * scale * view_height);
         c.target += direction * (pan_step * scale * view_height);
     };
@@ -95,17 +83,17 @@ std::optional<Camera> nudged(Camera c, unsigned key) {
         case 'a': case 'A': orbit(dvec3(0.0, 1.0, 0.0), -angle_step_degrees * scale); break;
         case 'd': case 'D': orbit(dvec3(0.0, 1.0, 0.0), angle_step_degrees * scale); break;
         // Up and down about the camera's right axis (negative turns the camera up over the target).
-        case 'w': case 'W': orbit(a.right, -angle_step_degrees * scale); break;
-        case 's': case 'S': orbit(a.right, angle_step_degrees * scale); break;
+        case 'w': case 'W': orbit(view.right(), -angle_step_degrees * scale); break;
+        case 's': case 'S': orbit(view.right(), angle_step_degrees * scale); break;
         // Roll about the view axis: Q counter-clockwise as the viewer sees the camera turn.
-        case 'q': case 'Q': c.up = turn(c.up, a.forward, -angle_step_degrees * scale); break;
-        case 'e': case 'E': c.up = turn(c.up, a.forward, angle_step_degrees * scale); break;
-        case 'j': case 'J': pan(-a.right); break;
-        case 'l': case 'L': pan(a.right); break;
-        case 'i': case 'I': pan(a.up); break;
-        case 'k': case 'K': pan(-a.up); break;
-        case 'z': case 'Z': c.position = c.target - a.forward * (a.distance * (1.0 - dolly_step * scale)); break;
-        case 'x': case 'X': c.position = c.target - a.forward * (a.distance * (1.0 + dolly_step * scale)); break;
+        case 'q': case 'Q': c.up = turn(c.up, view.forward(), -angle_step_degrees * scale); break;
+        case 'e': case 'E': c.up = turn(c.up, view.forward(), angle_step_degrees * scale); break;
+        case 'j': case 'J': pan(-view.right()); break;
+        case 'l': case 'L': pan(view.right()); break;
+        case 'i': case 'I': pan(view.up()); break;
+        case 'k': case 'K': pan(-view.up()); break;
+        case 'z': case 'Z': c.position = c.target - view.forward() * (distance * (1.0 - dolly_step * scale)); break;
+        case 'x': case 'X': c.position = c.target - view.forward() * (distance * (1.0 + dolly_step * scale)); break;
         case '[': c.vertical_fov_degrees -= fov_step_degrees; break;
         case ']': c.vertical_fov_degrees += fov_step_degrees; break;
         case '{': c.vertical_fov_degrees -= 0.1 * fov_step_degrees; break;
@@ -267,7 +255,7 @@ CalibrationViewer::CalibrationViewer(GLFWwindow* window, const std::filesystem::
 void CalibrationViewer::on_char(unsigned codepoint) {
     if (codepoint == 'r' || codepoint == 'R') camera_ = job_.camera;
     else if (codepoint == '\n') save();
-    else if (const auto c = nudged(camera_, codepoint)) camera_ = *c;
+    else if (const auto c = nudged(camera_, image_size(), codepoint)) camera_ = *c;
     else return;
     set_title();
     draw_needed_ = true;
@@ -447,7 +435,7 @@ void save_job_camera(const std::filesystem::path& job, const Camera& camera, glm
                                  c["image_size"][1].is_number_integer()
                              ? c["image_size"][1].get<int>()
                              : image_size.y;
-        c["focal_length_px"] = 0.5 * rows / std::tan(glm::radians(camera.vertical_fov_degrees) * 0.5);
+        c["focal_length_px"] = detail::focal_length_px(camera.vertical_fov_degrees, rows);
     } else {
         c["vertical_fov_degrees"] = camera.vertical_fov_degrees;
     }
