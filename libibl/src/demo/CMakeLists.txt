@@ -1,6 +1,6 @@
 # The built-in demo: the cloister's geometry and its procedural textures.
 ibl_stage(demo
-  DEPENDS probe scene
+  DEPENDS scene
   PUBLIC_HEADERS demo_scene.hpp
   SOURCES
     demo_geometry.cpp
