@@ -136,6 +136,8 @@ void main() {
     vec3 radiance = emission + albedo / pi * ambient_irradiance(n);
     // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
     // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not brighter.
+    // The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp; a test holds
+    // the two equal).
     float specular_norm = (shininess + 8.0) / (8.0 * pi);
     for (int i = 0; i < light_count; ++i) {
         Light light = lights[i];

@@ -3,6 +3,7 @@ ibl_stage(composite
   DEPENDS lights radiosity scene
   PUBLIC_HEADERS compositor.hpp camera_calibration.hpp
   SOURCES
+    blinn_phong.hpp
     camera_calibration.cpp
     composite_job.cpp
     compositor.cpp

@@ -24,6 +24,7 @@
 #include "core/barycentric.hpp"
 #include "core/image_file_output.hpp"
 #include "core/parallel_for.hpp"
+#include "blinn_phong.hpp"
 #include "pixel_camera.hpp"
 
 namespace ibl {
@@ -570,12 +571,10 @@ private:
 };
 
 /// The objects' Blinn-Phong specular (the first paper's shading model, the second paper's future
-/// work; Blinn 1977, "Models of Light Reflection for Computer Synthesized Pictures"), lit by the
-/// lamps' light parts as area emitters and by the distant probe's lights, with shadow rays through
-/// the radiosity model. The lobe is the GL renderer's (libibl/shaders/blinn_phong.frag),
-/// energy-normalised: f_s = k_s (s + 8) / (8π) (n·h)^s (Akenine-Möller, Haines & Hoffman,
-/// "Real-Time Rendering", 3rd ed., eq. 7.49). Light from the floor and other objects is not
-/// reflected specularly; the diffuse part stays the solved radiosity.
+/// work), lit by the lamps' light parts as area emitters and by the distant probe's lights, with
+/// shadow rays through the radiosity model. The lobe is the GL renderer's (blinn_phong.hpp).
+/// Light from the floor and other objects is not reflected specularly; the diffuse part stays
+/// the solved radiosity.
 class ObjectSpecular {
 public:
     ObjectSpecular(const CompositeJob& job, const PreparedScene& scene, const RadiosityModel& model, double distant_weight)
@@ -614,7 +613,6 @@ public:
         const dvec3 ks(material.specular);
         if (!(ks.x > 0.0 || ks.y > 0.0 || ks.z > 0.0)) return dvec3(0.0);
         const double shininess = std::max(0.0, double(material.shininess));
-        const double norm = (shininess + 8.0) / (8.0 * std::numbers::pi);
 
         const auto& vertices = model_.vertices();
         const auto& corners = corner_normals_[hit.patch];
@@ -635,8 +633,7 @@ public:
         auto consider = [&](const dvec3& l, const dvec3& irradiance, double distance) {
             const double n_dot_l = glm::dot(n, l);
             if (n_dot_l <= 0.0 || glm::dot(ng, l) <= 0.0) return;
-            const double n_dot_h = std::max(0.0, glm::dot(n, glm::normalize(l + v)));
-            const dvec3 value = ks * (norm * std::pow(n_dot_h, shininess) * n_dot_l) * irradiance;
+            const dvec3 value = ks * (detail::blinn_phong_lobe(n, l, v, shininess) * n_dot_l) * irradiance;
             const double weight = luminance(value);
             if (weight > 0.0) candidates.push_back({value, weight, l, distance});
         };

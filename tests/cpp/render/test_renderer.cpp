@@ -1,6 +1,7 @@
 // The GLSL renderer against answers known without it: radiance under a uniform probe, the cosine
 // law, where a box's shadow falls, which way a bump map tilts the normal, where a texture's corner
-// lands, a CPU shading of a real probe's lights, flat memory over many renders, refused sizes.
+// lands, a CPU shading of a real probe's lights, the compositor's specular lobe, flat memory over
+// many renders, refused sizes.
 // Every test writes what it rendered as a PNG under /tmp/ibl_test_<name>/ for a person to look at.
 #include <unistd.h>
 
@@ -29,6 +30,8 @@
 #include "ibl/renderer.hpp"
 #include "test_data.hpp"
 #include "test_shapes.hpp"
+// Internal and header-only: the lobe of the compositor's highlights.
+#include "../../../libibl/src/composite/blinn_phong.hpp"
 
 namespace {
 
@@ -473,6 +476,41 @@ TEST_F(Render, SphereMatchesACpuShadingOfAProbesLights) {
     std::cout << rig.lights.size() << " lights, " << count << " pixels: mean relative error " << mean << "\n";
     EXPECT_GT(count, 5000);
     EXPECT_LT(mean, 0.01);
+}
+
+// The compositor evaluates its objects' highlights on the CPU with the lobe this shader draws:
+// a black quad of specular colour k_s under one directional light shows k_s f E (n·l), f the
+// lobe, at every pixel; a change to either side (its exponent normalisation, say) shows here.
+TEST_F(Render, SpecularLobeIsTheCompositors) {
+    const dvec3 l = glm::normalize(dvec3(0.2, 0.1, 1.0)), ks(0.5, 0.25, 1.0), n(0, 0, 1);
+    const double irradiance = 2.0;
+    ibl::LightRig rig;
+    rig.lights = {directional(l, dvec3(irradiance))};
+    ibl::RenderOptions options = small(96, 96);
+    options.msaa_samples = 1;     // one sample at each pixel centre, where the reference is evaluated
+    options.shadowed_lights = 0;  // the lobe alone
+    ibl::Renderer renderer(options);
+    renderer.set_lights(rig);
+    // The highlight's peak, the mirror point of l, lies at (0.6, 0.3, 0): peak and tails are in view.
+    const ibl::Camera camera = look({0, 0, 3}, {0, 0, 0});
+    for (const double s : {1.0, 8.0, 32.0, 128.0}) {
+        ibl::Material material;
+        material.diffuse = glm::vec3(0.0f);
+        material.specular = glm::vec3(ks);
+        material.shininess = float(s);
+        renderer.set_scene(scene_of({quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, 2)}, {material}));
+        const ibl::Image image = renderer.render(camera);
+        save(image, name_, "shininess_" + std::to_string(int(s)), 0.5);
+        double worst = 0;
+        for (int y = 0; y < image.height(); ++y)
+            for (int x = 0; x < image.width(); ++x) {
+                const Ray r = pixel_ray(camera, image.width(), image.height(), x, y);
+                const dvec3 expected = ks * (ibl::detail::blinn_phong_lobe(n, l, -r.direction, s) * irradiance * l.z);
+                worst = std::max(worst, max_relative_error(pixel(image, x, y), expected));
+            }
+        std::cout << "shininess " << s << ": worst relative error " << worst << "\n";
+        EXPECT_LT(worst, 1e-3) << "shininess " << s;
+    }
 }
 
 TEST_F(Render, ProbeBackgroundShowsTheProbeAlongEachViewRay) {
