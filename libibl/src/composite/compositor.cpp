@@ -15,8 +15,6 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include <OpenImageIO/imageio.h>
-
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/light_extraction.hpp"
@@ -834,25 +832,13 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
 }
 
 void write_composite_exr(const CompositeResult& result, const std::filesystem::path& path) {
-    const Image* layers[] = {&result.composite, &result.mask, &result.e2_with, &result.e2_without, &result.object};
-    const char* names[] = {"composite", "mask", "e2_with", "e2_without", "object"};
-    const int width = result.composite.width(), height = result.composite.height();
-    OIIO::ImageSpec spec(width, height, 13, OIIO::TypeDesc::FLOAT);
-    spec.channelnames.clear();
-    for (int l = 0; l < 5; ++l) {
-        if (layers[l]->width() != width || layers[l]->height() != height)
-            throw Error(path.string() + ": composite layer '" + names[l] + "' has another size");
-        if (layers[l]->channels() == 1)
-            spec.channelnames.push_back(std::string(names[l]) + ".Y");
-        else
-            for (const char* c : {".R", ".G", ".B"}) spec.channelnames.push_back(std::string(names[l]) + c);
-    }
-    spec.alpha_channel = -1;
-    std::vector<float> pixels(std::size_t(width) * std::size_t(height) * 13);
-    for (std::size_t i = 0, k = 0; i < std::size_t(width) * std::size_t(height); ++i)
-        for (const Image* layer : layers)
-            for (int c = 0; c < layer->channels(); ++c) pixels[k++] = layer->data()[i * std::size_t(layer->channels()) + c];
-    detail::write_image_file(path, spec, pixels.data(), "cannot write the composite EXR");
+    detail::write_layered_exr(path,
+                              {{"composite", result.composite},
+                               {"mask", result.mask},
+                               {"e2_with", result.e2_with},
+                               {"e2_without", result.e2_without},
+                               {"object", result.object}},
+                              "cannot write the composite EXR");
 }
 
 }  // namespace ibl

@@ -3,8 +3,11 @@
 // writer replaces its target whole or not at all.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
+
+#include "ibl/image.hpp"
 
 namespace ibl::detail {
 
@@ -14,5 +17,17 @@ namespace ibl::detail {
 /// removes the temporary. Throws ibl::Error "<path>: <what>: <reason>".
 void write_image_file(const std::filesystem::path& path, const OIIO::ImageSpec& spec, const float* pixels,
                       const std::string& what);
+
+/// One layer of a layered EXR: its name and an image of one channel (written as "<name>.Y") or
+/// three ("<name>.R", "<name>.G", "<name>.B").
+struct ImageLayer {
+    const char* name;
+    const Image& image;
+};
+
+/// Writes images of one size (one or more) as the layers of one float EXR, their channels in the order given,
+/// through write_image_file. Throws ibl::Error "<path>: <what>: ..." also for a layer of another
+/// size or channel count.
+void write_layered_exr(const std::filesystem::path& path, const std::vector<ImageLayer>& layers, const std::string& what);
 
 }  // namespace ibl::detail

@@ -109,6 +109,32 @@ void detail::write_image_file(const std::filesystem::path& path, const OIIO::Ima
     }
 }
 
+void detail::write_layered_exr(const std::filesystem::path& path, const std::vector<ImageLayer>& layers,
+                               const std::string& what) {
+    const int width = layers.front().image.width(), height = layers.front().image.height();
+    std::vector<std::string> names;
+    for (const ImageLayer& layer : layers) {
+        const std::string prefix = quoted(path) + ": " + what + ": layer '" + layer.name + "'";
+        if (layer.image.width() != width || layer.image.height() != height)
+            throw Error(prefix + " has another size than '" + layers.front().name + "'");
+        if (layer.image.channels() == 1)
+            names.push_back(std::string(layer.name) + ".Y");
+        else if (layer.image.channels() == 3)
+            for (const char* c : {".R", ".G", ".B"}) names.push_back(layer.name + std::string(c));
+        else
+            throw Error(prefix + " has " + std::to_string(layer.image.channels()) + " channels, not 1 or 3");
+    }
+    OIIO::ImageSpec spec(width, height, int(names.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames = names;
+    spec.alpha_channel = -1;  // The spec took its fourth channel for alpha; no layer is one.
+    std::vector<float> pixels(std::size_t(width) * std::size_t(height) * names.size());
+    for (std::size_t i = 0, k = 0; i < std::size_t(width) * std::size_t(height); ++i)
+        for (const ImageLayer& layer : layers)
+            for (int c = 0; c < layer.image.channels(); ++c)
+                pixels[k++] = layer.image.data()[i * std::size_t(layer.image.channels()) + std::size_t(c)];
+    write_image_file(path, spec, pixels.data(), what);
+}
+
 void write_image(const Image& image, const std::filesystem::path& path, ImageEncoding encoding) {
     if (image.empty()) throw Error(quoted(path) + ": cannot write an empty image");
 
