@@ -6,103 +6,17 @@
 // with and without the object).
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
-#include <glm/mat4x4.hpp>
 
-#include "ibl/camera.hpp"
-#include "ibl/camera_calibration.hpp"
+#include "ibl/composite_job.hpp"
 #include "ibl/export.hpp"
 #include "ibl/image.hpp"
-#include "ibl/probe.hpp"
 #include "ibl/radiosity.hpp"
-#include "ibl/scene.hpp"
 
 namespace ibl {
-
-/// Where a model goes: p_world = translation + R_y(rotation) (scale p_model), the rotation
-/// counter-clockwise seen from above.
-struct Placement {
-    glm::dvec3 translation{0.0};
-    double rotation_y_degrees = 0.0;
-    double scale = 1.0;
-
-    glm::dmat4 matrix() const;
-};
-
-/// A virtual object: its model (as load_scene gives it) and placement.
-struct CompositeObject {
-    std::string source;  ///< The model file, used in messages.
-    Scene model;
-    Placement placement;
-};
-
-/// A near lamp: a model whose light parts (meshes with one of the named materials, or meshes
-/// or nodes of one of the named objects) emit E1 = weight × π × the local image's mean RGB where
-/// the light part projects; its other parts only reflect.
-struct CompositeLamp {
-    std::string source;
-    Scene model;
-    Placement placement;
-    std::vector<std::string> light_materials;
-    std::vector<std::string> light_objects;
-
-    /// Is the mesh (one of model.meshes) a light part: its material is named in light_materials,
-    /// or it or a node above it in light_objects?
-    IBL_API bool is_light_part(const Mesh& mesh) const;
-};
-
-/// The real floor: a horizontal square, front side up, split into patches of the patch size.
-struct CompositeFloor {
-    double height = 0.0;
-    glm::dvec2 center{0.0};  ///< x, z.
-    glm::dvec2 size{3.0};    ///< Along x and z, metres.
-    /// Diffuse reflectance; empty: estimated from the local image's floor pixels.
-    std::optional<glm::dvec3> albedo;
-};
-
-/// Everything one composite needs, in memory. load_composite_job() fills it from a job file;
-/// `name` (the job file) and the JSON field names start every error message.
-struct CompositeJob {
-    std::string name = "job";
-    Image local;  ///< The local image: linear RGB, the photograph the object goes into.
-    /// Pose and vertical field of view of the local image's camera (principal point at the centre).
-    Camera camera;
-    /// The size the camera was calibrated for; when set, it must equal the local image's.
-    std::optional<glm::ivec2> image_size;
-    /// When the job gives camera.points: the camera solved from them (or, with camera.solve false,
-    /// the given camera checked against them) and its reprojection errors. `camera` is its camera.
-    std::optional<CameraFit> camera_fit;
-    std::optional<Probe> distant;  ///< The distant image; empty: no distant light.
-    /// Centre of the distant hemisphere; empty: the floor's centre, on the floor.
-    std::optional<glm::dvec3> probe_position;
-    std::vector<CompositeObject> objects;
-    std::vector<CompositeLamp> lamps;
-    CompositeFloor floor;
-    /// Scale of the lamps' and the distant hemisphere's E1; empty: "auto", chosen so the
-    /// unoccluded floor's radiosity agrees with the local image's floor pixels.
-    std::optional<double> near_weight = 1.0;
-    std::optional<double> distant_weight = 1.0;
-    double patch_size = 0.1;          ///< Metres (RadiosityModel).
-    double threshold = 1e-4;          ///< RadiositySolveOptions::threshold.
-    int hemisphere_subdivision = 3;   ///< DistantHemisphereOptions::subdivision.
-    /// Rays per pixel along each axis for the object mask's coverage (supersampling² a pixel).
-    int supersampling = 3;
-    /// Blinn-Phong highlights on the objects (docs/compositing.md): the distant probe's lights
-    /// (median cut, a power of two; 0: none) and about this many points on each lamp's light part
-    /// (0: none).
-    int specular_probe_lights = 64;
-    int specular_lamp_samples = 64;
-};
-
-/// Reads a job file (JSON; docs/compositing.md gives its fields) and the images and models it
-/// names, paths relative to the file's folder. Throws ibl::Error naming the file and the field,
-/// e.g. "job.json: lamps[0].model: ...".
-IBL_API CompositeJob load_composite_job(const std::filesystem::path& path);
 
 /// The layers of a composite, all linear RGB (mask: one channel) of the local image's size.
 struct CompositeResult {

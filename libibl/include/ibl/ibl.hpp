@@ -5,6 +5,7 @@
 #include "ibl/camera.hpp"
 #include "ibl/camera_calibration.hpp"
 #include "ibl/color.hpp"
+#include "ibl/composite_job.hpp"
 #include "ibl/compositor.hpp"
 #include "ibl/demo_scene.hpp"
 #include "ibl/error.hpp"

@@ -1,7 +1,7 @@
 # Compositing into photographs (second paper): the job, calibration, object shading, the compositor.
 ibl_stage(composite
   DEPENDS lights radiosity scene
-  PUBLIC_HEADERS compositor.hpp camera_calibration.hpp
+  PUBLIC_HEADERS composite_job.hpp compositor.hpp camera_calibration.hpp
   SOURCES
     blinn_phong.hpp
     camera_calibration.cpp

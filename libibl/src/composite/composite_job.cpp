@@ -1,15 +1,41 @@
-// The compositing job file (docs/compositing.md): JSON naming the local image, its camera, the
-// distant probe, the objects, the lamps, the floor, the weights and the radiosity options. Every
-// error names the file and the field, e.g. "job.json: lamps[0].model: ...", because a job is
-// written by hand and its author needs to find the line.
+// The compositing job: where its models go and which lamp parts glow, and its file
+// (docs/compositing.md), JSON naming the local image, its camera, the distant probe, the objects,
+// the lamps, the floor, the weights and the radiosity options. Every error names the file and the
+// field, e.g. "job.json: lamps[0].model: ...", because a job is written by hand and its author
+// needs to find the line.
+#include "ibl/composite_job.hpp"
+
+#include <algorithm>
+
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "core/json_field.hpp"
-#include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/probe_layout.hpp"
 #include "pixel_camera.hpp"
 
 namespace ibl {
+
+glm::dmat4 Placement::matrix() const {
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), translation);
+    m = glm::rotate(m, glm::radians(rotation_y_degrees), glm::dvec3(0.0, 1.0, 0.0));
+    return glm::scale(m, glm::dvec3(scale));
+}
+
+bool CompositeLamp::is_light_part(const Mesh& mesh) const {
+    auto named_in = [](const std::vector<std::string>& names, const std::string& name) {
+        return std::find(names.begin(), names.end(), name) != names.end();
+    };
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size() &&
+        named_in(light_materials, model.materials[mesh.material].name))
+        return true;
+    if (named_in(light_objects, mesh.name)) return true;
+    for (int n = mesh.node; n >= 0 && std::size_t(n) < model.nodes.size(); n = model.nodes[n].parent)
+        if (named_in(light_objects, model.nodes[n].name)) return true;
+    return false;
+}
+
 namespace {
 
 using detail::Json;

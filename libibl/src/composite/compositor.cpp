@@ -13,7 +13,6 @@
 #include <sstream>
 
 #include <glm/geometric.hpp>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
@@ -26,25 +25,6 @@
 #include "pixel_camera.hpp"
 
 namespace ibl {
-
-glm::dmat4 Placement::matrix() const {
-    glm::dmat4 m = glm::translate(glm::dmat4(1.0), translation);
-    m = glm::rotate(m, glm::radians(rotation_y_degrees), glm::dvec3(0.0, 1.0, 0.0));
-    return glm::scale(m, glm::dvec3(scale));
-}
-
-bool CompositeLamp::is_light_part(const Mesh& mesh) const {
-    auto named_in = [](const std::vector<std::string>& names, const std::string& name) {
-        return std::find(names.begin(), names.end(), name) != names.end();
-    };
-    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size() &&
-        named_in(light_materials, model.materials[mesh.material].name))
-        return true;
-    if (named_in(light_objects, mesh.name)) return true;
-    for (int n = mesh.node; n >= 0 && std::size_t(n) < model.nodes.size(); n = model.nodes[n].parent)
-        if (named_in(light_objects, model.nodes[n].name)) return true;
-    return false;
-}
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include "gl/gl_program.hpp"
 #include "glfw_window.hpp"
 #include "ibl/camera_calibration.hpp"
-#include "ibl/compositor.hpp"
+#include "ibl/composite_job.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/tone_mapping.hpp"
