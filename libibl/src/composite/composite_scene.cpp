@@ -1,0 +1,248 @@
+#include "composite_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "ibl/log.hpp"
+#include "job_error.hpp"
+
+namespace ibl::detail {
+
+using glm::dvec3;
+
+namespace {
+
+/// The material's diffuse colour texture, or null.
+const Texture* diffuse_texture(const Scene& model, const Material& material) {
+    const int t = material.diffuse_texture;
+    if (t < 0 || std::size_t(t) >= model.textures.size()) return nullptr;
+    const Texture& texture = model.textures[std::size_t(t)];
+    return texture.kind == TextureKind::Color && !texture.image.empty() ? &texture : nullptr;
+}
+
+dvec3 mean_rgb(const Image& image) {
+    dvec3 sum(0.0);
+    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+        const float* p = image.data() + i * std::size_t(image.channels());
+        sum += image.channels() >= 3 ? dvec3(p[0], p[1], p[2]) : dvec3(p[0]);
+    }
+    return sum / double(std::max<std::size_t>(1, image.pixel_count()));
+}
+
+/// A mesh of a model as a radiosity surface, placed in the world. Albedo from the material's
+/// diffuse colour, kept below 1 so enclosures converge.
+RadiositySurface placed_surface(const Scene& model, const Mesh& mesh, const glm::dmat4& to_world, SurfaceGroup group) {
+    RadiositySurface s;
+    s.name = mesh.name;
+    s.group = group;
+    s.positions.reserve(mesh.positions.size());
+    for (const auto& p : mesh.positions) s.positions.push_back(dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
+    s.indices = mesh.indices;
+    dvec3 diffuse(0.5);
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) {
+        diffuse = dvec3(model.materials[mesh.material].diffuse);
+        // A textured surface reflects its texture's mean colour (times the colour) on the whole.
+        if (const Texture* texture = diffuse_texture(model, model.materials[mesh.material])) diffuse *= mean_rgb(texture->image);
+    }
+    s.albedo = glm::clamp(diffuse, 0.0, 0.95);
+    return s;
+}
+
+/// The material of a mesh; none (an index outside the model's list) gives no highlight.
+Material mesh_material(const Scene& model, const Mesh& mesh) {
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) return model.materials[mesh.material];
+    Material none;
+    none.specular = glm::vec3(0.0f);
+    return none;
+}
+
+/// A mesh's vertex normals placed in the world. Placement is a rotation about +Y and a uniform
+/// scale, so normals turn with the rotation alone (the normalised linear part).
+std::vector<dvec3> placed_normals(const Mesh& mesh, const glm::dmat4& to_world) {
+    if (mesh.normals.size() != mesh.positions.size()) return {};
+    const glm::dmat3 linear(to_world);
+    std::vector<dvec3> normals;
+    normals.reserve(mesh.normals.size());
+    for (const auto& n : mesh.normals) {
+        const dvec3 w = linear * dvec3(n);
+        const double length = glm::length(w);
+        normals.push_back(length > 0.0 ? w / length : dvec3(0.0));
+    }
+    return normals;
+}
+
+void check_lamp_names(const CompositeJob& job, std::size_t i) {
+    const CompositeLamp& lamp = job.lamps[i];
+    const std::string field = indexed("lamps", i);
+    for (const auto& name : lamp.light_materials) {
+        const bool found = std::any_of(lamp.model.materials.begin(), lamp.model.materials.end(),
+                                       [&](const Material& m) { return m.name == name; });
+        if (!found) fail(job, field + ".light_materials", "no material named '" + name + "' in " + lamp.source);
+    }
+    for (const auto& name : lamp.light_objects) {
+        const bool found =
+            std::any_of(lamp.model.meshes.begin(), lamp.model.meshes.end(), [&](const Mesh& m) { return m.name == name; }) ||
+            std::any_of(lamp.model.nodes.begin(), lamp.model.nodes.end(), [&](const SceneNode& n) { return n.name == name; });
+        if (!found) fail(job, field + ".light_objects", "no object named '" + name + "' in " + lamp.source);
+    }
+}
+
+/// The local pixels a light part shows: those its corners and triangle centres project to, in
+/// total, and among them those where the camera sees the light part itself.
+struct LightSamples {
+    dvec3 visible_sum{0.0}, projected_sum{0.0};
+    std::size_t visible = 0, projected = 0;
+};
+
+/// The paper gives a light part E1 proportional to the lamp's RGB in the local image. Here that is
+/// the mean of the pixels its corners and triangle centres project to, counting only points the
+/// camera sees: the first thing a ray from the camera to the point meets is the point itself, not
+/// a lamp's shade or stand (`lamps_seen` holds every lamp's meshes). The virtual objects are not in
+/// the photograph, so they hide nothing here.
+void sample_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiosityModel& lamps_seen,
+                      const RadiositySurface& light, LightSamples& samples) {
+    auto add = [&](const dvec3& p) {
+        const auto pixel = camera.project(p);
+        if (!pixel) return;
+        const int x = int(std::floor(pixel->x)), y = int(std::floor(pixel->y));
+        if (x < 0 || y < 0 || x >= job.local.width() || y >= job.local.height()) return;
+        const dvec3 rgb = pixel_rgb(job.local, x, y);
+        samples.projected_sum += rgb;
+        ++samples.projected;
+        const dvec3 to_point = p - camera.origin();
+        const double distance = glm::length(to_point);
+        const auto hit = lamps_seen.trace(camera.origin(), to_point);
+        // The point's own triangle is met at its distance, to the single-precision BVH's rounding.
+        if (!hit || hit->distance >= distance * (1.0 - 1e-4)) {
+            samples.visible_sum += rgb;
+            ++samples.visible;
+        }
+    };
+    for (const auto& p : light.positions) add(p);
+    for (std::size_t t = 0; t + 2 < light.indices.size(); t += 3)
+        add((light.positions[light.indices[t]] + light.positions[light.indices[t + 1]] +
+             light.positions[light.indices[t + 2]]) / 3.0);
+}
+
+/// The lamps' light and body surfaces, each light part's E1 from the local image.
+void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene& scene) {
+    // Every lamp's light parts first, then their colours: any lamp's meshes may hide another's.
+    std::vector<std::vector<RadiositySurface>> lights(job.lamps.size());
+    for (std::size_t i = 0; i < job.lamps.size(); ++i) {
+        const CompositeLamp& lamp = job.lamps[i];
+        check_lamp_names(job, i);
+        const glm::dmat4 to_world = lamp.placement.matrix();
+        for (const Mesh& mesh : lamp.model.meshes) {
+            if (lamp.is_light_part(mesh))
+                lights[i].push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampLight));
+            else
+                scene.lamp_bodies.push_back(placed_surface(lamp.model, mesh, to_world, SurfaceGroup::LampBody));
+        }
+        if (lights[i].empty())
+            fail(job, indexed("lamps", i), lamp.source + " has no light part: name its glowing parts in light_materials or light_objects");
+    }
+    if (job.lamps.empty()) return;
+
+    std::vector<RadiositySurface> seen = scene.lamp_bodies;
+    for (const auto& parts : lights) seen.insert(seen.end(), parts.begin(), parts.end());
+    for (auto& s : seen) s.subdivide = false;  // Visibility only: the triangles as they are.
+    const RadiosityModel lamps_seen(std::move(seen), 1.0);
+    for (std::size_t i = 0; i < job.lamps.size(); ++i) {
+        const CompositeLamp& lamp = job.lamps[i];
+        LightSamples samples;
+        for (const auto& light : lights[i]) sample_light_rgb(job, camera, lamps_seen, light, samples);
+        if (samples.projected == 0)
+            fail(job, indexed("lamps", i) + ".translation", "the light part of " + lamp.source + " projects outside the local image");
+        // Hidden everywhere, the light part's pixels show what hides it (often a shade lit from
+        // inside): the best colour the photograph has, but the user should know.
+        if (samples.visible == 0)
+            warn(job.name + ": " + indexed("lamps", i) + ": the camera sees none of the light part of " + lamp.source +
+                 " (a lamp's shade or stand hides it); its colour is taken from the pixels it projects to, which show "
+                 "what hides it: name the parts the camera sees glow in light_materials or light_objects");
+        const dvec3 rgb = samples.visible > 0 ? samples.visible_sum / double(samples.visible)
+                                              : samples.projected_sum / double(samples.projected);
+        scene.lamp_rgb.push_back(rgb);
+        for (auto& light : lights[i]) {
+            light.emission = std::numbers::pi * rgb;
+            light.albedo = dvec3(0.0);  // What glows is taken from the photograph whole.
+            scene.lamp_lights.push_back(std::move(light));
+        }
+    }
+}
+
+/// The floor, front up: two triangles that the radiosity model splits into patches and shooting
+/// patches (shared corners interpolate without seams).
+RadiositySurface floor_surface(const CompositeFloor& floor, const dvec3& albedo) {
+    RadiositySurface s;
+    s.name = "floor";
+    s.group = SurfaceGroup::Floor;
+    s.albedo = albedo;
+    const double x0 = floor.center.x - 0.5 * floor.size.x, z0 = floor.center.y - 0.5 * floor.size.y;
+    const double x1 = x0 + floor.size.x, z1 = z0 + floor.size.y;
+    s.positions = {{x0, floor.height, z0}, {x1, floor.height, z0}, {x1, floor.height, z1}, {x0, floor.height, z1}};
+    // Counter-clockwise seen from above (normal +Y); the model splits both into patches.
+    s.indices = {0, 3, 1, 1, 3, 2};
+    return s;
+}
+
+}  // namespace
+
+PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const dvec3& probe_center) {
+    PreparedScene scene;
+    for (std::size_t i = 0; i < job.objects.size(); ++i) {
+        const CompositeObject& object = job.objects[i];
+        const glm::dmat4 to_world = object.placement.matrix();
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const Mesh& mesh : object.model.meshes) {
+            scene.objects.push_back(placed_surface(object.model, mesh, to_world, SurfaceGroup::Object));
+            ObjectMesh placed{mesh_material(object.model, mesh), placed_normals(mesh, to_world), nullptr, {}};
+            placed.texture = diffuse_texture(object.model, placed.material);
+            if (placed.texture && mesh.uvs.size() != mesh.positions.size()) placed.texture = nullptr;
+            if (placed.texture)
+                for (const auto& uv : mesh.uvs)
+                    placed.uvs.push_back(glm::dvec2(glm::dmat3(placed.material.uv_transform) * glm::dvec3(uv, 1.0)));
+            scene.object_meshes.push_back(std::move(placed));
+            for (const auto& p : scene.objects.back().positions) lowest = std::min(lowest, p.y);
+        }
+        // A millimetre of slack: models resting on the floor often sit a rounding error below it.
+        if (lowest < job.floor.height - 1e-3) {
+            std::ostringstream problem;
+            problem << object.source << " reaches " << job.floor.height - lowest << " m below the floor (floor.height = "
+                    << job.floor.height << ")";
+            fail(job, indexed("objects", i) + ".translation", problem.str());
+        }
+    }
+    add_lamps(job, camera, scene);
+    if (job.distant) {
+        DistantHemisphereOptions options;
+        options.center = probe_center;
+        options.subdivision = job.hemisphere_subdivision;
+        scene.hemisphere = distant_hemisphere(*job.distant, options);
+    }
+    return scene;
+}
+
+std::vector<RadiositySurface> assemble(const CompositeJob& job, const PreparedScene& scene, const dvec3& floor_albedo,
+                                       double near_weight, double distant_weight, bool with_objects) {
+    std::vector<RadiositySurface> surfaces{floor_surface(job.floor, floor_albedo)};
+    if (with_objects) surfaces.insert(surfaces.end(), scene.objects.begin(), scene.objects.end());
+    surfaces.insert(surfaces.end(), scene.lamp_bodies.begin(), scene.lamp_bodies.end());
+    for (RadiositySurface light : scene.lamp_lights) {
+        light.emission *= near_weight;
+        surfaces.push_back(std::move(light));
+    }
+    if (scene.hemisphere) {
+        RadiositySurface sky = *scene.hemisphere;
+        for (auto& e : sky.triangle_emission) e *= distant_weight;
+        surfaces.push_back(std::move(sky));
+    }
+    return surfaces;
+}
+
+}  // namespace ibl::detail
