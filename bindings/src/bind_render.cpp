@@ -177,6 +177,20 @@ probe_options) are changed in place: job.render.width = 640.)doc")
     m.def("validate", py::overload_cast<const ibl::RenderJob&>(&ibl::validate), "job"_a,
           "Checks what can be checked without reading a file or making a GL context (sizes, counts, outputs); raises "
           "ibl.Error naming the job's field.");
+    m.def(
+        "job_scene",
+        [](const ibl::RenderJob& job) {
+            py::gil_scoped_release release;
+            return ibl::job_scene(job);
+        },
+        "job"_a, "The job's model: load_scene of its file with its model_options, or the demo cloister.");
+    m.def(
+        "job_probe",
+        [](const ibl::RenderJob& job) {
+            py::gil_scoped_release release;
+            return ibl::job_probe(job);
+        },
+        "job"_a, "The job's probe (Probe.load with its probe_options), or its built-in sky turned by their rotation.");
     m.def("job_camera", &ibl::job_camera, "job"_a, "scene"_a,
           "The Camera the job renders `scene` from; raises ibl.Error listing the model's cameras for an unknown name.");
     m.def("load_render_job", &ibl::load_render_job, "path"_a,

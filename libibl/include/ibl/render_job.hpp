@@ -100,6 +100,13 @@ IBL_API void validate(const RenderJob& job);
 /// driver can give a context.
 IBL_API RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress = {});
 
+/// The job's model: its file (load_scene with model_options), or the built-in demo cloister.
+IBL_API Scene job_scene(const RenderJob& job);
+
+/// The job's light source: its probe file (Probe::load with probe_options), or the built-in sky
+/// of `sky`, turned by probe_options.rotation_degrees.
+IBL_API Probe job_probe(const RenderJob& job);
+
 /// The view a job renders from `scene` (see RenderJob::view and RenderJob::camera). Throws
 /// ibl::Error naming the camera field, listing the model's cameras, for a name that is neither
 /// one of them nor a view.

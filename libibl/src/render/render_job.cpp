@@ -144,6 +144,19 @@ void validate(const RenderJob& job) {
     check_output(job.hdr, render_hdr_extensions, "the linear HDR image");
 }
 
+Scene job_scene(const RenderJob& job) {
+    if (job.model.empty()) return make_demo_scene();
+    if (!std::filesystem::exists(job.model)) throw Error(job.model.string() + ": no such file");
+    return load_scene(job.model, job.model_options);
+}
+
+Probe job_probe(const RenderJob& job) {
+    if (!job.probe.empty()) return Probe::load(job.probe, job.probe_options);
+    Probe sky = make_sky_probe(job.sky);
+    sky.set_rotation_degrees(job.probe_options.rotation_degrees);
+    return sky;
+}
+
 Camera job_camera(const RenderJob& job, const Scene& scene) {
     if (job.view) return *job.view;
     if (job.camera.empty()) return default_camera(scene);
@@ -166,43 +179,30 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     const auto started = Clock::now();
     Stages stages(progress, job_stages);
 
-    Scene scene;
-    std::string model;
-    if (job.model.empty()) {
-        stages.start("building the demo cloister");
-        scene = make_demo_scene();
-        model = "the demo scene";
-    } else {
-        stages.start("loading model " + job.model.string());
-        scene = load_scene(job.model, job.model_options);
-        model = job.model.string();
-    }
+    const std::string model = job.model.empty() ? "the demo scene" : job.model.string();
+    stages.start(job.model.empty() ? "building the demo cloister" : "loading model " + job.model.string());
+    const Scene scene = job_scene(job);
     const Bounds bounds = scene.bounds();
     stages.done(format("%zu meshes, %zu triangles, %zu materials, %zu textures, %zu cameras; bounds %s to %s m",
                        scene.meshes.size(), scene.triangle_count(), scene.materials.size(), scene.textures.size(),
                        scene.cameras.size(), vector_text(bounds.min, 2).c_str(), vector_text(bounds.max, 2).c_str()));
     const Camera camera = job_camera(job, scene);
 
-    std::optional<Probe> probe;
-    if (job.probe.empty()) {
-        const SkyOptions& s = job.sky;
-        stages.start(format("making the sky for %04d-%02d-%02d %05.2f h UTC at %g N, %g E, turbidity %g", s.year, s.month,
-                            s.day, s.hour_utc, s.latitude_degrees, s.longitude_degrees, s.turbidity));
-        probe = make_sky_probe(s);
-        probe->set_rotation_degrees(job.probe_options.rotation_degrees);
-    } else {
-        stages.start("loading probe " + job.probe.string());
-        probe = Probe::load(job.probe, job.probe_options);
-    }
-    const glm::dvec3 brightest = compute_statistics(*probe).brightest_direction;
-    stages.done(format("%d x %d %s, brightest at azimuth %.0f deg, elevation %.0f deg", probe->width(), probe->height(),
-                       std::string(layout_name(probe->layout())).c_str(),
+    const SkyOptions& s = job.sky;
+    stages.start(job.probe.empty()
+                     ? format("making the sky for %04d-%02d-%02d %05.2f h UTC at %g N, %g E, turbidity %g", s.year,
+                              s.month, s.day, s.hour_utc, s.latitude_degrees, s.longitude_degrees, s.turbidity)
+                     : "loading probe " + job.probe.string());
+    Probe probe = job_probe(job);
+    const glm::dvec3 brightest = compute_statistics(probe).brightest_direction;
+    stages.done(format("%d x %d %s, brightest at azimuth %.0f deg, elevation %.0f deg", probe.width(), probe.height(),
+                       std::string(layout_name(probe.layout())).c_str(),
                        glm::degrees(std::atan2(brightest.x, -brightest.z)),
                        glm::degrees(std::asin(std::clamp(brightest.y, -1.0, 1.0)))));
 
     const int count = job.lights.count > 0 ? job.lights.count : default_light_count(job.lights.method);
     stages.start(format("extracting %d lights (%s)", count, std::string(method_name(job.lights.method)).c_str()));
-    LightSet lights = extract_lights(*probe, job.lights);
+    LightSet lights = extract_lights(probe, job.lights);
     LightRig rig = place_lights(lights, bounds, job.rig);
     const int placed = int(rig.lights.size());
     const int shadowed = job.render.shadowed_lights < 0 ? placed : std::min(job.render.shadowed_lights, placed);
@@ -220,7 +220,7 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     stages.start("uploading the scene");
     renderer.set_scene(scene);
     renderer.set_lights(rig);
-    if (options.background) renderer.set_probe(*probe);
+    if (options.background) renderer.set_probe(probe);
     stages.done(format("%zu vertices, %zu textures", scene.vertex_count(), scene.textures.size()));
 
     stages.start(format("rendering %d x %d (%d lights, %d shadow maps of %d^2, %dx MSAA%s)", options.width,
@@ -240,7 +240,7 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     if (!job.hdr.empty()) write_image(hdr, job.hdr, ImageEncoding::Linear);
     stages.done();
 
-    return RenderJobResult{std::move(model), std::move(*probe), std::move(lights), std::move(rig), camera, shadowed,
+    return RenderJobResult{model, std::move(probe), std::move(lights), std::move(rig), camera, shadowed,
                            std::move(hdr), std::move(display), std::move(gl), render_seconds,
                            std::chrono::duration<double>(Clock::now() - started).count()};
 }

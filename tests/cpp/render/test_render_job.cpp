@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "ibl/color.hpp"
+#include "ibl/demo_scene.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/render_job.hpp"
 #include "ibl/tone_mapping.hpp"
@@ -162,6 +163,18 @@ TEST(RenderJob, MistakesFailBeforeAnyWork) {
     job.probe = folder.path / "missing.exr";
     EXPECT_EQ(error_of([&] { ibl::validate(job); }), job.probe.string() + ": no such file");
     EXPECT_FALSE(fs::exists(folder.path / "render.exr"));
+}
+
+TEST(RenderJob, ModelAndProbeComeByTheJobsRules) {
+    const Folder folder;
+    ibl::RenderJob job = small_demo_job();
+    job.probe_options.rotation_degrees = 90.0;
+    const ibl::Probe sky = ibl::job_probe(job);  // no probe file: the built-in sky, turned as asked
+    EXPECT_EQ(sky.width(), 128);
+    EXPECT_EQ(sky.rotation_degrees(), 90.0);
+    EXPECT_EQ(ibl::job_scene(job).triangle_count(), ibl::make_demo_scene().triangle_count());
+    job.model = folder.path / "missing.obj";
+    EXPECT_EQ(error_of([&] { ibl::job_scene(job); }), job.model.string() + ": no such file");
 }
 
 TEST(RenderJob, CameraByNameByViewOrByDefault) {

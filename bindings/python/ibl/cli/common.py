@@ -86,14 +86,6 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
-def choose_camera(spec: str | None, scene: ibl.Scene) -> ibl.Camera:
-    """--camera NAME (one of the model's cameras) or "px,py,pz:tx,ty,tz[:fov]"; without it the
-    model's first camera, else a three-quarter view framing the bounds: the render job's rule."""
-    job = ibl.RenderJob()
-    job.camera = spec or ""
-    return ibl.job_camera(job, scene)
-
-
 def check_output(path: str, extensions: tuple[str, ...], what: str) -> None:
     """Fails before any work when an output cannot be written: wrong kind of file, no such folder."""
     if os.path.splitext(path)[1].lower() not in extensions:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import os
 
 import ibl
 
-from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output,
-                     choose_camera, parse_size, positive_int, stage)
+from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output, parse_size,
+                     positive_int, stage)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -17,23 +16,27 @@ def cmd_view(args: argparse.Namespace) -> int:
     width, height = parse_size(args.size)
     if args.screenshot:
         check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
-    if args.model is None:
-        clock = Clock("building the demo cloister")
-        scene = ibl.make_demo_scene()
-    else:
-        if not os.path.exists(args.model):
-            raise ibl.Error(f"{args.model}: no such file")
-        clock = Clock(f"loading model {args.model}")
-        scene = ibl.load_scene(args.model, up_axis=args.up_axis, scale=args.scale)
+    job = ibl.RenderJob()  # the render command's model, probe and camera rules
+    job.model = args.model
+    job.model_options.up_axis = args.up_axis
+    job.model_options.scale = args.scale
+    job.camera = args.camera or ""
+    clock = Clock("building the demo cloister" if args.model is None else f"loading model {args.model}")
+    scene = ibl.job_scene(job)
     clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles")
-    camera = choose_camera(args.camera, scene)
+    camera = ibl.job_camera(job, scene)
+    if args.layout is not None:
+        job.probe_options.layout = ibl.parse_layout(args.layout)
+    job.probe_options.rotation_degrees = args.rotation
     probes = []
     for path in args.probe or []:
+        job.probe = path
         clock = Clock(f"loading probe {path}")
-        probes.append(ibl.Probe.load(path, layout=args.layout, rotation=args.rotation))
+        probes.append(ibl.job_probe(job))
         clock.done(f"{probes[-1].width} x {probes[-1].height} {ibl.layout_name(probes[-1].layout)}")
     if not probes:
-        probes.append(ibl.make_sky_probe())
+        job.probe = None
+        probes.append(ibl.job_probe(job))
     stage("viewing: drag to orbit, shift- or middle-drag to pan, wheel to zoom; P probe, M method, +/- lights, "
           "S shadows, B background, [ ] exposure, R reset, Esc quit")
     summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
