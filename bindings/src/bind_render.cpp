@@ -53,6 +53,15 @@ void bind_render(py::module_& m) {
                 .cast<std::string>();
         });
 
+    py::class_<ibl::RenderReport>(m, "RenderReport",
+                                  "What a Renderer used for its last render, after fitting the request to the GPU.")
+        .def_readonly("msaa_samples", &ibl::RenderReport::msaa_samples, "The framebuffer's samples.")
+        .def_readonly("shadowed_lights", &ibl::RenderReport::shadowed_lights, "Lights with a shadow map.")
+        .def_readonly("shadow_maps", &ibl::RenderReport::shadow_maps, "Shadow-map layers (a point light's cube takes six).")
+        .def_readonly("shadow_map_size", &ibl::RenderReport::shadow_map_size, "Their side in texels.")
+        .def_readonly("shadow_map_updates", &ibl::RenderReport::shadow_map_updates,
+                      "How often the shadow maps were drawn; a render from a new camera draws none.");
+
     py::class_<PyRenderer>(m, "Renderer", R"doc(
 The GLSL Blinn-Phong renderer (first paper): material and texture, the rig's ambient (SH
 irradiance) once, then diffuse and energy-normalised Blinn-Phong specular for every light, with
@@ -117,6 +126,9 @@ on, and never from two threads at once.
             "camera"_a,
             "Renders the scene from a Camera and returns a linear HDR RGB Image (row 0 at the top; its .array is a "
             "numpy view). Pixels the scene does not cover are 0 unless the background is drawn.")
+        .def_property_readonly(
+            "report", [](PyRenderer& r) { return r.use().report(); },
+            "The RenderReport of the last render (a copy): MSAA samples and shadow maps as used.")
         .def("__repr__", [](PyRenderer& r) {
             if (!r.renderer) return std::string("<ibl.Renderer closed>");
             const auto& o = r.renderer->options();
@@ -167,7 +179,7 @@ probe_options) are changed in place: job.render.width = 640.)doc")
         .def_readonly("lights", &ibl::RenderJobResult::lights, "The LightSet.")
         .def_readonly("rig", &ibl::RenderJobResult::rig, "The LightRig as placed.")
         .def_readonly("camera", &ibl::RenderJobResult::camera, "The Camera it rendered from.")
-        .def_readonly("shadowed_lights", &ibl::RenderJobResult::shadowed_lights, "Lights with a shadow map.")
+        .def_readonly("report", &ibl::RenderJobResult::report, "The RenderReport: what the renderer used.")
         .def_readonly("hdr", &ibl::RenderJobResult::hdr, "Linear HDR Image, row 0 at the top.")
         .def_readonly("display", &ibl::RenderJobResult::display, "Tone-mapped, display-encoded Image.")
         .def_readonly("gl", &ibl::RenderJobResult::gl, "The OpenGL renderer and version it ran on.")

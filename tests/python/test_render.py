@@ -286,6 +286,17 @@ def test_render_job_file_gives_the_flags_picture(run_cli, blender_probe, tmp_pat
                       "job.json: lights: median-cut makes 2^k lights; 49 is not a power of two")
 
 
+def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
+    exr = tmp_path / "render.exr"
+    result = run_cli("render", "--method", "brightest", "--size", "64x36", "--shadow-map", "256", "--exr", exr)
+    assert result.returncode == 0, result.stderr
+    assert "extracting 49 lights (brightest)" in result.stderr  # the first paper's count, as `lights` takes
+    assert "16 shadowed (16 shadow maps of 256^2), 4x MSAA" in result.stderr  # what the renderer used
+    assert f"wrote {exr} (linear HDR RGB, 64 x 36, the demo scene, camera 'overview', 49 brightest lights;" in result.stdout
+    assert read(exr).shape == (36, 64, 3)
+    assert_user_error(run_cli("render", "--size", "64x36"), "give --out FILE", "--exr FILE")
+
+
 def test_render_job_from_python_reports_every_stage(tmp_path):
     job = ibl.RenderJob()
     job.render.width, job.render.height = 64, 36
@@ -297,6 +308,7 @@ def test_render_job_from_python_reports_every_stage(tmp_path):
     steps = []
     result = ibl.run_render_job(job, progress=steps.append)
     assert [s.done for s in steps] == [False, True] * 8
+    assert result.report.shadow_map_size == 256 and result.report.shadow_map_updates == 1
     assert [s.fraction for s in steps[::2]] == [i / 8 for i in range(8)]
     assert result.model == "the demo scene" and len(result.lights) == 8
     assert np.array_equal(read(tmp_path / "render.exr"), np.asarray(result.hdr))

@@ -81,7 +81,7 @@ struct RenderJobResult {
     LightSet lights;
     LightRig rig;
     Camera camera;           ///< The view it rendered.
-    int shadowed_lights = 0;
+    RenderReport report;     ///< What the renderer used: MSAA samples, shadow maps.
     Image hdr;               ///< Linear HDR RGB, row 0 at the top.
     Image display;           ///< Tone mapped, display-encoded RGB in [0, 1].
     std::string gl;          ///< The OpenGL renderer and version it ran on.

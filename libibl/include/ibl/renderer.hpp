@@ -21,6 +21,18 @@ struct RenderOptions {
     bool reflections = false;      ///< Glossy reflections of the probe on specular materials.
 };
 
+/// What the renderer used for its last render, after fitting the request to the GPU: a front end
+/// reports these, not the options it asked for.
+struct RenderReport {
+    int msaa_samples = 0;        ///< The framebuffer's samples: the request, or the GPU's maximum.
+    int shadowed_lights = 0;     ///< Lights with a shadow map.
+    int shadow_maps = 0;         ///< Shadow-map layers (a point light's cube takes six).
+    int shadow_map_size = 0;     ///< Their side in texels: the request, or less to fit the memory budget.
+    /// How often the shadow maps have been drawn since the renderer was made. They depend on the
+    /// scene, the lights and the shadow options only: a render from a new camera draws none.
+    int shadow_map_updates = 0;
+};
+
 /// The GLSL Blinn-Phong renderer (first paper): material and texture first, the rig's ambient
 /// (spherical-harmonic irradiance) once, then diffuse and energy-normalised Blinn-Phong specular
 /// for every light, into a float HDR framebuffer. Draws with whatever OpenGL 4.x core context is
@@ -42,8 +54,12 @@ public:
     /// The probe for the background and reflections (optional).
     void set_probe(const Probe& probe);
 
-    /// Renders the scene and returns linear HDR RGB, row 0 at the top.
+    /// Renders the scene and returns linear HDR RGB, row 0 at the top. An MSAA count above the
+    /// GPU's maximum is lowered to it with a warning.
     Image render(const Camera& camera);
+
+    /// What the last render used (all zero before the first).
+    const RenderReport& report() const noexcept;
 
 private:
     struct Impl;

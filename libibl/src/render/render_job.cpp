@@ -204,10 +204,7 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     stages.start(format("extracting %d lights (%s)", count, std::string(method_name(job.lights.method)).c_str()));
     LightSet lights = extract_lights(probe, job.lights);
     LightRig rig = place_lights(lights, bounds, job.rig);
-    const int placed = int(rig.lights.size());
-    const int shadowed = job.render.shadowed_lights < 0 ? placed : std::min(job.render.shadowed_lights, placed);
-    stages.done(format("%zu lights placed %s, %d of them shadowed", lights.lights.size(),
-                       std::string(placement_name(job.rig.placement)).c_str(), shadowed));
+    stages.done(format("%zu lights placed %s", lights.lights.size(), std::string(placement_name(job.rig.placement)).c_str()));
 
     RenderOptions options = job.render;
     options.background = job.background.value_or(job.probe.empty());
@@ -223,11 +220,14 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     if (options.background) renderer.set_probe(probe);
     stages.done(format("%zu vertices, %zu textures", scene.vertex_count(), scene.textures.size()));
 
-    stages.start(format("rendering %d x %d (%d lights, %d shadow maps of %d^2, %dx MSAA%s)", options.width,
-                        options.height, placed, shadowed, options.shadow_map_size, options.msaa_samples,
+    stages.start(format("rendering %d x %d (%zu lights%s)", options.width, options.height, rig.lights.size(),
                         options.background ? ", background" : ""));
     Image hdr = renderer.render(camera);
-    const double render_seconds = stages.done();
+    // What the renderer used, after fitting the request to the GPU and its memory.
+    const RenderReport& used = renderer.report();
+    const double render_seconds =
+        stages.done(format("%d shadowed (%d shadow maps of %d^2), %dx MSAA", used.shadowed_lights, used.shadow_maps,
+                           used.shadow_map_size, used.msaa_samples));
 
     // The renderer's own GLSL pass, in the context the frame was drawn in.
     stages.start("tone mapping (" + std::string(tone_operator_name(job.tone.op)) + ", on the GPU)");
@@ -240,7 +240,7 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     if (!job.hdr.empty()) write_image(hdr, job.hdr, ImageEncoding::Linear);
     stages.done();
 
-    return RenderJobResult{model, std::move(probe), std::move(lights), std::move(rig), camera, shadowed,
+    return RenderJobResult{model, std::move(probe), std::move(lights), std::move(rig), camera, used,
                            std::move(hdr), std::move(display), std::move(gl), render_seconds,
                            std::chrono::duration<double>(Clock::now() - started).count()};
 }

@@ -124,6 +124,7 @@ struct Renderer::Impl {
     glm::mat3 world_to_probe{1.0f};
 
     std::optional<detail::HdrTarget> target;
+    RenderReport report;
 
     /// Uploads the lights and draws the shadow maps of the strongest ones.
     void update_lights();
@@ -167,6 +168,9 @@ void Renderer::Impl::update_lights() {
     glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(views.size() * sizeof(detail::ShadowView)), views.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
 
+    report.shadowed_lights = int(std::count_if(plan.first_layer.begin(), plan.first_layer.end(), [](int l) { return l >= 0; }));
+    report.shadow_maps = int(plan.views.size());
+    report.shadow_map_size = plan.views.empty() ? 0 : size;
     if (plan.views.empty()) {
         shadow_maps.reset();
         shadow_framebuffer.reset();
@@ -212,6 +216,7 @@ void Renderer::Impl::update_lights() {
         for (const detail::GLMesh& mesh : meshes) mesh.draw();
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
+    ++report.shadow_map_updates;
 }
 
 void Renderer::Impl::draw_scene(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -287,6 +292,8 @@ Renderer::~Renderer() = default;
 
 const RenderOptions& Renderer::options() const noexcept { return impl_->options; }
 
+const RenderReport& Renderer::report() const noexcept { return impl_->report; }
+
 void Renderer::set_options(const RenderOptions& options) {
     check_options(options);
     if (options.reflections && !impl_->options.reflections)
@@ -346,7 +353,11 @@ Image Renderer::render(const Camera& camera) {
         r.target.reset();
         while (glGetError() != GL_NO_ERROR) {}  // earlier errors (the host's) are not the target's
         r.target.emplace(o.width, o.height, samples);
+        if (samples < o.msaa_samples)
+            warn(std::to_string(o.msaa_samples) + "x MSAA asked for; the GPU allows at most " + std::to_string(samples) +
+                 "x, rendering with that");
     }
+    r.report.msaa_samples = samples;
     if (r.lights_dirty) {
         r.update_lights();
         r.lights_dirty = false;  // only once it all worked, so a failure is retried

@@ -76,7 +76,9 @@ TEST(RenderJob, RendersTheDemoAndWritesBothFiles) {
 
     EXPECT_EQ(result.model, "the demo scene");
     EXPECT_EQ(result.lights.lights.size(), 16u);
-    EXPECT_EQ(result.shadowed_lights, 4);
+    EXPECT_EQ(result.report.shadowed_lights, 4);
+    EXPECT_EQ(result.report.shadow_map_size, 256);
+    EXPECT_EQ(result.report.shadow_map_updates, 1);
     EXPECT_EQ(result.camera.name, "overview");  // the cloister's first camera
     ASSERT_EQ(result.hdr.width(), 96);
     ASSERT_EQ(result.hdr.height(), 54);

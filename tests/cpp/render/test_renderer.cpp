@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <epoxy/gl.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -30,6 +31,7 @@
 #include "ibl/renderer.hpp"
 #include "test_data.hpp"
 #include "test_shapes.hpp"
+#include "test_support.hpp"
 // Internal and header-only: the lobe of the compositor's highlights.
 #include "../../../libibl/src/composite/blinn_phong.hpp"
 
@@ -356,6 +358,51 @@ TEST_F(Render, BoxCastsItsShadowWhereTheGeometrySays) {
     EXPECT_GT(n_lit, 20000);
     EXPECT_LT(worst_shadowed, 0.03);
     EXPECT_LT(worst_lit, 0.02);
+}
+
+TEST_F(Render, ShadowMapsAreKeptWhileOnlyTheCameraMoves) {
+    ibl::LightRig rig;
+    rig.lights = {directional({0.3, 1.0, 0.2}, dvec3(1.0)), directional({-0.5, 0.7, 0.1}, dvec3(0.5))};
+    ibl::RenderOptions options = small(64, 64);
+    options.shadow_map_size = 256;
+    ibl::Renderer renderer(options);
+    renderer.set_scene(scene_of({quad({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 5, 5), box({-0.5f, 0, -0.5f}, {0.5f, 1, 0.5f})},
+                                {lambertian(glm::vec3(0.5f))}));
+    renderer.set_lights(rig);
+    EXPECT_EQ(renderer.report().shadow_map_updates, 0);
+    renderer.render(look({0, 8, 0.1}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().shadow_map_updates, 1);
+    EXPECT_EQ(renderer.report().shadowed_lights, 2);
+    EXPECT_EQ(renderer.report().shadow_maps, 2);
+    EXPECT_EQ(renderer.report().shadow_map_size, 256);
+    for (double x : {-3.0, 0.0, 3.0}) renderer.render(look({x, 4, 6}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().shadow_map_updates, 1);  // three new cameras, no new shadow maps
+    options.width = 80;  // the picture's size is the camera's business too
+    renderer.set_options(options);
+    renderer.render(look({0, 4, 6}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().shadow_map_updates, 1);
+    renderer.set_lights(rig);  // new lights: new maps
+    renderer.render(look({0, 4, 6}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().shadow_map_updates, 2);
+    options.shadowed_lights = 1;
+    renderer.set_options(options);
+    renderer.render(look({0, 4, 6}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().shadow_map_updates, 3);
+    EXPECT_EQ(renderer.report().shadowed_lights, 1);
+}
+
+TEST_F(Render, MsaaAboveTheGpusMaximumWarnsAndReportsWhatWasUsed) {
+    GLint max_samples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    ibl::RenderOptions options = small(32, 32);
+    options.msaa_samples = max_samples * 2;
+    ibl::Renderer renderer(options);
+    renderer.set_scene(scene_of({quad({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 5, 5)}, {lambertian(glm::vec3(0.5f))}));
+    const ibl::test::CapturedWarnings warnings;
+    renderer.render(look({0, 4, 6}, {0, 0, 0}));
+    EXPECT_EQ(renderer.report().msaa_samples, max_samples);
+    EXPECT_TRUE(warnings.any_containing(std::to_string(max_samples * 2) + "x MSAA asked for; the GPU allows at most " +
+                                        std::to_string(max_samples) + "x"));
 }
 
 TEST_F(Render, BumpMapTiltsTheNormalAsItsGradientSays) {

@@ -123,23 +123,22 @@ def render_job(args: argparse.Namespace) -> ibl.RenderJobResult:
     if args.job:
         job = job_from_file(args, args.parser_defaults)
     else:
-        if not args.out:
-            raise ibl.Error("render: --out FILE is required (the display image), or --job JOB")
+        if not args.out and not args.exr:
+            raise ibl.Error("render: give --out FILE (the display image), --exr FILE (the linear HDR image) or both, "
+                            "or --job JOB")
         job = job_from_arguments(args)
     if args.threads is not None:
         ibl.set_thread_count(args.threads)
     result = ibl.run_render_job(job, progress=print_step)
-    method = ibl.method_name(job.lights.method)
-    outputs = [str(path) for path in (job.image, job.hdr) if path is not None]
-    size = f"{job.render.width} x {job.render.height}"
+    facts = (f"{job.render.width} x {job.render.height}, {result.model}, camera '{result.camera.name}', "
+             f"{len(result.rig)} {ibl.method_name(job.lights.method)} lights")
+    timing = f"rendered in {result.render_seconds:.2f} s, {result.total_seconds:.1f} s in all"
     if job.image is not None:
-        print(f"wrote {job.image} ({size}, {result.model}, camera '{result.camera.name}', {len(result.rig)} {method} "
-              f"lights, tone mapped {ibl.tone_operator_name(job.tone.op)}; rendered in {result.render_seconds:.2f} s, "
-              f"{result.total_seconds:.1f} s in all)")
-    if job.hdr is not None:
-        print(f"wrote {job.hdr} (linear HDR RGB)")
-    if not outputs:
-        print(f"rendered {size} in {result.render_seconds:.2f} s (no file written)")
+        print(f"wrote {job.image} ({facts}, tone mapped {ibl.tone_operator_name(job.tone.op)}; {timing})")
+        if job.hdr is not None:
+            print(f"wrote {job.hdr} (linear HDR RGB)")
+    elif job.hdr is not None:
+        print(f"wrote {job.hdr} (linear HDR RGB, {facts}; {timing})")
     return result
 
 
@@ -165,8 +164,9 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     probe.add_argument("--flip-vertical", action="store_true", help="the probe file stores its bottom row first")
     probe.add_argument("--method", choices=METHOD_NAMES, default="median-cut",
                        help="how lights are found (default median-cut)")
-    probe.add_argument("--lights", type=positive_int, default=64, metavar="N",
-                       help="number of lights (default 64; a power of two for median-cut)")
+    probe.add_argument("--lights", type=int, default=0, metavar="N",
+                       help="number of lights (default: the method's, 64 for median-cut and lloyd, the first paper's "
+                            "49 for brightest; a power of two for median-cut)")
     probe.add_argument("--separation", type=float, default=0.0, metavar="DEG",
                        help="brightest: minimum angle between two lights")
     probe.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
@@ -207,9 +207,8 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     tone.add_argument("--white", type=float, metavar="L", help="reinhard: key-scaled luminance that maps to white")
     tone.add_argument("--gamma", type=float, metavar="G", help="gamma: display gamma (default 1.8)")
     out = parser.add_argument_group("output")
-    out.add_argument("--out", metavar="FILE",
-                     help="display image: .png, .jpg, .tif (required unless the --job file names one)")
-    out.add_argument("--exr", metavar="FILE", help="also write the linear HDR image (.exr, .hdr, .pfm)")
+    out.add_argument("--out", metavar="FILE", help="display image: .png, .jpg, .tif")
+    out.add_argument("--exr", metavar="FILE", help="the linear HDR image: .exr, .hdr, .pfm (give --out, --exr or both)")
 
 
 def register(commands) -> None:
