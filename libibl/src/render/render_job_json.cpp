@@ -91,7 +91,7 @@ void read_render(const JsonField& f, RenderOptions& o) {
 }
 
 Camera read_view(const JsonField& f) {
-    only(f, {"name", "position", "target", "up", "vertical_fov_degrees"});
+    only(f, {"name", "position", "target", "up", "vertical_fov_degrees", "near_plane", "far_plane"});
     Camera camera;
     camera.name = f.has("name") ? f["name"].string() : "job";
     camera.position = f["position"].vec<3>();
@@ -101,6 +101,13 @@ Camera read_view(const JsonField& f) {
         camera.vertical_fov_degrees = f["vertical_fov_degrees"].number();
         if (!(camera.vertical_fov_degrees > 0.0 && camera.vertical_fov_degrees < 180.0))
             f["vertical_fov_degrees"].fail("must be between 0 and 180 degrees");
+    }
+    // Both or neither: one plane alone would be fitted to the scene against the other's intent.
+    if (f.has("near_plane") != f.has("far_plane")) f.fail("give near_plane and far_plane together, or neither");
+    if (f.has("near_plane")) {
+        camera.near_plane = f["near_plane"].positive();
+        camera.far_plane = f["far_plane"].positive();
+        if (camera.far_plane <= camera.near_plane) f["far_plane"].fail("must be beyond near_plane");
     }
     if (camera.position == camera.target) f.fail("the position and the target coincide");
     return camera;

@@ -139,6 +139,14 @@ TEST(RenderJob, JobFileErrorsNameTheFileAndTheField) {
               std::string::npos);
     EXPECT_EQ(error_for(R"({"camera": {"position": [0, 1, 2], "target": [0, 1, 2]}})"),
               "job.json: camera: the position and the target coincide");
+    EXPECT_EQ(error_for(R"({"camera": {"position": [0, 1, 5], "target": [0, 1, 0], "near_plane": 0.1}})"),
+              "job.json: camera: give near_plane and far_plane together, or neither");
+    const ibl::RenderJob clipped = ibl::load_render_job(folder.write(
+        "job.json", R"({"camera": {"position": [0, 1, 5], "target": [0, 1, 0], "up": [0, 0, -1], "near_plane": 0.5, "far_plane": 80}})"));
+    ASSERT_TRUE(clipped.view.has_value());
+    EXPECT_EQ(clipped.view->up, glm::dvec3(0, 0, -1));
+    EXPECT_EQ(clipped.view->near_plane, 0.5);
+    EXPECT_EQ(clipped.view->far_plane, 80.0);
     EXPECT_EQ(error_for(R"({"background": "yes"})"), "job.json: background: expected true or false, got string");
     EXPECT_EQ(error_for("{\"model\": ").rfind("job.json: not valid JSON: ", 0), 0u);
     EXPECT_EQ(error_of([&] { ibl::load_render_job(folder.path / "none.json"); }),
