@@ -109,8 +109,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         bool solve = true;
         if (camera.has("solve")) {
             const JsonField flag = camera["solve"];
-            if (!flag.json().is_boolean()) flag.fail(std::string("expected true or false, got ") + flag.json().type_name());
-            solve = flag.json().get<bool>();
+            solve = flag.boolean();
             if (!solve && !posed) flag.fail("false needs the camera's position, target and field of view to check the points against");
         }
         // The solver's errors name the list ("points[3].pixel: ..."): put the file and object in front.

@@ -77,6 +77,10 @@ public:
     }
     /// A size or a count: an integer from 0 to 10⁹ (which any int holds).
     int count() const { return integer_in(0, 1'000'000'000, "a non-negative integer"); }
+    bool boolean() const {
+        if (!value_.is_boolean()) fail(std::string("expected true or false, got ") + value_.type_name());
+        return value_.get<bool>();
+    }
     std::string string() const {
         if (!value_.is_string()) fail(std::string("expected a string, got ") + value_.type_name());
         return value_.get<std::string>();

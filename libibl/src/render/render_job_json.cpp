@@ -29,11 +29,6 @@ void only(const JsonField& object, std::initializer_list<std::string_view> known
     }
 }
 
-bool boolean(const JsonField& f) {
-    if (!f.json().is_boolean()) f.fail(std::string("expected true or false, got ") + f.json().type_name());
-    return f.json().get<bool>();
-}
-
 void read_model_options(const JsonField& f, SceneLoadOptions& o) {
     only(f, {"up_axis", "scale", "crease_angle_degrees"});
     if (f.has("up_axis")) {
@@ -49,7 +44,7 @@ void read_probe_options(const JsonField& f, ProbeLoadOptions& o) {
     only(f, {"layout", "rotation_degrees", "flip_vertical"});
     if (f.has("layout")) o.layout = naming(f["layout"], [&] { return parse_layout(f["layout"].string()); });
     if (f.has("rotation_degrees")) o.rotation_degrees = f["rotation_degrees"].number();
-    if (f.has("flip_vertical")) o.flip_vertical = boolean(f["flip_vertical"]);
+    if (f.has("flip_vertical")) o.flip_vertical = f["flip_vertical"].boolean();
 }
 
 void read_sky(const JsonField& f, SkyOptions& o) {
@@ -63,7 +58,7 @@ void read_sky(const JsonField& f, SkyOptions& o) {
     if (f.has("hour_utc")) o.hour_utc = f["hour_utc"].number();
     if (f.has("turbidity")) o.turbidity = f["turbidity"].number();
     if (f.has("ground_albedo")) o.ground_albedo = f["ground_albedo"].number();
-    if (f.has("width")) o.width = f["width"].integer(16, max_render_size);
+    if (f.has("width")) o.width = f["width"].integer(1, max_render_size);
 }
 
 void read_lights(const JsonField& f, ExtractionOptions& o) {
@@ -118,7 +113,7 @@ void read_tone(const JsonField& f, ToneMapOptions& o) {
              "saturation"});
     if (f.has("op")) o.op = naming(f["op"], [&] { return parse_tone_operator(f["op"].string()); });
     if (f.has("exposure")) o.exposure = f["exposure"].number();
-    if (f.has("auto_exposure")) o.auto_exposure = boolean(f["auto_exposure"]);
+    if (f.has("auto_exposure")) o.auto_exposure = f["auto_exposure"].boolean();
     if (f.has("key")) {
         if (f["key"].is_string()) {
             if (f["key"].string() != "auto") f["key"].fail("expected a number or \"auto\"");
@@ -161,7 +156,7 @@ RenderJob load_render_job(const std::filesystem::path& path) {
     if (root.has("lights")) read_lights(root["lights"], job.lights);
     if (root.has("rig")) read_rig(root["rig"], job.rig);
     if (root.has("render")) read_render(root["render"], job.render);
-    if (root.has("background")) job.background = boolean(root["background"]);
+    if (root.has("background")) job.background = root["background"].boolean();
     if (root.has("camera")) {
         if (root["camera"].is_string()) job.camera = root["camera"].string();
         else job.view = read_view(root["camera"]);
