@@ -12,6 +12,7 @@ ibl_stage(core
     parallel.cpp
     spherical_harmonics.cpp
     barycentric.hpp
+    file_extension.hpp
     image_file_output.hpp
     json_field.hpp
     parallel_for.hpp

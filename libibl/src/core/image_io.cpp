@@ -11,6 +11,7 @@
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
+#include "file_extension.hpp"
 #include "image_file_output.hpp"
 
 namespace ibl {
@@ -28,12 +29,6 @@ std::string oiio_message(const std::string& message) {
 bool is_integer_format(OIIO::TypeDesc type) {
     return type.basetype != OIIO::TypeDesc::FLOAT && type.basetype != OIIO::TypeDesc::HALF &&
            type.basetype != OIIO::TypeDesc::DOUBLE;
-}
-
-std::string lower_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
 }
 
 // Formats that hold 8-bit values only, and formats that hold floats only.
@@ -138,7 +133,7 @@ void detail::write_layered_exr(const std::filesystem::path& path, const std::vec
 void write_image(const Image& image, const std::filesystem::path& path, ImageEncoding encoding) {
     if (image.empty()) throw Error(quoted(path) + ": cannot write an empty image");
 
-    const std::string ext = lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     const bool display_values = encoding != ImageEncoding::Linear;
     const bool eight_bit = is_8bit_only_format(ext) || (display_values && !is_float_only_format(ext));
     OIIO::ImageSpec spec(image.width(), image.height(), image.channels(),

@@ -1,7 +1,6 @@
 #include "ibl/render_job.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +9,7 @@
 
 #include <glm/trigonometric.hpp>
 
+#include "core/file_extension.hpp"
 #include "ibl/color.hpp"
 #include "ibl/demo_scene.hpp"
 #include "ibl/error.hpp"
@@ -36,17 +36,11 @@ std::string vector_text(const glm::dvec3& v, int digits) {
     return format("(%+.*f, %+.*f, %+.*f)", digits, v.x, digits, v.y, digits, v.z);
 }
 
-std::string lower_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-
 /// An output must be of a kind the job writes, into a folder that exists: found before any work.
 template <std::size_t N>
 void check_output(const std::filesystem::path& path, const char* const (&extensions)[N], const std::string& what) {
     if (path.empty()) return;
-    const std::string ext = lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     if (std::find(std::begin(extensions), std::end(extensions), std::string_view(ext)) == std::end(extensions)) {
         std::string list;
         for (const char* e : extensions) list += (list.empty() ? "" : ", ") + std::string(e);
