@@ -140,7 +140,6 @@ void validate(const RenderJob& job) {
 
 Scene job_scene(const RenderJob& job) {
     if (job.model.empty()) return make_demo_scene();
-    if (!std::filesystem::exists(job.model)) throw Error(job.model.string() + ": no such file");
     return load_scene(job.model, job.model_options);
 }
 
