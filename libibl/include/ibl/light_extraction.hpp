@@ -44,6 +44,9 @@ struct ExtractionOptions {
 
 IBL_API int default_light_count(LightMethod method) noexcept;
 
+/// The number of lights the options ask for: their count, or the method's default for 0.
+IBL_API int requested_light_count(const ExtractionOptions& options) noexcept;
+
 /// Throws ibl::Error for options extract_lights refuses (a count below 0, a median cut count
 /// that is not a power of two, a separation outside [0, 180), ...), before any probe is read.
 IBL_API void validate(const ExtractionOptions& options);

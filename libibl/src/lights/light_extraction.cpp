@@ -54,14 +54,12 @@ int clamp_light_count(int count, long long capacity, const char* method, const P
 
 }  // namespace detail
 
-namespace {
-
-int resolved_count(const ExtractionOptions& o) { return o.count == 0 ? default_light_count(o.method) : o.count; }
-
-}  // namespace
+int requested_light_count(const ExtractionOptions& o) noexcept {
+    return o.count == 0 ? default_light_count(o.method) : o.count;
+}
 
 void validate(const ExtractionOptions& o) {
-    const int count = resolved_count(o);
+    const int count = requested_light_count(o);
     if (o.count < 0) throw Error("light count must be at least 1 (or 0 for the method's default), got " + std::to_string(o.count));
     if (o.method == LightMethod::MedianCut && !std::has_single_bit(unsigned(count))) {
         const unsigned below = std::bit_floor(unsigned(count));
@@ -78,7 +76,7 @@ void validate(const ExtractionOptions& o) {
 
 LightSet extract_lights(const Probe& probe, const ExtractionOptions& options) {
     validate(options);
-    const int count = resolved_count(options);
+    const int count = requested_light_count(options);
 
     LightSet set;
     set.method = method_name(options.method);

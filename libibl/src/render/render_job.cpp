@@ -193,8 +193,8 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
                        glm::degrees(std::atan2(brightest.x, -brightest.z)),
                        glm::degrees(std::asin(std::clamp(brightest.y, -1.0, 1.0)))));
 
-    const int count = job.lights.count > 0 ? job.lights.count : default_light_count(job.lights.method);
-    stages.start(format("extracting %d lights (%s)", count, std::string(method_name(job.lights.method)).c_str()));
+    stages.start(format("extracting %d lights (%s)", requested_light_count(job.lights),
+                        std::string(method_name(job.lights.method)).c_str()));
     LightSet lights = extract_lights(probe, job.lights);
     LightRig rig = place_lights(lights, bounds, job.rig);
     stages.done(format("%zu lights placed %s", lights.lights.size(), std::string(placement_name(job.rig.placement)).c_str()));
