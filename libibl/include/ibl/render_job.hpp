@@ -25,8 +25,6 @@ namespace ibl {
 /// Display images a render job writes (tone mapped, 8-bit) and linear HDR images it writes.
 inline constexpr const char* render_display_extensions[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
 inline constexpr const char* render_hdr_extensions[] = {".exr", ".hdr", ".pfm"};
-/// The largest width or height a render job accepts (GL drivers hold 16384² framebuffers).
-inline constexpr int max_render_size = 16384;
 
 struct RenderJob {
     /// The model file (.3ds, .obj, .gltf/.glb, .ply, .stl, .wrl); empty renders the built-in

@@ -10,6 +10,10 @@
 
 namespace ibl {
 
+/// The largest width or height the renderer accepts, even where the GPU allows more: a 16384²
+/// RGBA32F target with 4 samples already needs 16 GiB. The GPU's own limit may be lower.
+inline constexpr int max_render_size = 16384;
+
 struct RenderOptions {
     int width = 1280;
     int height = 720;

@@ -28,9 +28,6 @@ namespace {
 
 using detail::GLName;
 
-// Renders and shadow maps larger than this are refused even where the GPU allows more: a
-// 16384² RGBA32F target with 4 samples already needs 16 GiB.
-constexpr int max_size = 16384;
 // Shadow maps may use at most this much memory; beyond it their size is halved.
 constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 
@@ -64,7 +61,7 @@ void check_context() {
 }
 
 void check_options(const RenderOptions& o) {
-    const int limit = std::min({max_size, gl_integer(GL_MAX_RENDERBUFFER_SIZE), gl_integer(GL_MAX_TEXTURE_SIZE)});
+    const int limit = std::min({max_render_size, gl_integer(GL_MAX_RENDERBUFFER_SIZE), gl_integer(GL_MAX_TEXTURE_SIZE)});
     if (o.width < 1 || o.height < 1 || o.width > limit || o.height > limit)
         throw Error("render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                     " is out of range: width and height must be 1 to " + std::to_string(limit));
@@ -332,7 +329,7 @@ void Renderer::set_lights(const LightRig& rig) {
 
 void Renderer::set_probe(const Probe& probe) {
     detail::GLStateGuard guard;
-    const int limit = std::min(gl_integer(GL_MAX_TEXTURE_SIZE), max_size);
+    const int limit = std::min(gl_integer(GL_MAX_TEXTURE_SIZE), max_render_size);
     if (probe.layout() == ProbeLayout::LatLong && probe.width() <= limit) {
         impl_->environment = detail::upload_environment(probe.radiance());
     } else {
