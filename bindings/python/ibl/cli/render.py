@@ -88,13 +88,14 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     return job
 
 
-# The render options a --job file brings itself; only where its output goes may be changed beside it.
-JOB_OVERRIDES = ("job", "out", "exr", "threads", "run", "command", "parser_defaults")
+# What a --job file leaves to the command line (where the images go, threads) and argparse's own
+# entries; every other option is the job's.
+JOB_OVERRIDES = ("job", "out", "exr", "threads", "run", "command", "parser")
 
 
-def job_from_file(args: argparse.Namespace, parser_defaults: dict) -> ibl.RenderJob:
+def job_from_file(args: argparse.Namespace) -> ibl.RenderJob:
     given = [name for name, value in vars(args).items()
-             if name not in JOB_OVERRIDES and value != parser_defaults.get(name)]
+             if name not in JOB_OVERRIDES and value != args.parser.get_default(name)]
     if given:
         flags = ", ".join("--" + name.replace("_", "-") if name != "model" else "MODEL" for name in given)
         raise ibl.Error(f"--job {args.job}: the job file sets the render; {flags} cannot be given beside it "
@@ -121,7 +122,7 @@ def render_job(args: argparse.Namespace) -> ibl.RenderJobResult:
     """The whole render through libibl's C++ render job: model, probe, lights, GL context, upload,
     render, tone map, write."""
     if args.job:
-        job = job_from_file(args, args.parser_defaults)
+        job = job_from_file(args)
     else:
         if not args.out and not args.exr:
             raise ibl.Error("render: give --out FILE (the display image), --exr FILE (the linear HDR image) or both, "
@@ -222,5 +223,5 @@ def register(commands) -> None:
     render.add_argument("--job", metavar="JOB",
                         help="a render job file (.json, docs/render-job.md) instead of the options above; "
                              "--out and --exr may still say where the images go")
-    render.set_defaults(run=cmd_render)
-    render.set_defaults(parser_defaults={action.dest: action.default for action in render._actions})
+    # The parser itself, so --job can tell which options were given: those not at its defaults.
+    render.set_defaults(run=cmd_render, parser=render)
