@@ -1,9 +1,11 @@
 // Frame times of the GLSL renderer (first paper's table: plain OpenGL against IBL with 49 lights,
-// 4x). Prints the median over several frames at 1280x720 for plain (one light, no shadows) and for
-// IBL with 49, 64, 256 and 1024 lights (16 shadowed), the ratio IBL/plain, and how the time grows
-// with lights, faces and pixels. Lights come from a real probe (blender-data's sunrise.exr); the
-// scene is the built-in demo cloister, and for the faces series a generated courtyard of columns
-// and spheres cut ever finer.
+// 4x). Prints the first frame (which draws the shadow maps) and the median over several frames
+// from moved cameras (which reuse them) at 1280x720 for plain (one light, no shadows), for the
+// defaults (256 median-cut lights in 32 groups, all shadowed) and 64 and 1024 lights in groups,
+// for the first paper's shading (each light alone, 49 brightest), the ratio IBL/plain, and how
+// the time grows with faces and pixels. Lights come from a real probe (blender-data's
+// sunrise.exr); the scene is the built-in demo cloister from its default camera, and for the faces
+// series a generated courtyard of columns and spheres cut ever finer.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -83,6 +85,15 @@ struct Timing {
     double median_ms;  ///< Later frames: shadow maps reused (camera-only change).
 };
 
+/// The camera turned about the vertical through its target by `degrees`: an orbiting user.
+ibl::Camera orbited(const ibl::Camera& camera, double degrees) {
+    const double a = degrees * pi / 180.0;
+    const glm::dvec3 d = camera.position - camera.target;
+    ibl::Camera moved = camera;
+    moved.position = camera.target + glm::dvec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
+    return moved;
+}
+
 Timing time_frames(ibl::Renderer& renderer, const ibl::Camera& camera, int frames) {
     using clock = std::chrono::steady_clock;
     const auto ms = [](clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
@@ -91,8 +102,9 @@ Timing time_frames(ibl::Renderer& renderer, const ibl::Camera& camera, int frame
     const double first = ms(clock::now() - t0);
     std::vector<double> times;
     for (int i = 0; i < frames; ++i) {
+        const ibl::Camera moved = orbited(camera, 5.0 * (i + 1));
         t0 = clock::now();
-        renderer.render(camera);
+        renderer.render(moved);
         times.push_back(ms(clock::now() - t0));
     }
     std::sort(times.begin(), times.end());
@@ -118,11 +130,11 @@ int main(int argc, char** argv) try {
 
     const ibl::Scene scene = ibl::make_demo_scene();
     const ibl::Bounds bounds = scene.bounds();
-    const ibl::Camera camera = ibl::Camera::framing(bounds);
+    const ibl::Camera camera = ibl::default_camera(scene);
     std::printf("scene: %s, %zu triangles, %zu meshes; median of %d frames after a first one\n\n", scene.name.c_str(),
                 scene.triangle_count(), scene.meshes.size(), frames);
 
-    ibl::RenderOptions options;  // 1280x720, 4x MSAA, 16 shadowed lights, 2048² maps
+    ibl::RenderOptions options;  // 1280x720, 4x MSAA, 32 light groups all shadowed, 2048² maps
     ibl::Renderer renderer(options);
     renderer.set_scene(scene);
 
@@ -135,33 +147,43 @@ int main(int argc, char** argv) try {
     std::printf("%-34s %10s %12s %8s\n", "1280x720", "first ms", "median ms", "x plain");
     std::printf("%-34s %10.1f %12.1f %8.2f\n", "plain: 1 light, no shadows", plain.first_ms, plain.median_ms, 1.0);
 
-    renderer.set_options(options);
-    const std::pair<ibl::LightMethod, int> sets[] = {{ibl::LightMethod::Brightest, 49},
-                                                     {ibl::LightMethod::MedianCut, 64},
-                                                     {ibl::LightMethod::MedianCut, 256},
-                                                     {ibl::LightMethod::MedianCut, 1024}};
-    for (const auto& [method, count] : sets) {
-        renderer.set_lights(rig_for(probe, method, count, bounds));
+    struct Set {
+        ibl::LightMethod method;
+        int count, groups;
+    };
+    const int groups = options.light_groups;
+    const Set sets[] = {{ibl::LightMethod::MedianCut, 256, groups},   // the defaults
+                        {ibl::LightMethod::MedianCut, 64, groups},
+                        {ibl::LightMethod::MedianCut, 1024, groups},
+                        {ibl::LightMethod::Brightest, 49, 0},         // the first paper: each light alone
+                        {ibl::LightMethod::MedianCut, 64, 0}};
+    for (const Set& set : sets) {
+        ibl::RenderOptions o = options;
+        o.light_groups = set.groups;
+        renderer.set_options(o);
+        renderer.set_lights(rig_for(probe, set.method, set.count, bounds));
         const Timing t = time_frames(renderer, camera, frames);
-        const std::string label = "IBL: " + std::to_string(count) + " " + std::string(ibl::method_name(method)) + ", 16 shadowed";
+        const std::string label = "IBL: " + std::to_string(set.count) + " " + std::string(ibl::method_name(set.method)) +
+                                  ", " + std::to_string(renderer.report().light_groups) + " groups";
         std::printf("%-34s %10.1f %12.1f %8.2f\n", label.c_str(), t.first_ms, t.median_ms, t.median_ms / plain.median_ms);
     }
+    renderer.set_options(options);
 
-    // Faces: the generated courtyard cut ever finer, 64 lights, 16 shadowed.
-    std::printf("\n%-34s %10s %12s\n", "faces (64 lights, 16 shadowed)", "first ms", "median ms");
+    // Faces: the generated courtyard cut ever finer, 256 lights in the default groups.
+    std::printf("\n%-34s %10s %12s\n", "faces (256 lights, defaults)", "first ms", "median ms");
     for (int segments : {16, 32, 64, 128}) {
         const ibl::Scene s = courtyard(segments);
         ibl::Renderer r(options);
         r.set_scene(s);
-        r.set_lights(rig_for(probe, ibl::LightMethod::MedianCut, 64, s.bounds()));
+        r.set_lights(rig_for(probe, ibl::LightMethod::MedianCut, 256, s.bounds()));
         const Timing t = time_frames(r, ibl::Camera::framing(s.bounds()), frames);
         const std::string label = std::to_string(s.triangle_count()) + " triangles";
         std::printf("%-34s %10.1f %12.1f\n", label.c_str(), t.first_ms, t.median_ms);
     }
 
-    // Pixels: the same scene and 64 lights at growing sizes.
-    std::printf("\n%-34s %10s %12s %12s\n", "pixels (64 lights, 16 shadowed)", "first ms", "median ms", "ns / pixel");
-    renderer.set_lights(rig_for(probe, ibl::LightMethod::MedianCut, 64, bounds));
+    // Pixels: the same scene and 256 lights at growing sizes.
+    std::printf("\n%-34s %10s %12s %12s\n", "pixels (256 lights, defaults)", "first ms", "median ms", "ns / pixel");
+    renderer.set_lights(rig_for(probe, ibl::LightMethod::MedianCut, 256, bounds));
     for (auto [w, h] : {std::pair{320, 180}, {640, 360}, {1280, 720}, {1920, 1080}}) {
         ibl::RenderOptions o = options;
         o.width = w;

@@ -104,16 +104,18 @@ int main() {
 
         std::printf("%-32s %9s %9s %15s %8s %10s\n", "lights", "mean err", "max err", "occlusion err", "leaked",
                     "frame (s)");
+        // Groups: the defaults (32) for 64 to 1024 lights, and each light on its own (0, the
+        // first paper's shading) with its own shadow map.
         struct Row {
-            int lights, shadowed;
+            int lights, groups;
         };
-        for (const Row row : {Row{64, 16}, Row{64, -1}, Row{256, -1}, Row{1024, -1}}) {
+        for (const Row row : {Row{64, 32}, Row{256, 32}, Row{1024, 32}, Row{64, 0}, Row{256, 0}}) {
             ibl::ExtractionOptions extraction;
             extraction.count = row.lights;
             const ibl::LightRig rig = ibl::place_lights(ibl::extract_lights(probe, extraction), scene.bounds());
             ibl::RenderOptions options;
             options.width = options.height = image_size;
-            options.shadowed_lights = row.shadowed;
+            options.light_groups = row.groups;
             ibl::Renderer renderer(options);
             renderer.set_lights(rig);
             renderer.set_scene(open_ground);
@@ -125,7 +127,7 @@ int main() {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const Errors e = ground_errors(with, without, fov, height);
             char label[64];
-            std::snprintf(label, sizeof label, "%d median cut, %d shadowed", row.lights, renderer.report().shadowed_lights);
+            std::snprintf(label, sizeof label, "%d median cut, %d groups", row.lights, renderer.report().light_groups);
             std::printf("%-32s %8.2f%% %8.2f%% %14.2f%% %7.1f%% %10.2f\n", label, 100 * e.mean_relative,
                         100 * e.max_relative, 100 * e.occlusion_error, 100 * e.leaked, seconds);
         }

@@ -28,36 +28,41 @@ void bind_render(py::module_& m) {
     const ibl::RenderOptions d;
     py::class_<ibl::RenderOptions>(m, "RenderOptions", "Options of a Renderer.")
         .def(py::init([](int width, int height, int shadowed_lights, int shadow_map_size, int msaa_samples,
-                         bool background, bool reflections) {
+                         bool background, bool reflections, int light_groups) {
                  return ibl::RenderOptions{width, height, shadowed_lights, shadow_map_size, msaa_samples, background,
-                                           reflections};
+                                           reflections, light_groups};
              }),
              "width"_a = d.width, "height"_a = d.height, "shadowed_lights"_a = d.shadowed_lights,
              "shadow_map_size"_a = d.shadow_map_size, "msaa_samples"_a = d.msaa_samples,
-             "background"_a = d.background, "reflections"_a = d.reflections)
+             "background"_a = d.background, "reflections"_a = d.reflections, "light_groups"_a = d.light_groups)
         .def_readwrite("width", &ibl::RenderOptions::width, "Image width in pixels.")
         .def_readwrite("height", &ibl::RenderOptions::height, "Image height in pixels.")
         .def_readwrite("shadowed_lights", &ibl::RenderOptions::shadowed_lights,
-                       "Shadow maps for the strongest this many lights (by irradiance); -1 for all, 0 for none.")
+                       "Shadow maps for the strongest this many light groups (by irradiance); -1 for all, 0 for none.")
         .def_readwrite("shadow_map_size", &ibl::RenderOptions::shadow_map_size, "Side of each shadow map in texels.")
         .def_readwrite("msaa_samples", &ibl::RenderOptions::msaa_samples, "MSAA samples; 1 turns antialiasing off.")
         .def_readwrite("background", &ibl::RenderOptions::background,
                        "Draw the probe behind the model (needs Renderer.set_probe).")
         .def_readwrite("reflections", &ibl::RenderOptions::reflections,
                        "Glossy reflections of the probe on specular materials (not implemented yet: warns).")
+        .def_readwrite("light_groups", &ibl::RenderOptions::light_groups,
+                       "Lights are shaded and shadowed in at most this many groups (strong lights alone, the rest "
+                       "clustered by direction, each with one soft shadow), so a frame's cost does not grow with the "
+                       "lights; 0 shades every light on its own, as the first paper.")
         .def("__repr__", [](const ibl::RenderOptions& o) {
             return py::str("RenderOptions(width={}, height={}, shadowed_lights={}, shadow_map_size={}, "
-                           "msaa_samples={}, background={}, reflections={})")
+                           "msaa_samples={}, background={}, reflections={}, light_groups={})")
                 .format(o.width, o.height, o.shadowed_lights, o.shadow_map_size, o.msaa_samples, o.background,
-                        o.reflections)
+                        o.reflections, o.light_groups)
                 .cast<std::string>();
         });
 
     py::class_<ibl::RenderReport>(m, "RenderReport",
                                   "What a Renderer used for its last render, after fitting the request to the GPU.")
         .def_readonly("msaa_samples", &ibl::RenderReport::msaa_samples, "The framebuffer's samples.")
-        .def_readonly("shadowed_lights", &ibl::RenderReport::shadowed_lights, "Lights with a shadow map.")
-        .def_readonly("shadow_maps", &ibl::RenderReport::shadow_maps, "Shadow-map layers (a point light's cube takes six).")
+        .def_readonly("light_groups", &ibl::RenderReport::light_groups, "Groups the lights were shaded in.")
+        .def_readonly("shadowed_lights", &ibl::RenderReport::shadowed_lights, "Lights in groups with a shadow map.")
+        .def_readonly("shadow_maps", &ibl::RenderReport::shadow_maps, "Shadow-map layers (a point group's cube takes six).")
         .def_readonly("shadow_map_size", &ibl::RenderReport::shadow_map_size, "Their side in texels.")
         .def_readonly("shadow_map_updates", &ibl::RenderReport::shadow_map_updates,
                       "How often the shadow maps were drawn; a render from a new camera draws none.");

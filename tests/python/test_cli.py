@@ -71,7 +71,7 @@ def test_demo(run_cli, tmp_path):
     result = run_cli("demo", "--out", tmp_path / "demo")
     assert result.returncode == 0, result.stderr
     lights = ibl.LightSet.load(tmp_path / "demo" / "lights.json")
-    assert lights.method == "median-cut" and len(lights) == 64
+    assert lights.method == "median-cut" and len(lights) == 256
     for name in ("render.png", "render.exr", "lights.png"):
         assert (tmp_path / "demo" / name).stat().st_size > 0
         assert str(tmp_path / "demo" / name) in result.stdout

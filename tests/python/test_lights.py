@@ -48,8 +48,8 @@ def test_uniform_probe_gives_pi_l_for_every_normal():
 def test_median_cut_conserves_energy():
     y, x = np.mgrid[0:128, 0:256].astype(np.float32)
     probe = ibl.Probe.from_array(np.stack([x + 1.0, y + 1.0, x * y + 1.0], axis=-1))
-    lights = ibl.extract_lights(probe, ibl.ExtractionOptions())  # the default: median cut, 64 lights
-    assert len(lights) == 64 and lights.method == "median-cut"
+    lights = ibl.extract_lights(probe, ibl.ExtractionOptions())  # the default: median cut, 256 lights
+    assert len(lights) == 256 and lights.method == "median-cut"
     assert lights.light_power() == pytest.approx(probe.total_power(), rel=1e-4)
 
 

@@ -227,7 +227,7 @@ def test_render_demo_end_to_end(run_cli, tmp_path):
     png, exr = tmp_path / "render.png", tmp_path / "render.exr"
     result = run_cli("render", "--size", "320x180", "--out", png, "--exr", exr)
     assert result.returncode == 0, result.stderr
-    for stage in ("building the demo cloister", "making the sky", "extracting 64 lights", "creating the OpenGL context",
+    for stage in ("building the demo cloister", "making the sky", "extracting 256 lights", "creating the OpenGL context",
                   "uploading", "rendering 320 x 180", "tone mapping (aces, on the GPU)", "writing"):
         assert stage in result.stderr, stage
     assert "llvmpipe" in result.stderr or "OpenGL" in result.stderr or "Core Profile" in result.stderr
@@ -291,7 +291,8 @@ def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
     result = run_cli("render", "--method", "brightest", "--size", "64x36", "--shadow-map", "256", "--exr", exr)
     assert result.returncode == 0, result.stderr
     assert "extracting 49 lights (brightest)" in result.stderr  # the first paper's count, as `lights` takes
-    assert "16 shadowed (16 shadow maps of 256^2), 4x MSAA" in result.stderr  # what the renderer used
+    # What the renderer used: 49 lights in 32 groups, every one shadowed.
+    assert "32 light groups, 49 lights shadowed (32 shadow maps of 256^2), 4x MSAA" in result.stderr
     assert f"wrote {exr} (linear HDR RGB, 64 x 36, the demo scene, camera 'overview', 49 brightest lights;" in result.stdout
     assert read(exr).shape == (36, 64, 3)
     assert_user_error(run_cli("render", "--size", "64x36"), "give --out FILE", "--exr FILE")
@@ -389,5 +390,5 @@ def test_demo_renders_the_cloister(run_cli, tmp_path):
         assert (out / name).stat().st_size > 0, name
         assert str(out / name) in result.stdout
     lights = ibl.LightSet.load(out / "lights.json")
-    assert lights.method == "median-cut" and len(lights) == 64
+    assert lights.method == "median-cut" and len(lights) == 256
     assert read(out / "render.png").shape == (90, 160, 3)

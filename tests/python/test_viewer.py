@@ -32,7 +32,7 @@ def test_views_a_model_under_a_probe_and_writes_the_last_frame(view, blender_pro
     done = view(model, "--probe", blender_probe("courtyard"), "--frames", "3", "--size", "320x240",
                 "--screenshot", out)
     assert done.returncode == 0, done.stderr
-    assert "3 frames; libibl — 64 median-cut lights, shadows on — " in done.stdout
+    assert "3 frames; libibl — 256 median-cut lights, shadows on — " in done.stdout
     assert done.stdout.splitlines()[0].endswith(" ms/frame")
     image = display_image(out)
     assert image.shape == (240, 320, 3)
@@ -46,7 +46,8 @@ def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, requir
     model = require_file(MODELS / "OBJ" / "spider.obj")
     out = tmp_path / "view.png"
     done = view(model, "--probe", blender_probe("courtyard"), "--probe", blender_probe("sunset"),
-                "--frames", "5", "--size", "160x120", "--keys", "pm-s", "--no-background", "--screenshot", out)
+                "--frames", "5", "--size", "160x120", "--lights", "64", "--keys", "pm-s", "--no-background",
+                "--screenshot", out)
     assert done.returncode == 0, done.stderr
     assert "5 frames; libibl — sunset.exr — 32 lloyd lights, shadows off — " in done.stdout
     image = display_image(out)

@@ -537,12 +537,16 @@ class RenderOptions:
     msaa_samples: int
     background: bool
     reflections: bool
-    def __init__(self, width: int = 1280, height: int = 720, shadowed_lights: int = 16, shadow_map_size: int = 2048,
-                 msaa_samples: int = 4, background: bool = False, reflections: bool = False) -> None: ...
+    light_groups: int
+    def __init__(self, width: int = 1280, height: int = 720, shadowed_lights: int = -1, shadow_map_size: int = 2048,
+                 msaa_samples: int = 4, background: bool = False, reflections: bool = False,
+                 light_groups: int = 32) -> None: ...
 
 class RenderReport:
     @property
     def msaa_samples(self) -> int: ...
+    @property
+    def light_groups(self) -> int: ...
     @property
     def shadowed_lights(self) -> int: ...
     @property
@@ -636,7 +640,7 @@ class ViewerSummary:
 
 def run_viewer(scene: Scene, probes: list[Probe], *, width: int = 1280, height: int = 720,
                method: MethodLike = "median-cut", lights: int = 0, placement: PlacementLike = "directional",
-               shadows: bool = True, shadowed_lights: int = 16, background: bool = True, msaa_samples: int = 4,
+               shadows: bool = True, shadowed_lights: int = -1, background: bool = True, msaa_samples: int = 4,
                exposure: float = 0.0, gamma: float = 1.8, camera: Camera | None = None, frames: int = 0,
                screenshot: PathLike | None = None, keys: str = "") -> ViewerSummary: ...
 

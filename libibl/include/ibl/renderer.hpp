@@ -17,20 +17,28 @@ inline constexpr int max_render_size = 16384;
 struct RenderOptions {
     int width = 1280;
     int height = 720;
-    /// Shadow maps are drawn for the strongest this many lights (by irradiance); -1 for all.
-    int shadowed_lights = 16;
+    /// Shadow maps are drawn for the strongest this many light groups (by irradiance); -1 for all.
+    int shadowed_lights = -1;
     int shadow_map_size = 2048;
     int msaa_samples = 4;          ///< 1 turns antialiasing off.
     bool background = false;       ///< Draw the probe behind the model (needs set_probe).
     bool reflections = false;      ///< Glossy reflections of the probe on specular materials.
+    /// Lights are shaded and shadowed in at most this many groups, so that the cost of a frame
+    /// does not grow with the number of lights: a light that gives at least a group's share of
+    /// the irradiance stays on its own (a sun), the rest are clustered by direction (regions of
+    /// the probe), each cluster shaded as one light whose highlight is widened by its spread and
+    /// whose shadow is as soft as its angular size, from one shadow map. 0: every light on its
+    /// own, as the first paper shades them (the cost grows with the lights).
+    int light_groups = 32;
 };
 
 /// What the renderer used for its last render, after fitting the request to the GPU: a front end
 /// reports these, not the options it asked for.
 struct RenderReport {
     int msaa_samples = 0;        ///< The framebuffer's samples: the request, or the GPU's maximum.
-    int shadowed_lights = 0;     ///< Lights with a shadow map.
-    int shadow_maps = 0;         ///< Shadow-map layers (a point light's cube takes six).
+    int light_groups = 0;        ///< Groups the lights were shaded in (RenderOptions::light_groups).
+    int shadowed_lights = 0;     ///< Lights in groups with a shadow map.
+    int shadow_maps = 0;         ///< Shadow-map layers (a point group's cube takes six).
     int shadow_map_size = 0;     ///< Their side in texels: the request, or less to fit the memory budget.
     /// How often the shadow maps have been drawn since the renderer was made. They depend on the
     /// scene, the lights and the shadow options only: a render from a new camera draws none.
@@ -39,7 +47,8 @@ struct RenderReport {
 
 /// The GLSL Blinn-Phong renderer (first paper): material and texture first, the rig's ambient
 /// (spherical-harmonic irradiance) once, then diffuse and energy-normalised Blinn-Phong specular
-/// for every light, into a float HDR framebuffer. Draws with whatever OpenGL 4.x core context is
+/// for every light group, each shadowed, into a float HDR framebuffer. The lights are lit once a
+/// pixel (a G-buffer and a lighting pass), the materials for every MSAA sample; docs/renderer.md. Draws with whatever OpenGL 4.x core context is
 /// current when it is created and used (a HeadlessGLContext, a GLFW window, a VTK window).
 class IBL_API Renderer {
 public:

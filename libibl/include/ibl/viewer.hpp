@@ -26,7 +26,7 @@ struct ViewerOptions {
     int light_count = 0;
     LightPlacement placement = LightPlacement::Directional;
     bool shadows = true;
-    int shadowed_lights = 16;    ///< While shadows are on (RenderOptions::shadowed_lights).
+    int shadowed_lights = -1;    ///< While shadows are on (RenderOptions::shadowed_lights; -1 all).
     bool background = true;      ///< The probe behind the model.
     int msaa_samples = 4;
     /// Display: the first paper's operator (ToneOperator::Gamma) after auto exposure, which

@@ -1,53 +1,70 @@
-// The first paper's lighting, for every fragment shader that includes it
-// (`#include "render/blinn_phong_lights.glsl"`): the rig's ambient (spherical-harmonic irradiance)
-// once, then diffuse and energy-normalised Blinn-Phong specular for every placed light, shadowed
-// where the light has a shadow map. It declares what the Renderer binds for it: the light and
-// shadow-view buffers (bindings 0 and 1) and the uniforms light_count, shadow_maps, ambient_sh.
+// The first paper's lighting, for the lighting pass (lighting.frag) that includes it: diffuse and
+// energy-normalised Blinn-Phong specular for every light group, shadowed where the group has a
+// shadow map. It declares what the Renderer binds for it: the light-group and shadow-view uniform
+// blocks (bindings 0 and 1) and the uniforms light_count, shadow_maps, shadow_depths.
 
-// A placed light: position.w = 0 for a directional light (xyz towards the light, intensity =
-// irradiance at normal incidence), 1 for a point light (xyz its position, intensity = radiant
-// intensity I, so E = I / d²). shadow.x: first shadow-map layer (-1: unshadowed), shadow.y: layers
-// (1: one view of the whole scene, 6: cube faces +X, -X, +Y, -Y, +Z, -Z around a point light).
+// A light group (src/render/light_groups.hpp): one light of the rig, or a cluster of lights from
+// neighbouring directions shaded as one. position.w = 0 for a directional group (xyz towards it,
+// intensities = irradiance at normal incidence), 1 for a point group (xyz its position,
+// intensities = radiant intensity I, so E = I / d²). specular.rgb: Σ E of the members, for the
+// highlight; diffuse.rgb: Σ E (lᵢ·l), for the diffuse term. shape.x: sin α, shape.y: tan α, for
+// the group's angular radius α (0 for a single light); shape.z: the members' mean squared angle
+// from xyz over 8 (the lobe's widening). shadow.x: first shadow-map layer (-1: unshadowed),
+// shadow.y: layers (1: one view of the whole scene, 6: cube faces +X, -X, +Y, -Y, +Z, -Z).
 struct Light {
     vec4 position;
-    vec4 intensity;
+    vec4 specular;
+    vec4 diffuse;
+    vec4 shape;
     ivec4 shadow;
 };
-layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
+// Uniform blocks, not storage buffers: llvmpipe reads a storage buffer lane by lane, which made
+// the light loop twice as slow. 256 is the renderer's max_light_groups and max_shadow_views.
+layout(std140, binding = 0) uniform Lights { Light lights[256]; };
 
-// One shadow-map layer: world -> the light's clip space, and the world size of one texel, which is
-// texel.x + texel.y * (distance to the light) (orthographic maps: y = 0; perspective: x = 0).
+// One shadow-map layer: world -> the light's clip space; the world size of one texel, which is
+// texel.x + texel.y * (distance to the light) (orthographic maps: y = 0; perspective: x = 0); and
+// how a stored depth becomes a distance from the light: orthographic (depth.w = 0) spans depth.z
+// world units from depth.x, perspective (depth.w = 1) has near and far planes depth.x and depth.y.
 struct ShadowView {
     mat4 world_to_clip;
     vec4 texel;
+    vec4 depth;
 };
-layout(std430, binding = 1) readonly buffer ShadowViews { ShadowView shadow_views[]; };
+layout(std140, binding = 1) uniform ShadowViews { ShadowView shadow_views[256]; };
 
 uniform int light_count;
 uniform sampler2DArrayShadow shadow_maps;
-uniform vec3 ambient_sh[9];  // LightRig::ambient, spherical_harmonics.hpp's order and basis
+uniform sampler2DArray shadow_depths;  // the same maps read as depths, for the blocker search
 
+#ifndef IBL_PI  // ambient.glsl and blinn_phong_lights.glsl both declare it
+#define IBL_PI
 const float pi = 3.14159265358979;
+#endif
 
-// E(n) = Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4): Ramamoorthi & Hanrahan, "An Efficient
-// Representation for Irradiance Environment Maps", SIGGRAPH 2001, eq. 3, 8, 9.
-vec3 ambient_irradiance(vec3 n) {
-    const float a0 = pi, a1 = 2.0 * pi / 3.0, a2 = pi / 4.0;
-    vec3 e = a0 * 0.282095 * ambient_sh[0];
-    e += a1 * 0.488603 * (n.y * ambient_sh[1] + n.z * ambient_sh[2] + n.x * ambient_sh[3]);
-    e += a2 * (1.092548 * (n.x * n.y * ambient_sh[4] + n.y * n.z * ambient_sh[5] + n.x * n.z * ambient_sh[7]) +
-               0.315392 * (3.0 * n.z * n.z - 1.0) * ambient_sh[6] + 0.546274 * (n.x * n.x - n.y * n.y) * ambient_sh[8]);
-    // Nine coefficients can ring below zero opposite a strong residual; light is never negative.
-    return max(e, vec3(0.0));
+float distance_from_light(ShadowView view, float depth) {
+    if (view.depth.w == 0.0) return view.depth.x + depth * view.depth.z;
+    float n = view.depth.x, f = view.depth.y;
+    return 2.0 * n * f / (f + n - (depth * 2.0 - 1.0) * (f - n));
 }
 
-// Fraction of the light that reaches p (1: lit), from the light's shadow map with 3x3 bilinear
-// percentage-closer taps (Reeves, Salesin & Cook, "Rendering Antialiased Shadows with Depth Maps",
-// SIGGRAPH 1987), a tent about four texels wide. The receiver moves along its geometric normal by
-// a texel-sized step (Holbert, "Normal Offset Shadows", GDC 2011), more the more it slants away
-// from the light, so the kernel's taps stay in front of the surface's own depth; the slope-scaled
-// depth bias is applied when the map is drawn.
-float visibility(Light light, vec3 p, vec3 ng, vec3 l) {
+// Fraction of a light group's light that reaches p (1: lit), from its shadow map.
+//
+// The receiver moves along its geometric normal by a texel-sized step (Holbert, "Normal Offset
+// Shadows", GDC 2011), more the more it slants away from the light; the slope-scaled depth bias
+// is applied when the map is drawn. Taps away from the lookup compare against the receiver's
+// plane rather than its one depth (receiver plane depth bias: Isidoro, "Shadow Mapping: GPU-based
+// Tips and Techniques", GDC 2006), so a wide kernel does not shadow the surface with itself.
+//
+// A single light gets 3x3 bilinear percentage-closer taps (Reeves, Salesin & Cook, "Rendering
+// Antialiased Shadows with Depth Maps", SIGGRAPH 1987), a tent about four texels wide. A cluster
+// of angular radius α casts a penumbra (Fernando, "Percentage-Closer Soft Shadows", SIGGRAPH 2005
+// sketch): the mean depth of the occluders found within the cone towards the group gives the
+// penumbra's radius tan α (d_receiver - d_blocker), filtered with 16 taps on a Vogel spiral
+// turned per pixel and group by interleaved gradient noise (Jimenez, "Next Generation Post
+// Processing in Call of Duty: Advanced Warfare", SIGGRAPH 2014), so soft shadows are grain, not
+// bands.
+float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     int layer = light.shadow.x;
     if (light.shadow.y == 6) {
         vec3 d = p - light.position.xyz, a = abs(d);
@@ -59,43 +76,100 @@ float visibility(Light light, vec3 p, vec3 ng, vec3 l) {
     float texel = view.texel.x + view.texel.y * distance(p, light.position.xyz);
     float cos_theta = clamp(dot(ng, l), 0.0, 1.0);
     float sin_theta = sqrt(1.0 - cos_theta * cos_theta);
-    vec4 clip = view.world_to_clip * vec4(p + ng * texel * (0.5 + 2.0 * sin_theta), 1.0);
+    vec3 offset_p = p + ng * texel * (0.5 + 2.0 * sin_theta);
+    vec4 clip = view.world_to_clip * vec4(offset_p, 1.0);
     vec3 q = clip.xyz / clip.w * 0.5 + 0.5;
     if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, vec3(1.0)))) return 1.0;
-    vec2 step = 1.0 / vec2(textureSize(shadow_maps, 0).xy);
+    vec2 size = vec2(textureSize(shadow_maps, 0).xy);
+    vec2 step = 1.0 / size;
+
+    // The receiver's plane in map space: depth = q.z + dot(gradient, uv - q.xy), from two tangent
+    // points a texel away.
+    vec3 t1 = normalize(cross(ng, abs(ng.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+    vec3 t2 = cross(ng, t1);
+    vec4 c1 = view.world_to_clip * vec4(offset_p + t1 * texel, 1.0);
+    vec4 c2 = view.world_to_clip * vec4(offset_p + t2 * texel, 1.0);
+    vec3 q1 = c1.xyz / c1.w * 0.5 + 0.5 - q, q2 = c2.xyz / c2.w * 0.5 + 0.5 - q;
+    float det = q1.x * q2.y - q1.y * q2.x;
+    vec2 gradient = abs(det) > 1e-12 ? vec2(q1.z * q2.y - q2.z * q1.y, q2.z * q1.x - q1.z * q2.x) / det : vec2(0.0);
+
+    float tan_alpha = light.shape.y;
+    if (tan_alpha <= 0.0) {
+        float lit = 0.0;
+        for (int y = -1; y <= 1; ++y)
+            for (int x = -1; x <= 1; ++x) {
+                vec2 o = vec2(x, y) * step;
+                lit += texture(shadow_maps, vec4(q.xy + o, float(layer), q.z + dot(gradient, o)));
+            }
+        return lit / 9.0;
+    }
+
+    // Blocker search: occluders between p and the light within the group's cone, at most 32
+    // texels away; four gathers of 2x2 depths at the corners of the search square.
+    float receiver = distance_from_light(view, q.z);
+    float reach = clamp(tan_alpha * (receiver - view.depth.x) / texel, 1.0, 32.0);
+    float blockers = 0.0, found = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        vec2 o = (vec2(k & 1, k >> 1) - 0.5) * reach * step;
+        vec4 d = textureGather(shadow_depths, vec3(q.xy + o, float(layer)));
+        float reference = q.z + dot(gradient, o);
+        for (int c = 0; c < 4; ++c)
+            if (d[c] < reference) {
+                blockers += distance_from_light(view, d[c]);
+                found += 1.0;
+            }
+    }
+    if (found == 0.0) return 1.0;
+    float penumbra = clamp(tan_alpha * (receiver - blockers / found) / texel, 1.0, 32.0);
+    const float golden_angle = 2.39996323;
+    float turn = 2.0 * pi * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))) +
+                                  0.618034 * float(index));
     float lit = 0.0;
-    for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x)
-            lit += texture(shadow_maps, vec4(q.xy + vec2(x, y) * step, float(layer), q.z));
-    return lit / 9.0;
+    for (int k = 0; k < 16; ++k) {
+        float angle = float(k) * golden_angle + turn;
+        vec2 o = sqrt((float(k) + 0.5) / 16.0) * penumbra * vec2(cos(angle), sin(angle)) * step;
+        lit += texture(shadow_maps, vec4(q.xy + o, float(layer), q.z + dot(gradient, o)));
+    }
+    return lit / 16.0;
 }
 
-// Radiance towards v from a surface point p with shading normal n, geometric normal ng (on the
-// side of n), diffuse albedo, specular colour ks and Blinn-Phong exponent s.
-vec3 blinn_phong_radiance(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 albedo, vec3 ks, float s) {
-    vec3 radiance = albedo / pi * ambient_irradiance(n);
-    // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
-    // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not brighter.
-    // The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp; a test holds
-    // the two equal).
-    float specular_norm = (s + 8.0) / (8.0 * pi);
+// The light groups' contribution at surface point p with shading normal n, geometric normal ng
+// (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the material pass
+// multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
+// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks).
+void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffuse, out vec3 specular) {
+    diffuse = vec3(0.0);
+    specular = vec3(0.0);
     for (int i = 0; i < light_count; ++i) {
         Light light = lights[i];
         vec3 l = light.position.xyz;
-        vec3 e = light.intensity.rgb;
+        float falloff = 1.0;
         if (light.position.w != 0.0) {
             vec3 to_light = light.position.xyz - p;
             float d2 = dot(to_light, to_light);
             l = to_light * inversesqrt(d2);
-            e /= d2;
+            falloff = 1.0 / d2;
         }
+        // A cluster's diffuse term is n·l times its intensity while the whole cone (radius α) is
+        // above the horizon; from there down to the cone's last member leaving it, the smallest
+        // C¹ curve that joins the cosine to zero, (n·l + sin α)² / (4 sin α).
         float n_dot_l = dot(n, l);
-        if (n_dot_l <= 0.0) continue;
-        float lit = light.shadow.x >= 0 ? visibility(light, p, ng, l) : 1.0;
+        float sin_alpha = light.shape.x;
+        if (n_dot_l <= -sin_alpha || (sin_alpha == 0.0 && n_dot_l <= 0.0)) continue;
+        float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
         if (lit <= 0.0) continue;
+        float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
+        diffuse += light.diffuse.rgb * (falloff * cosine * lit);
+        if (n_dot_l <= 0.0) continue;
+        // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
+        // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not
+        // brighter. The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp;
+        // a test holds the two equal). A cluster spreads its light over angles of variance σ²
+        // about l, which moves the half vector by half as much: the lobe, a Gaussian of variance
+        // 1/s in the half vector's angle, widens to variance 1/s + σ²/8 per axis.
+        float widened = s / (1.0 + s * light.shape.z);
         vec3 h = normalize(l + v);
-        vec3 brdf = albedo / pi + ks * (specular_norm * pow(max(dot(n, h), 0.0), s));
-        radiance += brdf * e * (n_dot_l * lit);
+        float lobe = (widened + 8.0) / (8.0 * pi) * pow(max(dot(n, h), 0.0), widened);
+        specular += light.specular.rgb * (lobe * falloff * n_dot_l * lit);
     }
-    return radiance;
 }

@@ -30,8 +30,16 @@ LightMethod parse_method(std::string_view name) {
 }
 
 int default_light_count(LightMethod method) noexcept {
-    // 49 is the first paper's figure; 64 = 2^6 suits median cut, and Lloyd matches it.
-    return method == LightMethod::Brightest ? 49 : 64;
+    // 49 is the first paper's figure. Median cut makes 2^k lights, and the renderer shades lights
+    // in groups, so 256 sample the probe four times finer than 64 at no cost a frame (and are
+    // closer to a path tracer's shadows: docs/renderer.md). Lloyd's relaxation costs more with
+    // every light: 64.
+    switch (method) {
+        case LightMethod::Brightest: return 49;
+        case LightMethod::MedianCut: return 256;
+        case LightMethod::Lloyd: return 64;
+    }
+    return 64;
 }
 
 namespace detail {

@@ -6,6 +6,10 @@ ibl_stage(render
     render_job.cpp
     render_job_json.cpp
     renderer.cpp
+    light_groups.cpp
+    light_groups.hpp
+    shading_buffers.cpp
+    shading_buffers.hpp
     shadow_plan.cpp
     shadow_plan.hpp
   LINKS PkgConfig::epoxy nlohmann_json::nlohmann_json)

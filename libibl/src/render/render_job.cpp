@@ -219,8 +219,8 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     // What the renderer used, after fitting the request to the GPU and its memory.
     const RenderReport& used = renderer.report();
     const double render_seconds =
-        stages.done(format("%d shadowed (%d shadow maps of %d^2), %dx MSAA", used.shadowed_lights, used.shadow_maps,
-                           used.shadow_map_size, used.msaa_samples));
+        stages.done(format("%d light groups, %d lights shadowed (%d shadow maps of %d^2), %dx MSAA", used.light_groups,
+                           used.shadowed_lights, used.shadow_maps, used.shadow_map_size, used.msaa_samples));
 
     // The renderer's own GLSL pass, in the context the frame was drawn in.
     stages.start("tone mapping (" + std::string(tone_operator_name(job.tone.op)) + ", on the GPU)");

@@ -21,6 +21,7 @@
 #include "gl/gl_texture.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
+#include "shading_buffers.hpp"
 #include "shadow_plan.hpp"
 
 namespace ibl {
@@ -32,15 +33,20 @@ using detail::GLName;
 constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 
 // Texture units, one per sampler: GL refuses to draw when samplers of different types share one.
-constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5;
+constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5,
+                unit_shadow_depths = 6, unit_scene_depth = 7, unit_normal_shininess = 8, unit_geometric_normal = 9,
+                unit_diffuse_light = 10, unit_specular_light = 11;
 
-// SSBO bindings, as blinn_phong.frag declares them.
+// Uniform-block bindings and sizes, as blinn_phong_lights.glsl declares them.
 constexpr GLuint binding_lights = 0, binding_shadow_views = 1;
+constexpr int max_light_groups = 256, max_shadow_views = 256;
 
-/// blinn_phong.frag's Light (std430).
+/// blinn_phong_lights.glsl's Light (std140): one light group.
 struct GpuLight {
     glm::vec4 position;
-    glm::vec4 intensity;
+    glm::vec4 specular;
+    glm::vec4 diffuse;
+    glm::vec4 shape;
     glm::ivec4 shadow;
 };
 
@@ -56,8 +62,13 @@ void check_context() {
         throw Error("Renderer: no OpenGL context is current (create one with HeadlessGLContext::create())");
     const GLint major = gl_integer(GL_MAJOR_VERSION), minor = gl_integer(GL_MINOR_VERSION);
     if (major < 4 || (major == 4 && minor < 3))
-        throw Error("Renderer: needs OpenGL 4.3 (shader storage buffers); the current context is " +
+        throw Error("Renderer: needs OpenGL 4.3; the current context is " +
                     std::string(reinterpret_cast<const char*>(glGetString(GL_VERSION))));
+    const GLint block = gl_integer(GL_MAX_UNIFORM_BLOCK_SIZE);
+    const GLint needed = GLint(std::max(max_light_groups * sizeof(GpuLight), max_shadow_views * sizeof(detail::ShadowView)));
+    if (block < needed)
+        throw Error("Renderer: needs uniform blocks of " + std::to_string(needed) + " bytes; this GPU allows " +
+                    std::to_string(block));
 }
 
 void check_options(const RenderOptions& o) {
@@ -67,6 +78,9 @@ void check_options(const RenderOptions& o) {
                     " is out of range: width and height must be 1 to " + std::to_string(limit));
     if (o.msaa_samples < 1) throw Error("msaa_samples must be at least 1 (1 turns antialiasing off), not " + std::to_string(o.msaa_samples));
     if (o.shadowed_lights < -1) throw Error("shadowed_lights must be -1 (all), 0 (none) or a count, not " + std::to_string(o.shadowed_lights));
+    if (o.light_groups < 0 || o.light_groups > max_light_groups)
+        throw Error("light_groups must be 0 (every light on its own) or a count up to " + std::to_string(max_light_groups) +
+                    ", not " + std::to_string(o.light_groups));
     if (o.shadow_map_size < 16 || o.shadow_map_size > limit)
         throw Error("shadow_map_size " + std::to_string(o.shadow_map_size) + " is out of range: it must be 16 to " + std::to_string(limit));
 }
@@ -89,23 +103,44 @@ void bind_texture(GLint unit, GLenum target, GLuint texture) {
     glBindTexture(target, texture);
 }
 
+/// Reads a depth texture's stored depths, where the texture itself compares (the blocker search
+/// of soft shadows reads the shadow maps both ways).
+GLName make_depth_sampler() {
+    GLName sampler = detail::make_sampler();
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return sampler;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
     RenderOptions options;
-    detail::GLProgram shading{"render/blinn_phong.vert", "render/blinn_phong.frag"};
+    // The passes of a frame, in order (docs/renderer.md): G-buffer and lighting once a pixel,
+    // then depth and material for every sample, the background, and transparent meshes last.
+    detail::GLProgram gbuffer{"render/blinn_phong.vert", "render/gbuffer.frag"};
+    detail::GLProgram lighting{"render/fullscreen.vert", "render/lighting.frag"};
     detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
-    detail::GLProgram background{"render/background.vert", "render/background.frag"};
-    GLName empty_vertex_array = detail::make_vertex_array();  // the background triangle has no attributes
+    detail::GLProgram shading{"render/blinn_phong.vert", "render/blinn_phong.frag"};
+    detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
+    detail::GLProgram transparent_shading{"render/blinn_phong.vert", "render/transparent.frag"};
+    GLName empty_vertex_array = detail::make_vertex_array();  // the full-screen triangle has no attributes
 
-    // The scene.
+    // The scene. Meshes whose material has an opacity below 1 are drawn last, blended over the
+    // rest, and cast no shadow; `opaque` and `transparent` index `meshes`.
     std::vector<detail::GLMesh> meshes;
+    std::vector<std::size_t> opaque, transparent;
+    std::vector<glm::vec3> centres;  // of each mesh's bounds, to sort the transparent ones
     std::vector<Material> materials;
     std::vector<GLName> textures;
     std::optional<Bounds> bounds;
 
     // The lights.
     LightRig rig;
+    int light_count = 0;  // light groups in light_buffer
     GLName light_buffer = detail::make_buffer();
     GLName shadow_view_buffer = detail::make_buffer();
 
@@ -114,6 +149,7 @@ struct Renderer::Impl {
     bool lights_dirty = true;
     GLName shadow_maps;
     GLName shadow_framebuffer;
+    GLName depth_sampler = make_depth_sampler();
     int shadow_layers = 0;
     int shadow_size = 0;
 
@@ -121,51 +157,72 @@ struct Renderer::Impl {
     glm::mat3 world_to_probe{1.0f};
 
     std::optional<detail::HdrTarget> target;
+    std::optional<detail::ShadingBuffers> buffers;
     RenderReport report;
 
-    /// Uploads the lights and draws the shadow maps of the strongest ones.
+    /// Groups and uploads the lights and draws the shadow maps of the strongest groups.
     void update_lights();
-    void draw_scene(const Camera& camera, const glm::mat4& world_to_clip) const;
+    /// Draws the meshes `which` (indices into `meshes`) with `program` (blinn_phong.vert and a
+    /// fragment shader that includes material.glsl), their material's uniforms and textures set per
+    /// mesh.
+    void draw_meshes(const detail::GLProgram& program, const glm::mat4& world_to_clip, const std::vector<std::size_t>& which) const;
+    /// Binds what blinn_phong_lights.glsl reads: light groups, shadow views and maps.
+    void bind_lights(const detail::GLProgram& program) const;
+    void draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const;
+    void draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const;
     void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
 };
 
 void Renderer::Impl::update_lights() {
-    const int max_layers = gl_integer(GL_MAX_ARRAY_TEXTURE_LAYERS);
+    const int max_layers = std::min(gl_integer(GL_MAX_ARRAY_TEXTURE_LAYERS), max_shadow_views);
+    int group_limit = options.light_groups;
+    if (group_limit == 0 && rig.lights.size() > std::size_t(max_light_groups)) {
+        warn("shading the " + std::to_string(rig.lights.size()) + " lights in " + std::to_string(max_light_groups) +
+             " groups: one light a group (light_groups 0) holds at most " + std::to_string(max_light_groups) + " lights");
+        group_limit = max_light_groups;
+    }
+    const std::vector<detail::LightGroup> groups = detail::group_lights(rig, *bounds, group_limit);
     int count = options.shadowed_lights;
     int size = options.shadow_map_size;
-    detail::ShadowPlan plan = detail::plan_shadows(rig, *bounds, count, size);
+    detail::ShadowPlan plan = detail::plan_shadows(groups, *bounds, count, size);
     while (int(plan.views.size()) > max_layers) {
-        count = std::max(0, std::min(count < 0 ? int(rig.lights.size()) : count, int(rig.lights.size())) - 1);
-        plan = detail::plan_shadows(rig, *bounds, count, size);
+        count = std::max(0, std::min(count < 0 ? int(groups.size()) : count, int(groups.size())) - 1);
+        plan = detail::plan_shadows(groups, *bounds, count, size);
     }
     if (count != options.shadowed_lights)
-        warn("shadow maps for only the " + std::to_string(count) + " strongest lights: the GPU holds at most " +
+        warn("shadow maps for only the " + std::to_string(count) + " strongest light groups: the GPU holds at most " +
              std::to_string(max_layers) + " shadow-map layers");
     const double layers = double(plan.views.size());
     while (size > 256 && layers * double(size) * double(size) * 4.0 > shadow_budget_bytes) size /= 2;
     if (size != options.shadow_map_size) {
         warn("shadow maps reduced to " + std::to_string(size) + "x" + std::to_string(size) + " so " +
              std::to_string(plan.views.size()) + " of them fit in 1 GiB");
-        plan = detail::plan_shadows(rig, *bounds, count, size);
+        plan = detail::plan_shadows(groups, *bounds, count, size);
     }
 
-    std::vector<GpuLight> gpu_lights(std::max<std::size_t>(rig.lights.size(), 1));
-    for (std::size_t i = 0; i < rig.lights.size(); ++i) {
-        const PlacedLight& light = rig.lights[i];
-        gpu_lights[i] = {light.directional ? glm::vec4(glm::normalize(glm::vec3(light.direction)), 0.0f)
-                                           : glm::vec4(glm::vec3(light.position), 1.0f),
-                         glm::vec4(glm::vec3(light.intensity), 0.0f),
+    std::vector<GpuLight> gpu_lights(max_light_groups);
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+        const detail::LightGroup& g = groups[i];
+        gpu_lights[i] = {g.directional ? glm::vec4(glm::vec3(g.direction), 0.0f) : glm::vec4(glm::vec3(g.position), 1.0f),
+                         glm::vec4(glm::vec3(g.specular_intensity), 0.0f), glm::vec4(glm::vec3(g.diffuse_intensity), 0.0f),
+                         glm::vec4(float(std::sin(g.angular_radius)), float(std::tan(std::min(g.angular_radius, 1.4))),
+                                   float(g.angle_variance / 8.0), 0.0f),
                          glm::ivec4(plan.first_layer[i], plan.layer_count[i], 0, 0)};
     }
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, light_buffer.id());
-    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(gpu_lights.size() * sizeof(GpuLight)), gpu_lights.data(), GL_STATIC_DRAW);
+    light_count = int(groups.size());
+    glBindBuffer(GL_UNIFORM_BUFFER, light_buffer.id());
+    glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(gpu_lights.size() * sizeof(GpuLight)), gpu_lights.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
     std::vector<detail::ShadowView> views = plan.views;
-    if (views.empty()) views.push_back({});
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, shadow_view_buffer.id());
-    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(views.size() * sizeof(detail::ShadowView)), views.data(), GL_STATIC_DRAW);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    views.resize(max_shadow_views);
+    glBindBuffer(GL_UNIFORM_BUFFER, shadow_view_buffer.id());
+    glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(views.size() * sizeof(detail::ShadowView)), views.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
 
-    report.shadowed_lights = int(std::count_if(plan.first_layer.begin(), plan.first_layer.end(), [](int l) { return l >= 0; }));
+    report.light_groups = int(groups.size());
+    report.shadowed_lights = 0;
+    for (std::size_t i = 0; i < groups.size(); ++i)
+        if (plan.first_layer[i] >= 0) report.shadowed_lights += int(groups[i].members.size());
     report.shadow_maps = int(plan.views.size());
     report.shadow_map_size = plan.views.empty() ? 0 : size;
     if (plan.views.empty()) {
@@ -210,41 +267,33 @@ void Renderer::Impl::update_lights() {
         if (layer == 0) detail::check_framebuffer("shadow map");
         glClear(GL_DEPTH_BUFFER_BIT);
         glUniformMatrix4fv(world_to_clip, 1, GL_FALSE, glm::value_ptr(plan.views[layer].world_to_clip));
-        for (const detail::GLMesh& mesh : meshes) mesh.draw();
+        for (std::size_t i : opaque) meshes[i].draw();
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     ++report.shadow_map_updates;
 }
 
-void Renderer::Impl::draw_scene(const Camera& camera, const glm::mat4& world_to_clip) const {
-    const detail::GLProgram& p = shading;
+void Renderer::Impl::draw_meshes(const detail::GLProgram& p, const glm::mat4& world_to_clip,
+                                 const std::vector<std::size_t>& which) const {
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
-    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
-    glUniform1i(p.uniform("light_count"), GLint(rig.lights.size()));
-    std::array<glm::vec3, 9> sh;
-    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
-    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding_lights, light_buffer.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding_shadow_views, shadow_view_buffer.id());
-    glUniform1i(p.uniform("shadow_maps"), unit_shadows);
-    bind_texture(unit_shadows, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
     glUniform1i(p.uniform("diffuse_map"), unit_diffuse);
     glUniform1i(p.uniform("specular_map"), unit_specular);
     glUniform1i(p.uniform("bump_map"), unit_bump);
     glUniform1i(p.uniform("normal_map"), unit_normal);
-
     const GLint u_uv = p.uniform("uv_transform"), u_diffuse = p.uniform("diffuse_colour"),
                 u_specular = p.uniform("specular_colour"), u_shininess = p.uniform("shininess"),
                 u_emission = p.uniform("emission"), u_bump_scale = p.uniform("bump_scale"),
                 u_has_diffuse = p.uniform("has_diffuse_map"), u_has_specular = p.uniform("has_specular_map"),
-                u_has_bump = p.uniform("has_bump_map"), u_has_normal = p.uniform("has_normal_map");
+                u_has_bump = p.uniform("has_bump_map"), u_has_normal = p.uniform("has_normal_map"),
+                u_opacity = p.uniform("opacity");
     const auto texture = [&](GLint unit, GLint flag, int index) {
         const bool present = index >= 0 && std::size_t(index) < textures.size();
         glUniform1i(flag, present ? 1 : 0);
         bind_texture(unit, GL_TEXTURE_2D, present ? textures[std::size_t(index)].id() : 0);
     };
-    for (const detail::GLMesh& mesh : meshes) {
+    for (std::size_t i : which) {
+        const detail::GLMesh& mesh = meshes[i];
         const Material& m = materials[std::size_t(mesh.material)];
         glUniformMatrix3fv(u_uv, 1, GL_FALSE, glm::value_ptr(m.uv_transform));
         glUniform3fv(u_diffuse, 1, glm::value_ptr(m.diffuse));
@@ -256,8 +305,65 @@ void Renderer::Impl::draw_scene(const Camera& camera, const glm::mat4& world_to_
         texture(unit_specular, u_has_specular, m.specular_texture);
         texture(unit_bump, u_has_bump, m.bump_texture);
         texture(unit_normal, u_has_normal, m.normal_texture);
+        glUniform1f(u_opacity, m.opacity);
         mesh.draw();
     }
+}
+
+void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
+    glUniform1i(p.uniform("light_count"), light_count);
+    glBindBufferBase(GL_UNIFORM_BUFFER, binding_lights, light_buffer.id());
+    glBindBufferBase(GL_UNIFORM_BUFFER, binding_shadow_views, shadow_view_buffer.id());
+    glUniform1i(p.uniform("shadow_maps"), unit_shadows);
+    bind_texture(unit_shadows, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
+    glUniform1i(p.uniform("shadow_depths"), unit_shadow_depths);
+    bind_texture(unit_shadow_depths, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
+    glBindSampler(GLuint(unit_shadow_depths), depth_sampler.id());
+}
+
+void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const {
+    if (transparent.empty()) return;
+    // Back to front by their centres, blended over what is behind; they test the opaque depth but
+    // write none, so one glass pane never hides another.
+    std::vector<std::size_t> order = transparent;
+    const glm::vec3 eye(camera.position);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return glm::distance(centres[a], eye) > glm::distance(centres[b], eye);
+    });
+    const detail::GLProgram& p = transparent_shading;
+    glUseProgram(p.id());
+    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(eye));
+    std::array<glm::vec3, 9> sh;
+    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
+    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+    bind_lights(p);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_FALSE);
+    draw_meshes(p, world_to_clip, order);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glBindSampler(GLuint(unit_shadow_depths), 0);
+}
+
+void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const {
+    const detail::GLProgram& p = lighting;
+    glUseProgram(p.id());
+    glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
+    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    bind_lights(p);
+    glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
+    bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
+    glUniform1i(p.uniform("normal_shininess"), unit_normal_shininess);
+    bind_texture(unit_normal_shininess, GL_TEXTURE_2D, buffers->normal_shininess());
+    glUniform1i(p.uniform("geometric_normal"), unit_geometric_normal);
+    bind_texture(unit_geometric_normal, GL_TEXTURE_2D, buffers->geometric_normal());
+    glDisable(GL_DEPTH_TEST);
+    glBindVertexArray(empty_vertex_array.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_DEPTH_TEST);
+    glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling
 }
 
 void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -296,7 +402,8 @@ void Renderer::set_options(const RenderOptions& options) {
     if (options.reflections && !impl_->options.reflections)
         warn("glossy reflections are not implemented yet: rendering without them");
     const RenderOptions& old = impl_->options;
-    if (old.shadowed_lights != options.shadowed_lights || old.shadow_map_size != options.shadow_map_size)
+    if (old.shadowed_lights != options.shadowed_lights || old.shadow_map_size != options.shadow_map_size ||
+        old.light_groups != options.light_groups)
         impl_->lights_dirty = true;
     impl_->options = options;
 }
@@ -317,6 +424,16 @@ void Renderer::set_scene(const Scene& scene) {
     for (const Mesh& mesh : scene.meshes) meshes.push_back(detail::upload_mesh(mesh, scene.materials[std::size_t(mesh.material)]));
     impl_->textures = std::move(textures);
     impl_->meshes = std::move(meshes);
+    impl_->opaque.clear();
+    impl_->transparent.clear();
+    impl_->centres.clear();
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+        const Mesh& mesh = scene.meshes[i];
+        (scene.materials[std::size_t(mesh.material)].opacity < 1.0f ? impl_->transparent : impl_->opaque).push_back(i);
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (const glm::vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        impl_->centres.push_back(mesh.positions.empty() ? glm::vec3(0.0f) : (lo + hi) * 0.5f);
+    }
     impl_->materials = scene.materials;
     impl_->bounds = bounds;
     impl_->lights_dirty = true;
@@ -354,6 +471,10 @@ Image Renderer::render(const Camera& camera) {
             warn(std::to_string(o.msaa_samples) + "x MSAA asked for; the GPU allows at most " + std::to_string(samples) +
                  "x, rendering with that");
     }
+    if (!r.buffers || r.buffers->width() != o.width || r.buffers->height() != o.height) {
+        r.buffers.reset();
+        r.buffers.emplace(o.width, o.height);
+    }
     r.report.msaa_samples = samples;
     if (r.lights_dirty) {
         r.update_lights();
@@ -363,31 +484,53 @@ Image Renderer::render(const Camera& camera) {
     const auto [near_plane, far_plane] = clip_planes(camera, *r.bounds);
     const glm::mat4 world_to_clip(camera.projection_matrix(double(o.width) / double(o.height), near_plane, far_plane) *
                                   camera.view_matrix());
-    r.target->bind();
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_POLYGON_OFFSET_FILL);
-    glEnable(GL_MULTISAMPLE);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+
+    // Once a pixel: the surface through its centre, then the light groups on it. The light loop
+    // is the cost of a frame; here it runs once a pixel whatever the MSAA samples.
+    r.buffers->bind_gbuffer();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    r.draw_meshes(r.gbuffer, world_to_clip, r.opaque);
+    r.buffers->bind_lighting();
+    glClear(GL_COLOR_BUFFER_BIT);
+    r.draw_lighting(camera, world_to_clip);
+
+    // Every sample: depth first, then the material of the fragments that survive, which reads
+    // the lighting of its pixel.
+    r.target->bind();
+    glEnable(GL_MULTISAMPLE);
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    // Depth first, then shade only the fragments that survive: the light loop is the cost, and
-    // architecture overlaps itself (columns before walls before walls), so each pixel is shaded
-    // once rather than once per layer.
     glUseProgram(r.depth.id());
     glUniformMatrix4fv(r.depth.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    for (const detail::GLMesh& mesh : r.meshes) mesh.draw();
+    for (std::size_t i : r.opaque) r.meshes[i].draw();
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthFunc(GL_EQUAL);
     glDepthMask(GL_FALSE);
-    r.draw_scene(camera, world_to_clip);
+    const detail::GLProgram& p = r.shading;
+    glUseProgram(p.id());
+    std::array<glm::vec3, 9> sh;
+    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(r.rig.ambient.coefficients[k]);
+    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+    glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
+    bind_texture(unit_scene_depth, GL_TEXTURE_2D, r.buffers->depth());
+    glUniform1i(p.uniform("diffuse_light"), unit_diffuse_light);
+    bind_texture(unit_diffuse_light, GL_TEXTURE_2D, r.buffers->diffuse_light());
+    glUniform1i(p.uniform("specular_light"), unit_specular_light);
+    bind_texture(unit_specular_light, GL_TEXTURE_2D, r.buffers->specular_light());
+    r.draw_meshes(p, world_to_clip, r.opaque);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
     if (o.background) r.draw_background(camera, world_to_clip);
+    r.draw_transparent(camera, world_to_clip);
     return r.target->read();
 }
 

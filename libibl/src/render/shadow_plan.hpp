@@ -4,31 +4,34 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
-#include "ibl/light_rig.hpp"
+#include "light_groups.hpp"
 
 namespace ibl::detail {
 
-/// One layer of the shadow-map array: a view from a light that sees all of the scene's bounds.
-/// Matches blinn_phong.frag's ShadowView (std430).
+/// One layer of the shadow-map array: a view from a light group that sees all of the scene's
+/// bounds. Matches blinn_phong_lights.glsl's ShadowView (std430).
 struct ShadowView {
     glm::mat4 world_to_clip;
     /// World size of one texel: texel.x + texel.y * distance to the light.
     glm::vec4 texel;
+    /// Depth to distance from the light: orthographic views (w = 0) span depth.z world units from
+    /// near (depth.x) to far (depth.y); perspective ones (w = 1) have near and far planes x and y.
+    glm::vec4 depth;
 };
 
-/// Which lights get shadow maps and the views they are drawn from.
+/// Which light groups get shadow maps and the views they are drawn from.
 struct ShadowPlan {
-    /// Per light of the rig: first layer, -1 for an unshadowed light.
+    /// Per group: first layer, -1 for an unshadowed group.
     std::vector<int> first_layer;
-    /// Per light: 0, 1 (one view holds the whole scene) or 6 (cube faces +X, -X, +Y, -Y, +Z, -Z).
+    /// Per group: 0, 1 (one view holds the whole scene) or 6 (cube faces +X, -X, +Y, -Y, +Z, -Z).
     std::vector<int> layer_count;
     std::vector<ShadowView> views;
 };
 
-/// Picks the `count` strongest lights (-1: all) by the luminance of the irradiance they give the
-/// scene's centre, and fits each a view to the bounding sphere of `bounds`: orthographic for
-/// directional lights, one perspective frustum for point lights outside the sphere, a cube of six
-/// 90° frusta for point lights inside it. `map_size` is the texels along a map's side.
-ShadowPlan plan_shadows(const LightRig& rig, const Bounds& bounds, int count, int map_size);
+/// Picks the `count` strongest groups (-1: all) by LightGroup::strength and fits each a view to
+/// the bounding sphere of `bounds`: orthographic for directional groups, one perspective frustum
+/// for point groups outside the sphere, a cube of six 90° frusta for point groups inside it.
+/// `map_size` is the texels along a map's side.
+ShadowPlan plan_shadows(const std::vector<LightGroup>& groups, const Bounds& bounds, int count, int map_size);
 
 }  // namespace ibl::detail

@@ -360,7 +360,7 @@ TEST(LightExtraction, MethodNamesRoundTrip) {
         EXPECT_NE(std::string(e.what()).find("median-cut"), std::string::npos) << e.what();
     }
     EXPECT_EQ(ibl::default_light_count(ibl::LightMethod::Brightest), 49);
-    EXPECT_EQ(ibl::default_light_count(ibl::LightMethod::MedianCut), 64);
+    EXPECT_EQ(ibl::default_light_count(ibl::LightMethod::MedianCut), 256);
 }
 
 TEST(LightExtraction, BadOptionsAreRefused) {

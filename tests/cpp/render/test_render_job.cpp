@@ -60,7 +60,8 @@ TEST(RenderJob, DefaultsAreTheCommandLinesDefaults) {
     EXPECT_EQ(job.lights.method, ibl::LightMethod::MedianCut);
     EXPECT_EQ(job.render.width, 1280);
     EXPECT_EQ(job.render.height, 720);
-    EXPECT_EQ(job.render.shadowed_lights, 16);
+    EXPECT_EQ(job.render.shadowed_lights, -1);
+    EXPECT_EQ(job.render.light_groups, 32);
     EXPECT_EQ(job.tone.op, ibl::ToneOperator::Aces);
     EXPECT_TRUE(job.tone.auto_exposure);
     EXPECT_FALSE(job.background.has_value());

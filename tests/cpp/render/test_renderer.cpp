@@ -490,16 +490,22 @@ TEST_F(Render, SphereMatchesACpuShadingOfAProbesLights) {
     const ibl::LightRig rig = ibl::place_lights(set, ibl::Bounds{dvec3(-1), dvec3(1)});
     ibl::RenderOptions options = small(160, 160);
     options.msaa_samples = 1;  // one sample at each pixel centre, where the reference is evaluated
+    options.light_groups = 0;  // every light on its own: the reference sums them one by one
     ibl::Renderer renderer(options);
     renderer.set_scene(scene);
     renderer.set_lights(rig);
     const ibl::Camera camera = look({0.5, 1.0, 3.5}, {0, 0, 0});
     const ibl::Image image = renderer.render(camera);
     save(image, name_, "sphere", 1.0 / std::max(1e-6, luminance(pixel(image, 80, 80))) * 0.5);
+    // The default groups' approximation of the same lights (a cluster's diffuse exact above the
+    // horizon, its highlight widened by its spread).
+    options.light_groups = ibl::RenderOptions{}.light_groups;
+    renderer.set_options(options);
+    const ibl::Image grouped = renderer.render(camera);
 
     const dvec3 kd(material.diffuse), ks(material.specular);
     const double s = material.shininess;
-    double sum = 0;
+    double sum = 0, grouped_sum = 0;
     int count = 0;
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x) {
@@ -517,12 +523,15 @@ TEST_F(Render, SphereMatchesACpuShadingOfAProbesLights) {
                             light.intensity * n_dot_l;
             }
             sum += std::abs(luminance(pixel(image, x, y)) - luminance(expected)) / luminance(expected);
+            grouped_sum += std::abs(luminance(pixel(grouped, x, y)) - luminance(expected)) / luminance(expected);
             ++count;
         }
-    const double mean = sum / count;
-    std::cout << rig.lights.size() << " lights, " << count << " pixels: mean relative error " << mean << "\n";
+    const double mean = sum / count, grouped_mean = grouped_sum / count;
+    std::cout << rig.lights.size() << " lights, " << count << " pixels: mean relative error " << mean << "; in "
+              << renderer.report().light_groups << " groups " << grouped_mean << "\n";
     EXPECT_GT(count, 5000);
     EXPECT_LT(mean, 0.01);
+    EXPECT_LT(grouped_mean, 0.02);
 }
 
 // The compositor evaluates its objects' highlights on the CPU with the lobe this shader draws:

@@ -76,7 +76,7 @@ TEST_F(ViewerTest, ShowsTheDemoUnderItsSkyAndReportsTheFrameTime) {
     const ibl::ViewerSummary summary = ibl::run_viewer(scene, {sky()}, o);
     EXPECT_EQ(summary.frames, 2);
     EXPECT_GT(summary.last_frame_ms, 0.0);
-    EXPECT_EQ(summary.title.rfind("libibl — 64 median-cut lights, shadows on — ", 0), 0u) << summary.title;
+    EXPECT_EQ(summary.title.rfind("libibl — 256 median-cut lights, shadows on — ", 0), 0u) << summary.title;
     EXPECT_EQ(summary.title.substr(summary.title.size() - 9), " ms/frame") << summary.title;
 
     const ibl::Image shot = read_png(out);
@@ -94,6 +94,7 @@ TEST_F(ViewerTest, KeysSwitchMethodCountShadowsBackgroundAndProbe) {
     for (float* v = grey.data(); v != grey.data() + 64 * 32 * 3; ++v) *v = 0.5f;
     const std::vector<ibl::Probe> probes{sky(), ibl::Probe(grey, ibl::ProbeLayout::LatLong, 0.0, "overcast")};
     ibl::ViewerOptions o = small_window(out, 6);
+    o.light_count = 64;      // Lloyd's relaxation after 'm' is slow with the default 256
     o.key_script = "m+sbp";  // one key after each frame: the sixth frame shows them all
     const ibl::ViewerSummary summary = ibl::run_viewer(ibl::make_demo_scene(), probes, o);
     EXPECT_EQ(summary.frames, 6);

@@ -20,8 +20,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     `render --out DIR/render.png --exr DIR/render.exr`, plus the sky's lights as JSON and a preview."""
     os.makedirs(args.out, exist_ok=True)
     png, exr = os.path.join(args.out, "render.png"), os.path.join(args.out, "render.exr")
-    print(f"ibl demo: the built-in cloister under a Preetham sky ({DEMO_SKY}), 64 median-cut lights, "
-          f"16 of them shadowed, {args.size}")
+    print(f"ibl demo: the built-in cloister under a Preetham sky ({DEMO_SKY}), 256 median-cut lights "
+          f"in 32 groups, all shadowed, {args.size}")
     from . import build_parser  # here, not at the top: the package imports this module while it loads
     render_args = build_parser().parse_args(["render", "--out", png, "--exr", exr, "--size", args.size])
     made = render_job(render_args)
@@ -36,7 +36,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def register(commands) -> None:
     demo = commands.add_parser("demo", help="render the built-in demo (the default job)",
                                description="Renders the built-in cloister under the built-in Preetham sky "
-                                           f"({DEMO_SKY}) with 64 median-cut lights, 16 shadowed, and writes "
+                                           f"({DEMO_SKY}) with 256 median-cut lights in 32 groups, all shadowed, and writes "
                                            "DIR/render.png (tone mapped), DIR/render.exr (linear HDR), "
                                            "DIR/lights.json and DIR/lights.png (the sky with its lights marked). "
                                            "The same as `render --out DIR/render.png --exr DIR/render.exr`.")

@@ -106,8 +106,8 @@ def cmd_lights(args: argparse.Namespace) -> int:
 
 def add_extraction_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--count", type=int, default=0, metavar="N",
-                        help="number of lights (default: 49 brightest, 64 median-cut and lloyd; a power of two "
-                             "for median-cut)")
+                        help="number of lights (default: 49 brightest, 256 median-cut, 64 lloyd; a power of "
+                             "two for median-cut)")
     parser.add_argument("--separation", type=float, default=0.0, metavar="DEG",
                         help="brightest: minimum angle between two lights")
     parser.add_argument("--iterations", type=int, default=20, metavar="N", help="lloyd: relaxation iterations")

@@ -61,6 +61,7 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     job = ibl.RenderJob()
     width, height = parse_size(args.size)
     job.render.width, job.render.height = width, height
+    job.render.light_groups = args.light_groups
     job.render.shadowed_lights = args.shadows
     job.render.shadow_map_size = args.shadow_map
     job.render.msaa_samples = args.msaa
@@ -166,7 +167,7 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     probe.add_argument("--method", choices=METHOD_NAMES, default="median-cut",
                        help="how lights are found (default median-cut)")
     probe.add_argument("--lights", type=int, default=0, metavar="N",
-                       help="number of lights (default: the method's, 64 for median-cut and lloyd, the first paper's "
+                       help="number of lights (default: the method's, 256 for median-cut, 64 for lloyd, the first paper's "
                             "49 for brightest; a power of two for median-cut)")
     probe.add_argument("--separation", type=float, default=0.0, metavar="DEG",
                        help="brightest: minimum angle between two lights")
@@ -181,8 +182,12 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     sky.add_argument("--turbidity", type=float, default=3.0, metavar="T",
                      help="2 (very clear) to 10 (hazy), default 3")
     render = parser.add_argument_group("rendering")
-    render.add_argument("--shadows", type=int, default=16, metavar="N",
-                        help="shadow maps for the strongest N lights (default 16; -1 all, 0 none)")
+    render.add_argument("--light-groups", type=int, default=32, metavar="K",
+                        help="shade and shadow the lights in at most K groups, strong lights alone and the rest "
+                             "clustered by direction with soft shadows (default 32; 0: every light on its own, "
+                             "as the first paper)")
+    render.add_argument("--shadows", type=int, default=-1, metavar="N",
+                        help="shadow maps for the strongest N light groups (default -1: all; 0 none)")
     render.add_argument("--shadow-map", type=positive_int, default=2048, metavar="S",
                         help="shadow map size in texels (default 2048)")
     render.add_argument("--msaa", type=positive_int, default=4, metavar="N",

@@ -41,7 +41,7 @@ def cmd_view(args: argparse.Namespace) -> int:
           "S shadows, B background, [ ] exposure, R reset, Esc quit")
     summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
                              placement=args.placement, shadows=args.shadows != 0,
-                             shadowed_lights=args.shadows if args.shadows != 0 else 16,
+                             shadowed_lights=args.shadows if args.shadows != 0 else -1,
                              background=args.background, msaa_samples=args.msaa, exposure=args.exposure,
                              gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
                              keys=args.keys)
@@ -72,8 +72,8 @@ def register(commands) -> None:
                       help="lights at the start (default: the method's; median-cut takes the power of two below)")
     view.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
                       default="directional", help="where the lights go around the model (default directional)")
-    view.add_argument("--shadows", type=int, default=16, metavar="N",
-                      help="shadow maps for the strongest N lights while shadows are on (default 16; -1 all; "
+    view.add_argument("--shadows", type=int, default=-1, metavar="N",
+                      help="shadow maps for the strongest N light groups while shadows are on (default -1: all; "
                            "0 starts with shadows off)")
     view.add_argument("--msaa", type=positive_int, default=4, metavar="N", help="MSAA samples (default 4)")
     view.add_argument("--size", default="1280x720", metavar="WxH", help="window size (default 1280x720)")

@@ -1,6 +1,6 @@
 #version 430 core
-// One triangle that covers the screen (no vertex buffer), on the far plane so the depth test keeps
-// it behind everything the scene pass drew.
+// One triangle that covers the screen (no vertex buffer), on the far plane: the background draws
+// it behind everything the scene passes drew, the lighting pass over every pixel.
 
 out vec2 ndc;
 

@@ -1,0 +1,177 @@
+"""libibl's renderer against Mitsuba 3's path tracer (direct lighting, the light libibl computes)
+on a small court of our own: a ground, two walls meeting at a corner, a box and a sphere, grey
+Lambertian, under a real probe. Prints relMSE and HDR-FLIP of libibl's defaults and of other light
+counts and groups against the reference, with the frame times; writes the images into --out.
+
+It runs in two interpreters: libibl's module is built for Debian's /usr/bin/python3, Mitsuba and
+flip-evaluator live wherever pip put them (a virtual environment). Run it with the latter:
+
+    python3 -m venv /tmp/mts && /tmp/mts/bin/pip install mitsuba flip-evaluator numpy
+    DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1 \\
+        /tmp/mts/bin/python bench/compare_with_mitsuba.py --build build
+
+(Debian's libllvm19; LLVM 15 aborts in Dr.Jit.) Nothing here passes or fails.
+"""
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+
+PROBE = "/usr/share/blender/datafiles/studiolights/world/sunrise.exr"
+WIDTH, HEIGHT, FOV = 320, 240, 50.0
+CAMERA = {"position": [7.0, 4.0, 9.0], "target": [0.0, 0.8, 0.0], "up": [0.0, 1.0, 0.0]}
+
+
+def box(lo, hi):
+    """Quads of an axis-aligned box, outward, as (vertices, faces)."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0), (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
+    f = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 4, 7, 3), (1, 2, 6, 5), (3, 7, 6, 2), (0, 1, 5, 4)]
+    return v, f
+
+
+def sphere(centre, radius, segments=64, rings=32):
+    v, f = [], []
+    for i in range(rings + 1):
+        t = math.pi * i / rings
+        for j in range(segments + 1):
+            p = 2 * math.pi * j / segments
+            v.append((centre[0] + radius * math.sin(t) * math.cos(p), centre[1] + radius * math.cos(t),
+                      centre[2] - radius * math.sin(t) * math.sin(p)))
+    for i in range(rings):
+        for j in range(segments):
+            a = i * (segments + 1) + j
+            b = a + segments + 1
+            f.append((a, b, b + 1, a + 1))
+    return v, f
+
+
+def write_court(path):
+    """The court as one OBJ both renderers read: faces wound counter-clockwise from outside."""
+    parts = [([(-8, 0, -8), (-8, 0, 8), (8, 0, 8), (8, 0, -8)], [(0, 1, 2, 3)]),  # ground, up
+             box((-4, 0, -4), (4, 3, -3.6)),       # back wall
+             box((-4, 0, -3.6), (-3.6, 3, 4)),     # left wall
+             box((0.5, 0, -1.5), (2.0, 1.2, 0.0)),  # a block
+             sphere((-1.2, 0.8, 0.8), 0.8)]
+    lines, base = [], 1
+    for vertices, faces in parts:
+        lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in vertices]
+        for face in faces:
+            lines.append("f " + " ".join(str(base + k) for k in face))
+        base += len(vertices)
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")
+
+
+LIBIBL = textwrap.dedent("""
+    import json, sys, time, ibl
+    spec = json.loads(sys.argv[1])
+    ctx = ibl.HeadlessGLContext.create()
+    scene = ibl.load_scene(spec["model"], up_axis="y", crease_angle=30.0)
+    for m in scene.materials:
+        m.diffuse, m.specular = (0.5, 0.5, 0.5), (0.0, 0.0, 0.0)
+    probe = ibl.Probe.load(spec["probe"])
+    camera = ibl.Camera(position=spec["camera"]["position"], target=spec["camera"]["target"])
+    camera.vertical_fov_degrees = spec["fov"]
+    for run in spec["runs"]:
+        lights = ibl.extract_lights(probe, method=run["method"], count=run["count"])
+        rig = ibl.place_lights(lights, scene.bounds())
+        renderer = ibl.Renderer(ibl.RenderOptions(width=spec["width"], height=spec["height"],
+                                                  light_groups=run["groups"], shadowed_lights=run["shadowed"]))
+        renderer.set_scene(scene)
+        renderer.set_lights(rig)
+        start = time.time()
+        image = renderer.render(camera)
+        first = time.time() - start
+        start = time.time()
+        image = renderer.render(camera)
+        ibl.write_image(image, run["out"])
+        print(json.dumps({"name": run["name"], "first": first, "next": time.time() - start,
+                          "groups": renderer.report.light_groups}), flush=True)
+""")
+
+
+def render_libibl(build, model, runs):
+    spec = {"model": str(model), "probe": PROBE, "camera": CAMERA, "fov": FOV, "width": WIDTH, "height": HEIGHT,
+            "runs": runs}
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(build).resolve() / "python"))
+    out = subprocess.run(["/usr/bin/python3", "-c", LIBIBL, json.dumps(spec)], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    return {r["name"]: r for r in map(json.loads, out.split("\n")[:-1])}
+
+
+def render_mitsuba(model, spp, out):
+    import mitsuba as mi
+    mi.set_variant("llvm_ad_rgb")
+    T = mi.ScalarTransform4f
+    scene = mi.load_dict({
+        "type": "scene",
+        "integrator": {"type": "direct", "hide_emitters": True},
+        "sensor": {"type": "perspective", "fov": FOV, "fov_axis": "y",
+                   "to_world": T().look_at(origin=CAMERA["position"], target=CAMERA["target"], up=CAMERA["up"]),
+                   "film": {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "rfilter": {"type": "box"}},
+                   "sampler": {"type": "independent", "sample_count": spp}},
+        # Mitsuba's lat-long puts -Z at u = 0, libibl (Debevec's convention) at u = 0.5.
+        "sky": {"type": "envmap", "filename": PROBE, "to_world": T().rotate([0, 1, 0], 180)},
+        "court": {"type": "obj", "filename": str(model), "face_normals": True,
+                  "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": 0.5}}}},
+    })
+    image = mi.render(scene)
+    mi.util.write_bitmap(str(out), image)
+    return np.asarray(image)[..., :3]
+
+
+def read_exr(path):
+    import mitsuba as mi
+    return np.asarray(mi.Bitmap(str(path)))[..., :3].astype(np.float32)
+
+
+def rel_mse(test, reference):
+    return float(np.mean((test - reference) ** 2 / (reference ** 2 + 1e-2)))
+
+
+def hdr_flip(test, reference):
+    import flip_evaluator as flip
+    error_map, mean, _ = flip.evaluate(reference, test, "HDR")
+    return float(mean)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--build", default="build", help="libibl's build folder (its python/ holds the module)")
+    parser.add_argument("--out", default="/tmp/ibl-vs-mitsuba", help="where the images go")
+    parser.add_argument("--spp", type=int, default=1024, help="the reference's samples a pixel")
+    args = parser.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    model = out / "court.obj"
+    write_court(model)
+
+    runs = [{"name": "defaults (256 median cut, 32 groups)", "method": "median-cut", "count": 0, "groups": 32, "shadowed": -1},
+            {"name": "1024 median cut, 32 groups", "method": "median-cut", "count": 1024, "groups": 32, "shadowed": -1},
+            {"name": "64 median cut, each alone, all shadowed", "method": "median-cut", "count": 64, "groups": 0, "shadowed": -1},
+            {"name": "64 median cut, each alone, 16 shadowed (old default)", "method": "median-cut", "count": 64, "groups": 0,
+             "shadowed": 16},
+            {"name": "49 brightest, each alone (first paper)", "method": "brightest", "count": 49, "groups": 0, "shadowed": -1}]
+    for k, run in enumerate(runs):
+        run["out"] = str(out / f"libibl_{k}.exr")
+    timings = render_libibl(args.build, model, runs)
+    reference = render_mitsuba(model, args.spp, out / "mitsuba.exr")
+    print(f"court, {WIDTH}x{HEIGHT}, {PROBE.split('/')[-1]}; reference: Mitsuba 3 direct lighting, {args.spp} spp\n")
+    print(f"{'libibl':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'first s':>8s} {'next s':>8s}")
+    for run in runs:
+        test = read_exr(run["out"])
+        t = timings[run["name"]]
+        print(f"{run['name']:56s} {rel_mse(test, reference):9.5f} {hdr_flip(test, reference):9.4f} "
+              f"{t['first']:8.2f} {t['next']:8.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

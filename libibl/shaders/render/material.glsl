@@ -1,0 +1,62 @@
+// A mesh's material as the scene passes read it (blinn_phong.vert's outputs, the Material's
+// uniforms and textures, which the Renderer sets per mesh) and the shading normal it gives:
+// included by the G-buffer pass (gbuffer.frag), the material pass (blinn_phong.frag), which must
+// agree on it, and the transparent pass (transparent.frag).
+
+in VertexData {
+    vec3 position;
+    vec3 normal;
+    vec2 uv;
+    vec4 tangent;
+} vertex;
+
+uniform vec3 diffuse_colour;
+uniform vec3 specular_colour;
+uniform float shininess;
+uniform float opacity;  // 1 opaque; below, the mesh is drawn blended (transparent.frag)
+uniform vec3 emission;
+uniform float bump_scale;
+uniform bool has_diffuse_map;
+uniform bool has_specular_map;
+uniform bool has_bump_map;
+uniform bool has_normal_map;
+uniform sampler2D diffuse_map;
+uniform sampler2D specular_map;
+uniform sampler2D bump_map;
+uniform sampler2D normal_map;
+
+// The shading normal: the interpolated normal, turned by the normal map and the bump map's height
+// gradient in tangent space. Tangent-space normal from the height h(u, v) (Blinn, "Simulation of
+// Wrinkled Surfaces", SIGGRAPH 1978): (-s ∂h/∂u, -s ∂h/∂v, 1), s = bump_scale; a normal map and a
+// bump map combine by adding their surface gradients (Mikkelsen, "Surface Gradient-Based Bump
+// Mapping Framework", JCGT 2020).
+vec3 shading_normal(vec3 n, bool front) {
+    if (!has_bump_map && !has_normal_map) return front ? n : -n;
+    vec3 t = normalize(vertex.tangent.xyz - n * dot(n, vertex.tangent.xyz));
+    vec3 b = cross(n, t) * vertex.tangent.w;
+    vec3 nt = vec3(0.0, 0.0, 1.0);
+    if (has_normal_map) {
+        nt = texture(normal_map, vertex.uv).xyz * 2.0 - 1.0;
+        nt.z = max(nt.z, 1e-3);
+        nt = vec3(nt.xy / nt.z, 1.0);
+    }
+    if (has_bump_map) {
+        // Central differences one texel apart, in height per unit of texture coordinate.
+        vec2 size = vec2(textureSize(bump_map, 0));
+        vec2 du = vec2(1.0 / size.x, 0.0), dv = vec2(0.0, 1.0 / size.y);
+        float dh_du = (texture(bump_map, vertex.uv + du).r - texture(bump_map, vertex.uv - du).r) * 0.5 * size.x;
+        float dh_dv = (texture(bump_map, vertex.uv + dv).r - texture(bump_map, vertex.uv - dv).r) * 0.5 * size.y;
+        nt.xy -= bump_scale * vec2(dh_du, dh_dv);
+    }
+    vec3 perturbed = normalize(t * nt.x + b * nt.y + n * nt.z);
+    return front ? perturbed : -perturbed;
+}
+
+// The shading normal on the side the fragment is seen from (meshes are lit on both faces: CAD
+// models are often open or wound inconsistently) and the geometric normal on that side.
+void surface_normals(out vec3 n, out vec3 ng) {
+    n = shading_normal(normalize(vertex.normal), gl_FrontFacing);
+    vec3 p = vertex.position;
+    ng = normalize(cross(dFdx(p), dFdy(p)));
+    if (dot(ng, n) < 0.0) ng = -ng;
+}

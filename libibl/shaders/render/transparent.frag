@@ -1,0 +1,25 @@
+#version 430 core
+// Transparent meshes (Material::opacity below 1, architectural glass), drawn last, back to front,
+// blended over what is behind them: their own radiance, shaded forward with the light groups
+// (they are not in the G-buffer), weighted by the opacity. They cast no shadow.
+
+#include "render/material.glsl"
+#include "render/ambient.glsl"
+#include "render/blinn_phong_lights.glsl"
+
+out vec4 colour;
+
+uniform vec3 camera_position;
+
+void main() {
+    vec3 albedo = diffuse_colour;
+    if (has_diffuse_map) albedo *= texture(diffuse_map, vertex.uv).rgb;
+    vec3 ks = specular_colour;
+    if (has_specular_map) ks *= texture(specular_map, vertex.uv).rgb;
+    vec3 n, ng;
+    surface_normals(n, ng);
+    vec3 p = vertex.position;
+    vec3 diffuse, specular;
+    blinn_phong_lights(p, n, ng, normalize(camera_position - p), shininess, diffuse, specular);
+    colour = vec4(emission + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, opacity);
+}

@@ -1,0 +1,154 @@
+"""Shadows of the renderer's default configuration against closed forms: a sphere resting on a
+plane under a uniform probe darkens the ground by the sphere's view factor, a sun adds a shadow
+whose darkness is the sky's share, and a thousand lights cost no more shadow maps than the
+default. Images are written under pytest's tmp_path; a person can look at them there."""
+
+import math
+
+import numpy as np
+import pytest
+
+import ibl
+
+ALBEDO = 0.5
+SIZE = 160
+FOV = 60.0
+HEIGHT = 5.0 / math.tan(math.radians(FOV / 2))  # the camera above sees the ground to +-5 m
+
+
+@pytest.fixture(scope="module")
+def gl():
+    context = ibl.HeadlessGLContext.create()
+    yield context
+    context.close()
+
+
+def uv_sphere(centre, radius, segments=64, rings=32) -> ibl.Mesh:
+    theta = np.linspace(0, math.pi, rings + 1)
+    phi = np.linspace(0, 2 * math.pi, segments + 1)
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    normals = np.stack([np.sin(t) * np.cos(p), np.cos(t), -np.sin(t) * np.sin(p)], -1).reshape(-1, 3)
+    mesh = ibl.Mesh()
+    mesh.name = "sphere"
+    mesh.positions = (np.asarray(centre) + radius * normals).tolist()
+    mesh.normals = normals.tolist()
+    mesh.uvs = np.stack([p / (2 * math.pi), t / math.pi], -1).reshape(-1, 2).tolist()
+    a = (np.arange(rings)[:, None] * (segments + 1) + np.arange(segments)[None, :]).ravel()
+    b = a + segments + 1
+    mesh.indices = np.stack([np.stack([a, b, a + 1], -1), np.stack([a + 1, b, b + 1], -1)], 1).reshape(-1, 3).tolist()
+    return mesh
+
+
+def ground(half) -> ibl.Mesh:
+    mesh = ibl.Mesh()
+    mesh.name = "ground"
+    mesh.positions = [[-half, 0, -half], [-half, 0, half], [half, 0, half], [half, 0, -half]]
+    mesh.normals = [[0, 1, 0]] * 4
+    mesh.uvs = [[0, 0], [0, 1], [1, 1], [1, 0]]
+    mesh.indices = [[0, 1, 2], [0, 2, 3]]
+    return mesh
+
+
+def sphere_on_ground() -> ibl.Scene:
+    """A unit sphere resting on the origin of a 12 m square, both grey Lambertian."""
+    material = ibl.Material()
+    material.diffuse = (ALBEDO,) * 3
+    material.specular = (0, 0, 0)
+    scene = ibl.Scene()
+    scene.meshes.append(ground(6.0))
+    scene.meshes.append(uv_sphere((0, 1, 0), 1.0))
+    scene.materials.append(material)
+    return scene
+
+
+def camera_above() -> ibl.Camera:
+    camera = ibl.Camera()
+    camera.position = (0, HEIGHT, 0)
+    camera.target = (0, 0, 0)
+    camera.up = (0, 0, -1)  # image right is +X, image down is +Z
+    camera.vertical_fov_degrees = FOV
+    return camera
+
+
+def ground_points():
+    """The ground point under each pixel's centre: x, z (metres)."""
+    t = math.tan(math.radians(FOV / 2))
+    y, x = np.mgrid[0:SIZE, 0:SIZE]
+    return ((x + 0.5) / SIZE * 2 - 1) * t * HEIGHT, ((y + 0.5) / SIZE * 2 - 1) * t * HEIGHT
+
+
+def uniform_probe(radiance=1.0) -> ibl.Probe:
+    return ibl.Probe.from_array(np.full((64, 128, 3), radiance, np.float32), "latlong")
+
+
+def render(gl, scene, rig, tmp_path, name):
+    gl.make_current()
+    renderer = ibl.Renderer(ibl.RenderOptions(width=SIZE, height=SIZE))  # the defaults otherwise
+    renderer.set_scene(scene)
+    renderer.set_lights(rig)
+    image = renderer.render(camera_above())
+    ibl.write_image(ibl.tonemap(image, "reinhard"), tmp_path / f"{name}.png")
+    return np.asarray(image)[..., 1], renderer.report
+
+
+def view_factor(d):
+    """From a point of the plane at distance d from the contact to a unit sphere resting on it."""
+    return 1.0 / (d * d + 1.0) ** 1.5
+
+
+def test_sphere_on_a_plane_takes_its_view_factor_from_a_uniform_sky(gl, tmp_path):
+    scene = sphere_on_ground()
+    rig = ibl.place_lights(ibl.extract_lights(uniform_probe()), scene.bounds())  # default count
+    value, report = render(gl, scene, rig, tmp_path, "sphere_uniform_sky")
+    assert report.shadowed_lights == len(rig.lights)  # all of the probe's energy can be occluded
+    x, z = ground_points()
+    d = np.hypot(x, z)
+    expected = ALBEDO * (1 - view_factor(d))  # rho L (1 - F), L = 1
+    for lo, hi in [(1.25, 1.5), (1.5, 2.0), (2.0, 3.0), (3.0, 4.5)]:
+        ring = (d > lo) & (d < hi)
+        error = np.mean(value[ring] / expected[ring]) - 1
+        occlusion = 1 - np.mean(value[ring]) / ALBEDO
+        print(f"{lo}-{hi} R: mean error {error:+.2%}, occlusion {occlusion:.3f} (closed form "
+              f"{np.mean(view_factor(d[ring])):.3f})")
+        assert abs(error) < 0.03, (lo, hi)
+
+
+def test_sun_shadow_is_where_the_geometry_says_and_as_dark_as_the_skys_share(gl, tmp_path):
+    scene = sphere_on_ground()
+    sky = 1.0
+    rig = ibl.place_lights(ibl.extract_lights(uniform_probe(sky)), scene.bounds())
+    sun = ibl.PlacedLight()
+    to_sun = np.array([0.6, 0.75, 0.3])
+    to_sun /= np.linalg.norm(to_sun)
+    sun.directional, sun.direction, sun.intensity = True, to_sun.tolist(), (3 * math.pi * sky,) * 3
+    rig.lights = list(rig.lights) + [sun]
+    value, report = render(gl, scene, rig, tmp_path, "sphere_sun_and_sky")
+    assert report.shadowed_lights == len(rig.lights)
+
+    x, z = ground_points()
+    d = np.hypot(x, z)
+    # Distance from the sun's ray through each ground point to the sphere's centre (0, 1, 0).
+    p = np.stack([x, np.zeros_like(x), z], -1) - np.array([0, 1, 0])
+    along = p @ to_sun
+    miss = np.sqrt(np.maximum(np.sum(p * p, -1) - along**2, 0))
+    in_sun_shadow = (miss < 0.9) & (along < 0)
+    in_sun = (miss > 1.1) | (along > 0)
+    sky_part = ALBEDO * sky * (1 - view_factor(d))
+    sun_part = ALBEDO / math.pi * 3 * math.pi * sky * to_sun[1]
+    beside = d > 1.25
+    shadowed, lit = in_sun_shadow & beside, in_sun & beside
+    assert shadowed.sum() > 300 and lit.sum() > 5000
+    shadow_error = np.mean(value[shadowed] / sky_part[shadowed]) - 1
+    lit_error = np.mean(value[lit] / (sky_part + sun_part)[lit]) - 1
+    print(f"sun shadow: {shadowed.sum()} pixels, mean error {shadow_error:+.2%}; lit: {lit.sum()}, {lit_error:+.2%}")
+    assert abs(shadow_error) < 0.05
+    assert abs(lit_error) < 0.03
+
+
+def test_a_thousand_lights_take_no_more_shadow_maps_than_the_default(gl, tmp_path):
+    scene = sphere_on_ground()
+    lights = ibl.extract_lights(uniform_probe(), count=1024)
+    _, report = render(gl, scene, ibl.place_lights(lights, scene.bounds()), tmp_path, "sphere_1024_lights")
+    assert report.light_groups <= ibl.RenderOptions().light_groups
+    assert report.shadow_maps == report.light_groups
+    assert report.shadowed_lights == 1024
