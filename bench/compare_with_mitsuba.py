@@ -116,15 +116,17 @@ def render_mitsuba(model, spp, out):
         "sensor": {"type": "perspective", "fov": FOV, "fov_axis": "y",
                    "to_world": T().look_at(origin=CAMERA["position"], target=CAMERA["target"], up=CAMERA["up"]),
                    "film": {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "rfilter": {"type": "box"}},
-                   "sampler": {"type": "independent", "sample_count": spp}},
+                   "sampler": {"type": "independent", "sample_count": 32}},
         # Mitsuba's lat-long puts -Z at u = 0, libibl (Debevec's convention) at u = 0.5.
         "sky": {"type": "envmap", "filename": PROBE, "to_world": T().rotate([0, 1, 0], 180)},
         "court": {"type": "obj", "filename": str(model), "face_normals": True,
                   "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": 0.5}}}},
     })
-    image = mi.render(scene)
-    mi.util.write_bitmap(str(out), image)
-    return np.asarray(image)[..., :3]
+    # In passes of 32 samples: one launch of all of them at once exhausts this machine's memory.
+    passes = max(1, spp // 32)
+    image = sum(np.asarray(mi.render(scene, spp=32, seed=k), dtype=np.float64) for k in range(passes)) / passes
+    mi.Bitmap(image.astype(np.float32)).write(str(out))
+    return image[..., :3].astype(np.float32)
 
 
 def read_exr(path):

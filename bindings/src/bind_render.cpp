@@ -44,7 +44,8 @@ void bind_render(py::module_& m) {
         .def_readwrite("background", &ibl::RenderOptions::background,
                        "Draw the probe behind the model (needs Renderer.set_probe).")
         .def_readwrite("reflections", &ibl::RenderOptions::reflections,
-                       "Glossy reflections of the probe on specular materials (not implemented yet: warns).")
+                       "Glossy reflections of the probe on specular materials (needs Renderer.set_probe), in place "
+                       "of the lights' highlights.")
         .def_readwrite("light_groups", &ibl::RenderOptions::light_groups,
                        "Lights are shaded and shadowed in at most this many groups (strong lights alone, the rest "
                        "clustered by direction, each with one soft shadow), so a frame's cost does not grow with the "

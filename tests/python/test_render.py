@@ -295,6 +295,21 @@ def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
     assert "32 light groups, 49 lights shadowed (32 shadow maps of 256^2), 4x MSAA" in result.stderr
     assert f"wrote {exr} (linear HDR RGB, 64 x 36, the demo scene, camera 'overview', 49 brightest lights;" in result.stdout
     assert read(exr).shape == (36, 64, 3)
+
+
+def test_render_with_reflections_from_the_command_line_and_a_job_file(run_cli, tmp_path):
+    # The flag and the job's render.reflections reach the renderer: the same picture either way,
+    # and not the one without reflections (the demo's tiles and stone have highlights).
+    common = ["--size", "64x36", "--shadow-map", "256"]
+    flag, job_exr, plain = tmp_path / "flag.exr", tmp_path / "job.exr", tmp_path / "plain.exr"
+    assert run_cli("render", *common, "--reflections", "--exr", flag).returncode == 0
+    assert run_cli("render", *common, "--exr", plain).returncode == 0
+    job = tmp_path / "job.json"
+    job.write_text(json.dumps({"render": {"width": 64, "height": 36, "shadow_map_size": 256, "reflections": True}}))
+    result = run_cli("render", "--job", job, "--exr", job_exr)
+    assert result.returncode == 0, result.stderr
+    np.testing.assert_allclose(read(job_exr), read(flag), rtol=1e-5, atol=1e-6)
+    assert np.abs(read(flag) - read(plain)).max() > 1e-3
     assert_user_error(run_cli("render", "--size", "64x36"), "give --out FILE", "--exr FILE")
 
 

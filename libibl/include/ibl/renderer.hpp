@@ -22,7 +22,10 @@ struct RenderOptions {
     int shadow_map_size = 2048;
     int msaa_samples = 4;          ///< 1 turns antialiasing off.
     bool background = false;       ///< Draw the probe behind the model (needs set_probe).
-    bool reflections = false;      ///< Glossy reflections of the probe on specular materials.
+    /// Glossy reflections of the probe on specular materials (needs set_probe): the highlight is
+    /// the probe along the reflected ray, prefiltered by the material's lobe and darkened as the
+    /// point's diffuse light is shadowed, in place of the lights' highlights.
+    bool reflections = false;
     /// Lights are shaded and shadowed in at most this many groups, so that the cost of a frame
     /// does not grow with the number of lights: a light that gives at least a group's share of
     /// the irradiance stays on its own (a sun), the rest are clustered by direction (regions of

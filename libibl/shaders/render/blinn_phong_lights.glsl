@@ -136,10 +136,11 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
 // The light groups' contribution at surface point p with shading normal n, geometric normal ng
 // (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the material pass
 // multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
-// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks).
-void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffuse, out vec3 specular) {
-    diffuse = vec3(0.0);
-    specular = vec3(0.0);
+// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks), and the diffuse
+// irradiance the groups would give without shadows (what share of the sky p sees).
+void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffuse, out vec3 specular,
+                        out vec3 open_diffuse) {
+    diffuse = specular = open_diffuse = vec3(0.0);
     for (int i = 0; i < light_count; ++i) {
         Light light = lights[i];
         vec3 l = light.position.xyz;
@@ -156,9 +157,10 @@ void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffu
         float n_dot_l = dot(n, l);
         float sin_alpha = light.shape.x;
         if (n_dot_l <= -sin_alpha || (sin_alpha == 0.0 && n_dot_l <= 0.0)) continue;
+        float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
+        open_diffuse += light.diffuse.rgb * (falloff * cosine);
         float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
         if (lit <= 0.0) continue;
-        float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
         diffuse += light.diffuse.rgb * (falloff * cosine * lit);
         if (n_dot_l <= 0.0) continue;
         // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,

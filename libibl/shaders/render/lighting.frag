@@ -1,7 +1,8 @@
 #version 430 core
 // Lighting pass, one sample a pixel: the light groups' diffuse irradiance and specular sums at
-// the surface the G-buffer holds, into two float targets the material pass reads. Pixels the
-// scene does not cover (depth 1) get none.
+// the surface the G-buffer holds, into two float targets the material pass reads; the diffuse
+// target's alpha is the share of the groups' light that is not shadowed (it darkens reflections
+// of the probe where the scene hides it). Pixels the scene does not cover (depth 1) get none.
 
 #include "render/blinn_phong_lights.glsl"
 
@@ -26,8 +27,10 @@ void main() {
     vec3 p = world.xyz / world.w;
     vec4 ns = texelFetch(normal_shininess, pixel, 0);
     vec3 n = normalize(ns.xyz), ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
-    vec3 diffuse, specular;
-    blinn_phong_lights(p, n, ng, normalize(camera_position - p), ns.w, diffuse, specular);
-    diffuse_light = vec4(diffuse, 1.0);
+    vec3 diffuse, specular, open_diffuse;
+    blinn_phong_lights(p, n, ng, normalize(camera_position - p), ns.w, diffuse, specular, open_diffuse);
+    const vec3 y = vec3(0.2126, 0.7152, 0.0722);
+    float open = dot(open_diffuse, y);
+    diffuse_light = vec4(diffuse, open > 0.0 ? dot(diffuse, y) / open : 1.0);
     specular_light = vec4(specular, 1.0);
 }

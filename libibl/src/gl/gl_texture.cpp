@@ -84,4 +84,22 @@ GLName upload_environment(const Image& latlong) {
     return name;
 }
 
+GLName upload_environment_levels(const std::vector<Image>& levels) {
+    for (const Image& level : levels) check_size(level, "reflection probe");
+    GLName name = make_texture();
+    glBindTexture(GL_TEXTURE_2D, name.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    for (std::size_t k = 0; k < levels.size(); ++k)
+        glTexImage2D(GL_TEXTURE_2D, GLint(k), GL_RGB32F, levels[k].width(), levels[k].height(), 0,
+                     pixel_format(levels[k].channels()), GL_FLOAT, levels[k].data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()) - 1);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return name;
+}
+
 }  // namespace ibl::detail

@@ -1,4 +1,6 @@
 #pragma once
+#include <vector>
+
 #include "gl_name.hpp"
 #include "ibl/image.hpp"
 #include "ibl/scene.hpp"
@@ -18,5 +20,9 @@ GLName upload_texture(const Texture& texture);
 /// range), row 0 at t = 0 so the shader's v = acos(d.y)/π addresses rows
 /// directly, wrapping in s, bilinear without mipmaps.
 GLName upload_environment(const Image& latlong);
+
+/// Lat-long environment levels (each half the size of the one before, as a mipmap's) as one
+/// RGB32F texture with those mip levels, filtered trilinearly, wrapping in s.
+GLName upload_environment_levels(const std::vector<Image>& levels);
 
 }  // namespace ibl::detail

@@ -8,6 +8,8 @@ ibl_stage(render
     renderer.cpp
     light_groups.cpp
     light_groups.hpp
+    glossy_environment.cpp
+    glossy_environment.hpp
     shading_buffers.cpp
     shading_buffers.hpp
     shadow_plan.cpp

@@ -210,7 +210,7 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     stages.start("uploading the scene");
     renderer.set_scene(scene);
     renderer.set_lights(rig);
-    if (options.background) renderer.set_probe(probe);
+    if (options.background || options.reflections) renderer.set_probe(probe);
     stages.done(format("%zu vertices, %zu textures", scene.vertex_count(), scene.textures.size()));
 
     stages.start(format("rendering %d x %d (%zu lights%s)", options.width, options.height, rig.lights.size(),

@@ -77,13 +77,14 @@ void read_rig(const JsonField& f, RigOptions& o) {
 }
 
 void read_render(const JsonField& f, RenderOptions& o) {
-    only(f, {"width", "height", "light_groups", "shadowed_lights", "shadow_map_size", "msaa_samples"});
+    only(f, {"width", "height", "light_groups", "shadowed_lights", "shadow_map_size", "msaa_samples", "reflections"});
     if (f.has("width")) o.width = f["width"].integer(1, max_render_size);
     if (f.has("height")) o.height = f["height"].integer(1, max_render_size);
     if (f.has("light_groups")) o.light_groups = f["light_groups"].integer(0, 256);
     if (f.has("shadowed_lights")) o.shadowed_lights = f["shadowed_lights"].integer(-1, 1 << 20);
     if (f.has("shadow_map_size")) o.shadow_map_size = f["shadow_map_size"].integer(16, max_render_size);
     if (f.has("msaa_samples")) o.msaa_samples = f["msaa_samples"].integer(1, 64);
+    if (f.has("reflections")) o.reflections = f["reflections"].boolean();
 }
 
 Camera read_view(const JsonField& f) {

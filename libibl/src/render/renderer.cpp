@@ -21,6 +21,7 @@
 #include "gl/gl_texture.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
+#include "glossy_environment.hpp"
 #include "shading_buffers.hpp"
 #include "shadow_plan.hpp"
 
@@ -35,7 +36,7 @@ constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 // Texture units, one per sampler: GL refuses to draw when samplers of different types share one.
 constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5,
                 unit_shadow_depths = 6, unit_scene_depth = 7, unit_normal_shininess = 8, unit_geometric_normal = 9,
-                unit_diffuse_light = 10, unit_specular_light = 11;
+                unit_diffuse_light = 10, unit_specular_light = 11, unit_glossy = 12;
 
 // Uniform-block bindings and sizes, as blinn_phong_lights.glsl declares them.
 constexpr GLuint binding_lights = 0, binding_shadow_views = 1;
@@ -155,6 +156,9 @@ struct Renderer::Impl {
 
     GLName environment;
     glm::mat3 world_to_probe{1.0f};
+    // The probe prefiltered for glossy reflections, made on the first render that needs it.
+    std::optional<Probe> probe;
+    GLName glossy;
 
     std::optional<detail::HdrTarget> target;
     std::optional<detail::ShadingBuffers> buffers;
@@ -399,8 +403,6 @@ const RenderReport& Renderer::report() const noexcept { return impl_->report; }
 
 void Renderer::set_options(const RenderOptions& options) {
     check_options(options);
-    if (options.reflections && !impl_->options.reflections)
-        warn("glossy reflections are not implemented yet: rendering without them");
     const RenderOptions& old = impl_->options;
     if (old.shadowed_lights != options.shadowed_lights || old.shadow_map_size != options.shadow_map_size ||
         old.light_groups != options.light_groups)
@@ -454,12 +456,15 @@ void Renderer::set_probe(const Probe& probe) {
         impl_->environment = detail::upload_environment(probe.resampled(ProbeLayout::LatLong, width, width / 2).radiance());
     }
     impl_->world_to_probe = glm::mat3(probe.from_world());
+    impl_->probe = probe;
+    impl_->glossy.reset();
 }
 
 Image Renderer::render(const Camera& camera) {
     Impl& r = *impl_;
     if (!r.bounds) throw Error("Renderer::render: no scene (call set_scene first)");
     if (r.options.background && !r.environment) throw Error("Renderer::render: background needs a probe (call set_probe first)");
+    if (r.options.reflections && !r.probe) throw Error("Renderer::render: reflections need a probe (call set_probe first)");
     const RenderOptions& o = r.options;
     detail::GLStateGuard guard;
     const int samples = std::min(o.msaa_samples, gl_integer(GL_MAX_SAMPLES));
@@ -476,6 +481,7 @@ Image Renderer::render(const Camera& camera) {
         r.buffers.emplace(o.width, o.height);
     }
     r.report.msaa_samples = samples;
+    if (o.reflections && !r.glossy) r.glossy = detail::upload_environment_levels(detail::glossy_levels(*r.probe));
     if (r.lights_dirty) {
         r.update_lights();
         r.lights_dirty = false;  // only once it all worked, so a failure is retried
@@ -526,6 +532,11 @@ Image Renderer::render(const Camera& camera) {
     bind_texture(unit_diffuse_light, GL_TEXTURE_2D, r.buffers->diffuse_light());
     glUniform1i(p.uniform("specular_light"), unit_specular_light);
     bind_texture(unit_specular_light, GL_TEXTURE_2D, r.buffers->specular_light());
+    glUniform1i(p.uniform("reflections"), o.reflections ? 1 : 0);
+    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(r.world_to_probe));
+    glUniform1i(p.uniform("glossy_environment"), unit_glossy);
+    bind_texture(unit_glossy, GL_TEXTURE_2D, r.glossy.id());
     r.draw_meshes(p, world_to_clip, r.opaque);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);

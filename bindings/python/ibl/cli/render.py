@@ -66,6 +66,7 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     job.render.shadow_map_size = args.shadow_map
     job.render.msaa_samples = args.msaa
     job.background = args.background
+    job.render.reflections = args.reflections
     if args.model is not None:
         job.model = args.model
     job.model_options.up_axis = args.up_axis
@@ -198,6 +199,9 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
                              "camera, else a three-quarter view of its bounds)")
     render.add_argument("--background", action=argparse.BooleanOptionalAction, default=None,
                         help="draw the probe behind the model (default: on for the built-in sky, off for a probe)")
+    render.add_argument("--reflections", action=argparse.BooleanOptionalAction, default=False,
+                        help="glossy reflections of the probe on specular materials, in place of the lights' "
+                             "highlights (default off)")
     render.add_argument("--threads", type=int, metavar="N", help="worker threads of the CPU stages (default: all)")
     tone = parser.add_argument_group("tone mapping")
     tone.add_argument("--tonemap", choices=TONE_OPERATORS, default=DEFAULT_RENDER_TONEMAP, metavar="OP",
