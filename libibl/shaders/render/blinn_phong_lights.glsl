@@ -105,12 +105,18 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     }
 
     // Blocker search: occluders between p and the light within the group's cone, at most 32
-    // texels away; four gathers of 2x2 depths at the corners of the search square.
+    // texels away; five gathers of 2x2 depths, at the centre and at the corners of half the
+    // search square, turned per pixel and group like the filter's taps so that what falls between
+    // them is found by the neighbours.
+    const float golden_angle = 2.39996323;
+    float turn = 2.0 * pi * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))) +
+                                  0.618034 * float(index));
+    mat2 rotation = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
     float receiver = distance_from_light(view, q.z);
     float reach = clamp(tan_alpha * (receiver - view.depth.x) / texel, 1.0, 32.0);
     float blockers = 0.0, found = 0.0;
-    for (int k = 0; k < 4; ++k) {
-        vec2 o = (vec2(k & 1, k >> 1) - 0.5) * reach * step;
+    for (int k = 0; k < 5; ++k) {
+        vec2 o = k == 4 ? vec2(0.0) : rotation * (vec2(k & 1, k >> 1) - 0.5) * reach * step;
         vec4 d = textureGather(shadow_depths, vec3(q.xy + o, float(layer)));
         float reference = q.z + dot(gradient, o);
         for (int c = 0; c < 4; ++c)
@@ -121,9 +127,6 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     }
     if (found == 0.0) return 1.0;
     float penumbra = clamp(tan_alpha * (receiver - blockers / found) / texel, 1.0, 32.0);
-    const float golden_angle = 2.39996323;
-    float turn = 2.0 * pi * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))) +
-                                  0.618034 * float(index));
     float lit = 0.0;
     for (int k = 0; k < 16; ++k) {
         float angle = float(k) * golden_angle + turn;
