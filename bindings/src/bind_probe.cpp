@@ -123,7 +123,8 @@ layout's own frame (a Probe adds its rotation). Positions are continuous: pixel 
         .def_readwrite("layout", &ibl::ProbeLoadOptions::layout, "A ProbeLayout, or None to detect it.")
         .def_readwrite("rotation_degrees", &ibl::ProbeLoadOptions::rotation_degrees,
                        "Rotation about +Y, counter-clockwise seen from above.")
-        .def_readwrite("flip_vertical", &ibl::ProbeLoadOptions::flip_vertical, "The file stores its bottom row first.");
+        .def_readwrite("flip_vertical", &ibl::ProbeLoadOptions::flip_vertical, "The file stores its bottom row first.")
+        .def_readwrite("intensity", &ibl::ProbeLoadOptions::intensity, "Scales the radiance (positive).");
 
     py::class_<ibl::Probe>(m, "Probe", R"doc(
 A light probe: linear RGB radiance over the sphere of directions, its layout, and where it sits
@@ -141,18 +142,20 @@ Every sum over a probe is weighted by the pixels' solid angles.)doc")
         .def_static(
             "load",
             [](const std::filesystem::path& path, const std::optional<EnumOrName<ibl::ProbeLayout>>& layout,
-               double rotation, bool flip_vertical) {
+               double rotation, bool flip_vertical, double intensity) {
                 ibl::ProbeLoadOptions options;
                 if (layout) options.layout = to_layout(*layout);
                 options.rotation_degrees = rotation;
                 options.flip_vertical = flip_vertical;
+                options.intensity = intensity;
                 py::gil_scoped_release release;
                 return ibl::Probe::load(path, options);
             },
-            "path"_a, "layout"_a = py::none(), "rotation"_a = 0.0, "flip_vertical"_a = false, R"doc(
+            "path"_a, "layout"_a = py::none(), "rotation"_a = 0.0, "flip_vertical"_a = false, "intensity"_a = 1.0, R"doc(
 Loads a probe file. `layout` (a ProbeLayout or its name) overrides detection from the EXR envmap
 attribute or the aspect ratio; `rotation` turns it about +Y (degrees, counter-clockwise seen from
-above); `flip_vertical` reads a file stored bottom row first (pbrt-v2's grace_latlong.exr). Raises ibl.Error naming the file for unreadable or truncated files, zero-sized images,
+above); `flip_vertical` reads a file stored bottom row first (pbrt-v2's grace_latlong.exr);
+`intensity` scales the radiance. Raises ibl.Error naming the file for unreadable or truncated files, zero-sized images,
 NaN or infinite pixels, a layout the size cannot hold, or a probe black everywhere. Negative
 pixels are set to zero with a warning.)doc")
         .def_static(

@@ -99,3 +99,14 @@ def test_real_probe_loads_with_statistics(blender_probe):
     assert 0 < stats.brightest_share <= 1
     assert math.isclose(math.hypot(*stats.brightest_direction), 1.0, rel_tol=1e-9)
     assert stats.total_power == pytest.approx(probe.total_power())
+
+
+@pytest.mark.filterwarnings("ignore:.*negative pixel values:ibl.IblWarning")
+def test_intensity_scales_a_probe_file(blender_probe):
+    path = blender_probe("sunset")
+    plain, doubled = ibl.Probe.load(path), ibl.Probe.load(path, intensity=2.0)
+    np.testing.assert_allclose(doubled.radiance, 2.0 * plain.radiance, rtol=1e-6)
+    assert doubled.total_power() == pytest.approx(tuple(2 * c for c in plain.total_power()), rel=1e-6)
+    for bad in (0.0, -1.0, math.nan):
+        with pytest.raises(ibl.Error, match="sunset.exr: probe intensity must be a positive number"):
+            ibl.Probe.load(path, intensity=bad)

@@ -297,6 +297,18 @@ def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
     assert read(exr).shape == (36, 64, 3)
 
 
+def test_probe_intensity_scales_the_linear_render(run_cli, tmp_path):
+    # Light is linear: the probe twice as bright makes every pixel of the HDR image twice as bright,
+    # for the built-in sky as for a file.
+    plain, doubled = tmp_path / "plain.exr", tmp_path / "doubled.exr"
+    common = ["--size", "64x36", "--shadow-map", "256"]
+    assert run_cli("render", *common, "--exr", plain).returncode == 0
+    assert run_cli("render", *common, "--intensity", "2", "--exr", doubled).returncode == 0
+    np.testing.assert_allclose(read(doubled), 2 * read(plain), rtol=1e-4, atol=1e-6)
+    assert_user_error(run_cli("render", *common, "--intensity", "0", "--exr", doubled),
+                      "probe_options.intensity must be a positive number")
+
+
 def test_render_with_reflections_from_the_command_line_and_a_job_file(run_cli, tmp_path):
     # The flag and the job's render.reflections reach the renderer: the same picture either way,
     # and not the one without reflections (the demo's tiles and stone have highlights).

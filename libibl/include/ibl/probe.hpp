@@ -21,6 +21,9 @@ struct ProbeLoadOptions {
     /// The file stores its bottom row first (OpenGL read-backs, pbrt-v2's grace_latlong.exr):
     /// flip it so row 0 is the top, as every layout here expects.
     bool flip_vertical = false;
+    /// Scales the radiance: a probe photographed at another exposure than the scene, or one whose
+    /// units are not the scene's. Positive and finite.
+    double intensity = 1.0;
 };
 
 /// A light probe: linear RGB radiance over the sphere of directions, its layout, and where it
@@ -81,6 +84,10 @@ public:
     /// Radiance-weighted sums over the sphere: sum of L * dω (RGB), i.e. the irradiance a
     /// surface would get if every direction met it head on. Multiply by 1/(4π) for mean radiance.
     glm::dvec3 total_power() const noexcept;
+
+    /// The same probe with its radiance times `intensity` (ProbeLoadOptions::intensity). Throws
+    /// ibl::Error naming the probe unless it is positive and finite.
+    Probe scaled(double intensity) const;
 
 private:
     Probe(Image radiance, ProbeLayout layout, double rotation_degrees, double convention_degrees,

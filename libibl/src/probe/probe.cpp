@@ -81,15 +81,26 @@ Probe::Probe(Image radiance, ProbeLayout layout, double rotation_degrees, double
 }
 
 Probe Probe::load(const std::filesystem::path& path, const ProbeLoadOptions& options) {
-    ImageFile file = read_image(path);
     const std::string name = path.string();
+    ImageFile file = read_image(path);
     if (options.flip_vertical) flip_rows(file.image);
     const int w = file.image.width(), h = file.image.height();
     const ProbeLayout layout = options.layout ? *options.layout : detect_layout(w, h, file.texture_format, name);
     // OpenEXR's lat-long envmaps put +Z at the image centre (ImfEnvmap.h), ours -Z.
     const double convention =
         (layout == ProbeLayout::LatLong && file.texture_format == "LatLong Environment") ? 180.0 : 0.0;
-    return Probe(std::move(file.image), layout, options.rotation_degrees, convention, name, path);
+    Probe probe(std::move(file.image), layout, options.rotation_degrees, convention, name, path);
+    return options.intensity == 1.0 ? probe : probe.scaled(options.intensity);
+}
+
+Probe Probe::scaled(double intensity) const {
+    if (!(intensity > 0.0) || !std::isfinite(intensity))
+        throw Error(name_ + ": probe intensity must be a positive number, not " + std::to_string(intensity));
+    Probe out = *this;
+    float* v = out.radiance_.data();
+    for (std::size_t i = 0; i < out.radiance_.pixel_count() * std::size_t(out.radiance_.channels()); ++i)
+        v[i] = float(v[i] * intensity);
+    return out;
 }
 
 void Probe::set_rotation_degrees(double degrees) {

@@ -132,6 +132,8 @@ void validate(const RenderJob& job) {
     } catch (const Error& e) {
         throw Error(std::string("tone: ") + e.what());
     }
+    if (!(job.probe_options.intensity > 0.0) || !std::isfinite(job.probe_options.intensity))
+        throw Error("probe_options.intensity must be a positive number, not " + std::to_string(job.probe_options.intensity));
     if (!job.probe.empty() && !std::filesystem::exists(job.probe)) throw Error(job.probe.string() + ": no such file");
     if (!job.model.empty() && !std::filesystem::exists(job.model)) throw Error(job.model.string() + ": no such file");
     check_output(job.image, render_display_extensions, "the display image");
@@ -145,7 +147,7 @@ Scene job_scene(const RenderJob& job) {
 
 Probe job_probe(const RenderJob& job) {
     if (!job.probe.empty()) return Probe::load(job.probe, job.probe_options);
-    Probe sky = make_sky_probe(job.sky);
+    Probe sky = make_sky_probe(job.sky).scaled(job.probe_options.intensity);
     sky.set_rotation_degrees(job.probe_options.rotation_degrees);
     return sky;
 }

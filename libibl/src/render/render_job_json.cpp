@@ -41,10 +41,11 @@ void read_model_options(const JsonField& f, SceneLoadOptions& o) {
 }
 
 void read_probe_options(const JsonField& f, ProbeLoadOptions& o) {
-    only(f, {"layout", "rotation_degrees", "flip_vertical"});
+    only(f, {"layout", "rotation_degrees", "flip_vertical", "intensity"});
     if (f.has("layout")) o.layout = naming(f["layout"], [&] { return parse_layout(f["layout"].string()); });
     if (f.has("rotation_degrees")) o.rotation_degrees = f["rotation_degrees"].number();
     if (f.has("flip_vertical")) o.flip_vertical = f["flip_vertical"].boolean();
+    if (f.has("intensity")) o.intensity = f["intensity"].positive();
 }
 
 void read_sky(const JsonField& f, SkyOptions& o) {

@@ -79,6 +79,7 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
         job.probe_options.layout = ibl.parse_layout(args.layout)
     job.probe_options.rotation_degrees = args.rotation
     job.probe_options.flip_vertical = args.flip_vertical
+    job.probe_options.intensity = args.intensity
     job.lights.method = ibl.parse_method(args.method)
     job.lights.count = args.lights
     job.lights.separation_degrees = args.separation
@@ -165,6 +166,8 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     probe.add_argument("--rotation", type=float, default=0.0, metavar="DEG",
                        help="turn the probe about +Y, counter-clockwise seen from above (degrees)")
     probe.add_argument("--flip-vertical", action="store_true", help="the probe file stores its bottom row first")
+    probe.add_argument("--intensity", type=float, default=1.0, metavar="K",
+                       help="scale the probe's radiance by K (default 1)")
     probe.add_argument("--method", choices=METHOD_NAMES, default="median-cut",
                        help="how lights are found (default median-cut)")
     probe.add_argument("--lights", type=int, default=0, metavar="N",
