@@ -13,12 +13,13 @@ import ibl
 def main(model_path: str, probe_path: str, out_path: str) -> None:
     scene = ibl.load_scene(model_path)
     probe = ibl.Probe.load(probe_path)
-    lights = ibl.extract_lights(probe, method="median-cut", count=64)
+    lights = ibl.extract_lights(probe)  # median cut, 256 lights
     rig = ibl.place_lights(lights, scene.bounds(), placement="directional")
     camera = scene.cameras[0] if scene.cameras else ibl.Camera.framing(scene.bounds())
 
     with ibl.HeadlessGLContext.create() as context:
-        renderer = ibl.Renderer(ibl.RenderOptions(width=640, height=360, shadowed_lights=16), context=context)
+        # The defaults shade the lights in 32 groups, every one shadowed.
+        renderer = ibl.Renderer(ibl.RenderOptions(width=640, height=360), context=context)
         renderer.set_scene(scene)
         renderer.set_lights(rig)
         hdr = renderer.render(camera)
