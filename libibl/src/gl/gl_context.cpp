@@ -11,7 +11,7 @@
 namespace ibl {
 namespace {
 
-// The renderer keeps lights in shader storage buffers, which need OpenGL 4.3.
+// The GPU tone mapper runs compute shaders on storage buffers, which need OpenGL 4.3.
 constexpr EGLint required_major = 4, required_minor = 3;
 
 std::string egl_error_name(EGLint code) {

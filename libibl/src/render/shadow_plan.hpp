@@ -9,7 +9,7 @@
 namespace ibl::detail {
 
 /// One layer of the shadow-map array: a view from a light group that sees all of the scene's
-/// bounds. Matches blinn_phong_lights.glsl's ShadowView (std430).
+/// bounds. Matches blinn_phong_lights.glsl's ShadowView (std140).
 struct ShadowView {
     glm::mat4 world_to_clip;
     /// World size of one texel: texel.x + texel.y * distance to the light.

@@ -34,7 +34,7 @@ Window open_window(int width, int height, const char* title) {
     if (width < 1 || height < 1)
         throw Error("viewer window size " + std::to_string(width) + "x" + std::to_string(height) + " must be positive");
     glfwDefaultWindowHints();
-    // The renderer needs 4.3 (shader storage buffers); Mesa gives core profiles only.
+    // The GPU tone mapper needs 4.3 (compute shaders); Mesa gives core profiles only.
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
