@@ -152,3 +152,23 @@ def test_a_thousand_lights_take_no_more_shadow_maps_than_the_default(gl, tmp_pat
     assert report.light_groups <= ibl.RenderOptions().light_groups
     assert report.shadow_maps == report.light_groups
     assert report.shadowed_lights == 1024
+
+
+def test_lamps_inside_the_scene_share_the_groups_too(gl, tmp_path):
+    # Point lights inside the bounds stand alone while groups are left for them; a room full of
+    # them still takes no more groups, or shadow maps, than asked for.
+    scene = sphere_on_ground()
+    rng = np.random.default_rng(7)
+    rig = ibl.LightRig()
+    lamps = []
+    for position in rng.uniform((-4, 2.5, -4), (4, 3.5, 4), (300, 3)):
+        lamp = ibl.PlacedLight()
+        lamp.directional, lamp.position, lamp.intensity = False, position.tolist(), (0.05, 0.05, 0.05)
+        lamps.append(lamp)
+    rig.lights = lamps
+    # 31 lamps alone and one cluster of the rest, each a cube of six maps: 192 do not fit 1 GiB at 2048².
+    with pytest.warns(ibl.IblWarning, match="shadow maps reduced to 1024x1024"):
+        value, report = render(gl, scene, rig, tmp_path, "sphere_300_lamps")
+    assert report.light_groups == ibl.RenderOptions().light_groups
+    assert report.shadowed_lights == 300
+    assert value.max() > 0  # lit

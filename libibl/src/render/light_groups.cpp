@@ -159,29 +159,33 @@ std::vector<LightGroup> group_lights(const LightRig& rig, const Bounds& bounds, 
     std::size_t budget = std::size_t(max_groups);
     for (std::size_t i : order) {
         const bool inside = !rig.lights[i].directional && seen[i].distance < radius * 1.05;
-        // Alone while it carries a group's share of what is left, keeping at least one group
-        // for the rest.
-        const bool strong = budget > 1 && seen[i].weight > 0.0 && seen[i].weight >= remaining / double(budget);
-        if (inside || strong) {
+        // Alone while it carries a group's share of what is left; always at least one group is
+        // kept for the rest (where point lights inside the bounds beyond the budget go too).
+        const bool strong = seen[i].weight > 0.0 && seen[i].weight >= remaining / double(budget);
+        if (budget > 1 && (inside || strong)) {
             groups.push_back(make_group(rig, seen, {i}, centre));
             remaining -= seen[i].weight;
-            budget = budget > 1 ? budget - 1 : 1;
+            --budget;
         } else {
             rest.push_back(i);
         }
     }
-    // Sky and ground are clustered apart: a cluster across the horizon would light the ground
-    // from below it and the horizon is where most probes change the most. The groups are shared
-    // by their strength.
+    // Sky and ground are clustered apart, while there are two groups to share by strength: a
+    // cluster across the horizon would light the ground from below it, and the horizon is where
+    // most probes change the most.
     std::vector<std::size_t> sky, below;
     double sky_weight = 0.0, below_weight = 0.0;
     for (std::size_t i : rest) {
         (seen[i].direction.y >= 0.0 ? sky : below).push_back(i);
         (seen[i].direction.y >= 0.0 ? sky_weight : below_weight) += seen[i].weight;
     }
+    if (budget == 1) {
+        sky.insert(sky.end(), below.begin(), below.end());
+        below.clear();
+    }
     std::size_t sky_groups = budget;
     if (sky.empty()) sky_groups = 0;
-    else if (!below.empty() && budget > 1) {
+    else if (!below.empty()) {
         const double share = sky_weight + below_weight > 0.0 ? sky_weight / (sky_weight + below_weight) : 0.5;
         sky_groups = std::clamp<std::size_t>(std::size_t(std::lround(share * double(budget))), 1, budget - 1);
     }

@@ -40,8 +40,8 @@ struct LightGroup {
 /// Groups the rig's lights into at most `max_groups` groups (0: every light its own group, the
 /// first paper's shading). With more lights than groups, a light that gives at least a group's
 /// share of the total irradiance stands alone, point lights inside the bounds' sphere stand alone
-/// (their direction changes across the scene), and the rest are clustered by direction, above and
-/// below the horizon apart, with
+/// (their direction changes across the scene) while groups are left for them, and the rest are
+/// clustered by direction, above and below the horizon apart, with
 /// spherical k-means weighted by strength (Lloyd's iteration, seeded deterministically with the
 /// strongest light and then the light farthest, by weight, from every seed). Deterministic.
 std::vector<LightGroup> group_lights(const LightRig& rig, const Bounds& bounds, int max_groups);

@@ -204,6 +204,9 @@ void Renderer::Impl::update_lights() {
         plan = detail::plan_shadows(groups, *bounds, count, size);
     }
 
+    if (groups.size() > std::size_t(max_light_groups))  // group_lights keeps to group_limit; the shader's array is this big
+        throw Error("Renderer: " + std::to_string(groups.size()) + " light groups, more than the " +
+                    std::to_string(max_light_groups) + " the shader holds");
     std::vector<GpuLight> gpu_lights(max_light_groups);
     for (std::size_t i = 0; i < groups.size(); ++i) {
         const detail::LightGroup& g = groups[i];
