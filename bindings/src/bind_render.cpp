@@ -164,8 +164,9 @@ probe_options) are changed in place: job.render.width = 640.)doc")
                        "Draw the probe behind the model; None: on for the built-in sky, off for a probe file.")
         .def_readwrite("view", &ibl::RenderJob::view, "A Camera to render from, or None.")
         .def_readwrite("camera", &ibl::RenderJob::camera,
-                       "Without `view`: one of the model's cameras by name, or \"px,py,pz:tx,ty,tz[:fov]\"; empty: the "
-                       "model's first camera, else a three-quarter view.")
+                       "Without `view`: one of the model's cameras by name, or "
+                       "\"px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]\"; empty: the model's first camera, else a "
+                       "three-quarter view.")
         .def_readwrite("tone", &ibl::RenderJob::tone, "ToneMapOptions of the display image (default aces, auto-exposed).")
         .def_property("image", optional_path(&ibl::RenderJob::image), set_optional_path(&ibl::RenderJob::image),
                       "Display image to write (.png, .jpg, .tif), or None.")

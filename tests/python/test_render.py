@@ -391,7 +391,7 @@ def test_render_bad_input_exits_2_with_clear_messages(run_cli, tmp_path):
     assert_user_error(run_cli("render", "--size", "100000x10", "--out", out), "--size 100000x10")
     assert_user_error(run_cli("render", "--size", "big", "--out", out), "WIDTHxHEIGHT")
     assert_user_error(run_cli("render", "--camera", "1,2:3", "--out", out),
-                      "px,py,pz:tx,ty,tz[:fov]", "overview, courtyard")
+                      "px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]", "overview, courtyard")
     assert_user_error(run_cli("render", "--lights", "49", "--out", out), "lights: median-cut", "49", "32 or 64")
     assert_user_error(run_cli("render", "--out", tmp_path / "x.exr"), "display image")
     assert_user_error(run_cli("render", "--out", tmp_path / "no" / "x.png"), "does not exist")

@@ -45,9 +45,9 @@ struct RenderJob {
     /// a probe file (the model is usually not in the place the probe was taken).
     std::optional<bool> background;
     /// The view: `view` if set; else `camera`, one of the model's cameras by name or a view
-    /// written "px,py,pz:tx,ty,tz[:fov]" (position, target, vertical field of view in degrees,
-    /// default 45); else the model's first camera, else a three-quarter view of its bounds
-    /// (default_camera).
+    /// written "px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]" (position, target, vertical field of view in
+    /// degrees, default 45, up, default +Y); else the model's first camera, else a three-quarter
+    /// view of its bounds (default_camera).
     std::optional<Camera> view;
     std::string camera;
     /// The display image's operator. The renderer's units are absolute (the built-in sky puts a

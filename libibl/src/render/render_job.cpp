@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "core/file_extension.hpp"
@@ -51,14 +52,14 @@ void check_output(const std::filesystem::path& path, const char* const (&extensi
         throw Error(path.string() + ": the folder " + folder.string() + " does not exist");
 }
 
-/// "px,py,pz:tx,ty,tz[:fov]", or empty when `text` is not written that way.
+/// "px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]", or empty when `text` is not written that way.
 std::optional<Camera> parse_view(const std::string& text) {
     std::vector<std::string> parts;
     std::size_t start = 0;
     for (std::size_t colon; (colon = text.find(':', start)) != std::string::npos; start = colon + 1)
         parts.push_back(text.substr(start, colon - start));
     parts.push_back(text.substr(start));
-    if (parts.size() != 2 && parts.size() != 3) return std::nullopt;
+    if (parts.size() < 2 || parts.size() > 4) return std::nullopt;
     const auto numbers = [](const std::string& part, std::size_t count) -> std::optional<std::vector<double>> {
         std::vector<double> values;
         std::size_t begin = 0;
@@ -75,13 +76,15 @@ std::optional<Camera> parse_view(const std::string& text) {
         return values;
     };
     const auto position = numbers(parts[0], 3), target = numbers(parts[1], 3);
-    const auto fov = parts.size() == 3 ? numbers(parts[2], 1) : std::optional<std::vector<double>>{{45.0}};
-    if (!position || !target || !fov || !((*fov)[0] > 0.0 && (*fov)[0] < 180.0)) return std::nullopt;
+    const auto fov = parts.size() >= 3 ? numbers(parts[2], 1) : std::optional<std::vector<double>>{{45.0}};
+    const auto up = parts.size() == 4 ? numbers(parts[3], 3) : std::optional<std::vector<double>>{{0.0, 1.0, 0.0}};
+    if (!position || !target || !fov || !up || !((*fov)[0] > 0.0 && (*fov)[0] < 180.0)) return std::nullopt;
     Camera camera;
     camera.name = "command line";
     camera.position = {(*position)[0], (*position)[1], (*position)[2]};
     camera.target = {(*target)[0], (*target)[1], (*target)[2]};
     camera.vertical_fov_degrees = (*fov)[0];
+    camera.up = {(*up)[0], (*up)[1], (*up)[2]};
     return camera;
 }
 
@@ -159,13 +162,16 @@ Camera job_camera(const RenderJob& job, const Scene& scene) {
         if (camera.name == job.camera) return camera;
     if (std::optional<Camera> view = parse_view(job.camera)) {
         if (view->position == view->target) throw Error("camera " + job.camera + ": the position and the target coincide");
+        const glm::dvec3 forward = view->target - view->position;
+        if (glm::length(glm::cross(forward, view->up)) <= 1e-9 * glm::length(forward) * glm::length(view->up))
+            throw Error("camera " + job.camera + ": the up vector is zero or along the view direction");
         return *view;
     }
     std::string names;
     for (const Camera& camera : scene.cameras) names += (names.empty() ? "" : ", ") + camera.name;
     throw Error("camera " + job.camera +
-                ": expected a camera name or \"px,py,pz:tx,ty,tz[:fov]\" (position, target, vertical field of "
-                "view in degrees, 0 to 180; default 45); " +
+                ": expected a camera name or \"px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]\" (position, target, vertical "
+                "field of view in degrees, 0 to 180, default 45; up, default 0,1,0); " +
                 (names.empty() ? "the model has no cameras" : "the model has cameras: " + names));
 }
 

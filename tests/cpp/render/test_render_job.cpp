@@ -213,10 +213,17 @@ TEST(RenderJob, CameraByNameByViewOrByDefault) {
     EXPECT_EQ(view.position, glm::dvec3(1, 2, 3));
     EXPECT_EQ(view.target, glm::dvec3(0, 0, 0));
     EXPECT_EQ(view.vertical_fov_degrees, 30.0);
+    EXPECT_EQ(view.up, glm::dvec3(0, 1, 0));
+    job.camera = "0,9,0:0,0,0:40:0,0,-1";  // straight down, screen up towards -Z
+    EXPECT_EQ(ibl::job_camera(job, scene).up, glm::dvec3(0, 0, -1));
+    job.camera = "0,9,0:0,0,0:40:0,2,0";
+    EXPECT_NE(error_of([&] { ibl::job_camera(job, scene); }).find("the up vector is zero or along the view direction"),
+              std::string::npos);
 
     job.camera = "1,2:3";
     const std::string error = error_of([&] { ibl::job_camera(job, scene); });
-    EXPECT_NE(error.find("camera 1,2:3: expected a camera name or \"px,py,pz:tx,ty,tz[:fov]\""), std::string::npos);
+    EXPECT_NE(error.find("camera 1,2:3: expected a camera name or \"px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]\""),
+              std::string::npos);
     EXPECT_NE(error.find("the model has cameras: front"), std::string::npos);
     job.camera = "1,1,1:1,1,1";
     EXPECT_EQ(error_of([&] { ibl::job_camera(job, scene); }), "camera 1,1,1:1,1,1: the position and the target coincide");

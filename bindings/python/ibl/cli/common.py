@@ -16,7 +16,7 @@ LAYOUT_NAMES = [ibl.layout_name(layout) for layout in ibl.all_layouts()]
 METHOD_NAMES = [ibl.method_name(method) for method in ibl.LightMethod.__members__.values()]
 TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
 DISPLAY_EXTENSIONS = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
-CAMERA_FORM = '"px,py,pz:tx,ty,tz[:fov]"'
+CAMERA_FORM = '"px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]"'
 
 
 def stage(message: str) -> None:
