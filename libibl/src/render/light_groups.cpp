@@ -6,10 +6,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "ibl/color.hpp"
+
 namespace ibl::detail {
 namespace {
-
-double luminance(const glm::dvec3& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 /// A light as seen from the scene's centre: where it is and what irradiance it gives there.
 struct Seen {
@@ -18,6 +18,11 @@ struct Seen {
     double distance;        ///< 0 for a directional light.
     double weight;          ///< Luminance of `irradiance`.
 };
+
+/// What a light counts for in the means of its group and in the clustering: its strength, or a
+/// share too small to matter where it has no luminance (a pure blue), so such lights still count
+/// evenly among themselves.
+double weight_of(const Seen& s) { return std::max(s.weight, 1e-30); }
 
 Seen seen_from(const PlacedLight& light, const glm::dvec3& centre) {
     if (light.directional) {
@@ -47,8 +52,7 @@ LightGroup make_group(const LightRig& rig, const std::vector<Seen>& seen, std::v
     double weight = 0.0, distance = 0.0;
     bool directional = true;
     for (std::size_t i : members) {
-        // Weighted by strength, or evenly among lights of no luminance (a set of pure blues).
-        const double w = seen[i].weight > 0.0 ? seen[i].weight : 1e-30;
+        const double w = weight_of(seen[i]);
         sum_direction += w * seen[i].direction;
         e_sum += seen[i].irradiance;
         weight += w;
@@ -63,7 +67,7 @@ LightGroup make_group(const LightRig& rig, const std::vector<Seen>& seen, std::v
         const double c = std::clamp(glm::dot(seen[i].direction, l), -1.0, 1.0);
         e_diffuse += seen[i].irradiance * std::max(c, 0.0);
         const double angle = std::acos(c);
-        variance += (seen[i].weight > 0.0 ? seen[i].weight : 1e-30) * angle * angle;
+        variance += weight_of(seen[i]) * angle * angle;
         radius = std::max(radius, angle);
     }
     g.directional = directional;
@@ -90,20 +94,19 @@ LightGroup make_group(const LightRig& rig, const std::vector<Seen>& seen, std::v
 /// Spherical k-means of `lights` (indices into `seen`) into at most k clusters.
 std::vector<std::vector<std::size_t>> cluster_by_direction(const std::vector<Seen>& seen,
                                                            const std::vector<std::size_t>& lights, std::size_t k) {
-    const auto weight = [&](std::size_t i) { return std::max(seen[i].weight, 1e-30); };
     // Seeds: the strongest light, then each time the light whose weighted distance to its nearest
     // seed is largest (k-means++'s choice without its randomness).
     std::vector<glm::dvec3> centres;
     std::vector<double> nearest(lights.size(), 2.0);  // 1 - cos to the nearest seed
     std::size_t next = *std::max_element(lights.begin(), lights.end(), [&](std::size_t a, std::size_t b) {
-        return weight(a) < weight(b);
+        return weight_of(seen[a]) < weight_of(seen[b]);
     });
     while (centres.size() < k) {
         centres.push_back(seen[next].direction);
         double best = 0.0;
         for (std::size_t j = 0; j < lights.size(); ++j) {
             nearest[j] = std::min(nearest[j], 1.0 - glm::dot(seen[lights[j]].direction, centres.back()));
-            const double score = weight(lights[j]) * nearest[j];
+            const double score = weight_of(seen[lights[j]]) * nearest[j];
             if (score > best) best = score, next = lights[j];
         }
         if (best <= 0.0) break;  // every light sits on a seed
@@ -124,7 +127,8 @@ std::vector<std::vector<std::size_t>> cluster_by_direction(const std::vector<See
         }
         if (!changed && iteration > 0) break;
         std::vector<glm::dvec3> sums(centres.size(), glm::dvec3(0.0));
-        for (std::size_t j = 0; j < lights.size(); ++j) sums[assignment[j]] += weight(lights[j]) * seen[lights[j]].direction;
+        for (std::size_t j = 0; j < lights.size(); ++j)
+            sums[assignment[j]] += weight_of(seen[lights[j]]) * seen[lights[j]].direction;
         for (std::size_t c = 0; c < centres.size(); ++c)
             if (glm::length(sums[c]) > 0.0) centres[c] = glm::normalize(sums[c]);
     }
