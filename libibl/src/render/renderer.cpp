@@ -170,8 +170,11 @@ struct Renderer::Impl {
     /// fragment shader that includes material.glsl), their material's uniforms and textures set per
     /// mesh.
     void draw_meshes(const detail::GLProgram& program, const glm::mat4& world_to_clip, const std::vector<std::size_t>& which) const;
-    /// Binds what blinn_phong_lights.glsl reads: light groups, shadow views and maps.
+    /// Binds what blinn_phong_lights.glsl reads: light groups, shadow views and maps (the depth
+    /// sampler on its unit stays bound until render() ends).
     void bind_lights(const detail::GLProgram& program) const;
+    /// Sets what ambient.glsl reads: the rig's residual ambient.
+    void set_ambient(const detail::GLProgram& program) const;
     void draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const;
     void draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const;
     void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
@@ -328,6 +331,12 @@ void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
     glBindSampler(GLuint(unit_shadow_depths), depth_sampler.id());
 }
 
+void Renderer::Impl::set_ambient(const detail::GLProgram& p) const {
+    std::array<glm::vec3, 9> sh;
+    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
+    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+}
+
 void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const {
     if (transparent.empty()) return;
     // Back to front by their centres, blended over what is behind; they test the opaque depth but
@@ -340,9 +349,7 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     const detail::GLProgram& p = transparent_shading;
     glUseProgram(p.id());
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(eye));
-    std::array<glm::vec3, 9> sh;
-    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
-    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+    set_ambient(p);
     bind_lights(p);
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
@@ -351,7 +358,6 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     draw_meshes(p, world_to_clip, order);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
-    glBindSampler(GLuint(unit_shadow_depths), 0);
 }
 
 void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -370,7 +376,6 @@ void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_
     glBindVertexArray(empty_vertex_array.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glEnable(GL_DEPTH_TEST);
-    glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling
 }
 
 void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -526,9 +531,7 @@ Image Renderer::render(const Camera& camera) {
     glDepthMask(GL_FALSE);
     const detail::GLProgram& p = r.shading;
     glUseProgram(p.id());
-    std::array<glm::vec3, 9> sh;
-    for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(r.rig.ambient.coefficients[k]);
-    glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+    r.set_ambient(p);
     glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
     bind_texture(unit_scene_depth, GL_TEXTURE_2D, r.buffers->depth());
     glUniform1i(p.uniform("diffuse_light"), unit_diffuse_light);
@@ -545,6 +548,7 @@ Image Renderer::render(const Camera& camera) {
     glDepthFunc(GL_LESS);
     if (o.background) r.draw_background(camera, world_to_clip);
     r.draw_transparent(camera, world_to_clip);
+    glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling
     return r.target->read();
 }
 
