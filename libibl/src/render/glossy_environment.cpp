@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/parallel_for.hpp"
+#include "ibl/probe_mapping.hpp"
 
 namespace ibl::detail {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 using std::numbers::pi;
 
 constexpr int base_width = 1024, smallest_width = 8;
-
-/// The direction at the centre of texel (x, y) of a width x width/2 lat-long image.
-glm::dvec3 texel_direction(int x, int y, int width) {
-    const double theta = pi * (y + 0.5) / (width / 2), phi = 2.0 * pi * ((x + 0.5) / width - 0.5);
-    return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
-}
 
 /// Half the size: each texel the mean of the 2x2 above it.
 Image halved(const Image& image) {
@@ -33,44 +28,38 @@ Image halved(const Image& image) {
     return out;
 }
 
-/// `source` (of the same size, its texels half the spread) averaged under the lobe exp(-e (1 - r·l)) of spread σ, e = 1/σ²
-/// (the von Mises-Fisher distribution; ≈ exp(-θ²/2σ²), the Phong lobe (r·l)^e near its peak),
-/// around each texel of a level `width` wide. Only texels within 3σ of r contribute (the lobe is
-/// below 1.2% there): rows within 3σ in θ, and in each row the columns within 3σ / sin θ in φ.
-Image filter_level(const Image& source, int width, double sigma) {
-    const int height = width / 2, source_width = source.width(), source_height = source.height();
+/// `source` averaged around each of its texels' directions r under the lobe exp(-e (1 - r·l)),
+/// e = 1/σ² (the von Mises-Fisher distribution; ≈ exp(-θ²/2σ²), the Phong lobe (r·l)^e near its
+/// peak), each texel weighted by its solid angle. Only texels within 3σ of r contribute (the lobe
+/// is below 1.2% there): the rows within 3σ in θ (a lat-long image's rows are equal steps of θ),
+/// and in each row the columns within 3σ / sin θ in φ.
+Image filter_level(const Image& source, double sigma) {
+    const int width = source.width(), height = source.height();
+    const ProbeMapping mapping(ProbeLayout::LatLong, width, height);
+    std::vector<glm::dvec3> directions;
+    directions.reserve(std::size_t(width) * std::size_t(height));
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) directions.push_back(*mapping.direction({x + 0.5, y + 0.5}));
+    const std::vector<double> solid_angles = mapping.solid_angles();
     const double exponent = 1.0 / (sigma * sigma), reach = 3.0 * sigma;
-    // The source's texel directions, d = (sin θ sin φ, cos θ, -sin θ cos φ), by row and column.
-    const auto rows = std::size_t(source_height), columns = std::size_t(source_width);
-    std::vector<double> sin_theta(rows), cos_theta(rows), sin_phi(columns), cos_phi(columns);
-    for (int y = 0; y < source_height; ++y) {
-        sin_theta[std::size_t(y)] = std::sin(pi * (y + 0.5) / source_height);
-        cos_theta[std::size_t(y)] = std::cos(pi * (y + 0.5) / source_height);
-    }
-    for (int x = 0; x < source_width; ++x) {
-        sin_phi[std::size_t(x)] = std::sin(2.0 * pi * ((x + 0.5) / source_width - 0.5));
-        cos_phi[std::size_t(x)] = std::cos(2.0 * pi * ((x + 0.5) / source_width - 0.5));
-    }
+    const int row_reach = int(std::ceil(reach / pi * height));
     Image out(width, height, 3);
     parallel_for(height, [&](std::int64_t begin, std::int64_t end) {
         for (int y = int(begin); y < int(end); ++y) {
-            const double theta = pi * (y + 0.5) / height;
-            const int row_lo = std::max(0, int(std::floor((theta - reach) / pi * source_height))),
-                      row_hi = std::min(source_height - 1, int(std::ceil((theta + reach) / pi * source_height)));
+            const int row_lo = std::max(0, y - row_reach), row_hi = std::min(height - 1, y + row_reach);
             for (int x = 0; x < width; ++x) {
-                const glm::dvec3 r = texel_direction(x, y, width);
-                const int centre = int((x + 0.5) / width * source_width);
+                const glm::dvec3& r = directions[std::size_t(y) * std::size_t(width) + std::size_t(x)];
                 double sum[3] = {0, 0, 0}, weights = 0;
                 for (int sy = row_lo; sy <= row_hi; ++sy) {
-                    const double st = sin_theta[std::size_t(sy)], ct = cos_theta[std::size_t(sy)];
+                    const std::size_t row = std::size_t(sy) * std::size_t(width);
+                    const double sin_theta = std::sqrt(std::max(0.0, 1.0 - directions[row].y * directions[row].y));
                     // Columns within reach of r's φ; the whole row near the poles.
-                    const double span = st > reach / pi ? reach / st / (2.0 * pi) * source_width : source_width;
-                    const int half = std::min(source_width / 2, int(std::ceil(span)));
-                    for (int k = -half; k < (half == source_width / 2 ? half : half + 1); ++k) {
-                        const int sx = ((centre + k) % source_width + source_width) % source_width;
-                        const double c = r.x * st * sin_phi[std::size_t(sx)] + r.y * ct - r.z * st * cos_phi[std::size_t(sx)];
-                        const double w = std::exp(exponent * (c - 1.0)) * st;  // lobe times solid angle
-                        const float* p = source.pixel(sx, sy);
+                    const double span = sin_theta > reach / pi ? reach / sin_theta / (2.0 * pi) * width : width;
+                    const int half = std::min(width / 2, int(std::ceil(span)));
+                    for (int k = -half; k < (half == width / 2 ? half : half + 1); ++k) {
+                        const std::size_t i = row + std::size_t(((x + k) % width + width) % width);
+                        const double w = std::exp(exponent * (glm::dot(r, directions[i]) - 1.0)) * solid_angles[i];
+                        const float* p = source.data() + i * 3;
                         for (int ch = 0; ch < 3; ++ch) sum[ch] += w * p[ch];
                         weights += w;
                     }
@@ -91,7 +80,7 @@ std::vector<Image> glossy_levels(const Probe& probe) {
     double previous = 0.0;  // level 0 is unfiltered
     for (int width = base_width / 2; width >= smallest_width; width /= 2) {
         const double sigma = 4.0 * pi / width;
-        levels.push_back(filter_level(halved(levels.back()), width, std::sqrt(sigma * sigma - previous * previous)));
+        levels.push_back(filter_level(halved(levels.back()), std::sqrt(sigma * sigma - previous * previous)));
         previous = sigma;
     }
     return levels;
