@@ -36,6 +36,14 @@ def _require(path: pathlib.Path) -> pathlib.Path:
     return path
 
 
+@pytest.fixture(scope="module")
+def gl():
+    """One headless context for a test module (llvmpipe here); the tests need one, so none fails."""
+    context = ibl.HeadlessGLContext.create()
+    yield context
+    context.close()
+
+
 @pytest.fixture(scope="session")
 def data_dir() -> pathlib.Path:
     """$IBL_DATA_DIR, or ../shared/data beside the checkout ($IBL_SOURCE_DIR)."""

@@ -5,18 +5,10 @@ tmp_path; a person can look at them there."""
 import math
 
 import numpy as np
-import pytest
 
 import ibl
 
 SIZE = 96
-
-
-@pytest.fixture(scope="module")
-def gl():
-    context = ibl.HeadlessGLContext.create()
-    yield context
-    context.close()
 
 
 def square(z, half, material) -> ibl.Mesh:

@@ -14,13 +14,6 @@ from test_shadows import uv_sphere
 SIZE, FOV, DISTANCE = 160, 25.0, 6.0
 
 
-@pytest.fixture(scope="module")
-def gl():
-    context = ibl.HeadlessGLContext.create()
-    yield context
-    context.close()
-
-
 def patch_probe(towards, degrees=8.0):
     """Black, with a red patch of radiance 5 within `degrees` of `towards` (DESIGN.md's lat-long)."""
     v, u = np.mgrid[0:256, 0:512]

@@ -20,14 +20,6 @@ import ibl
 CORNELL = "models/cornellbox_obj/CornellBox-Original.obj"
 
 
-@pytest.fixture(scope="module")
-def gl():
-    """One headless context for the module (llvmpipe here); the tests need one, so none fails."""
-    context = ibl.HeadlessGLContext.create()
-    yield context
-    context.close()
-
-
 @pytest.fixture
 def current(gl):
     gl.make_current()

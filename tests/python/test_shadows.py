@@ -16,13 +16,6 @@ FOV = 60.0
 HEIGHT = 5.0 / math.tan(math.radians(FOV / 2))  # the camera above sees the ground to +-5 m
 
 
-@pytest.fixture(scope="module")
-def gl():
-    context = ibl.HeadlessGLContext.create()
-    yield context
-    context.close()
-
-
 def uv_sphere(centre, radius, segments=64, rings=32) -> ibl.Mesh:
     theta = np.linspace(0, math.pi, rings + 1)
     phi = np.linspace(0, 2 * math.pi, segments + 1)
