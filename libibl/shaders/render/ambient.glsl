@@ -3,7 +3,7 @@
 
 uniform vec3 ambient_sh[9];  // LightRig::ambient, spherical_harmonics.hpp's order and basis
 
-#ifndef IBL_PI  // ambient.glsl and blinn_phong_lights.glsl both declare it
+#ifndef IBL_PI  // ambient.glsl, blinn_phong_lights.glsl and latlong.glsl declare it
 #define IBL_PI
 const float pi = 3.14159265358979;
 #endif

@@ -1,7 +1,8 @@
 #version 430 core
 // The probe behind the model: each pixel looks up the radiance arriving along its view ray in a
-// lat-long image (DESIGN.md: u = 0.5 + atan2(d.x, -d.z) / 2π, v = acos(d.y) / π, row 0 at the top,
-// uploaded so that v = 0 is texture row 0).
+// lat-long image.
+
+#include "render/latlong.glsl"
 
 in vec2 ndc;
 out vec4 colour;
@@ -11,12 +12,10 @@ uniform vec3 camera_position;
 uniform mat3 world_to_probe;  // Probe::from_world(): world direction -> the probe's own frame
 uniform sampler2D environment;
 
-const float pi = 3.14159265358979;
-
 void main() {
     vec4 far_point = clip_to_world * vec4(ndc, 1.0, 1.0);
     vec3 d = normalize(world_to_probe * (far_point.xyz / far_point.w - camera_position));
-    vec2 uv = vec2(0.5 + atan(d.x, -d.z) / (2.0 * pi), acos(clamp(d.y, -1.0, 1.0)) / pi);
+    vec2 uv = latlong_uv(d);
     // Level 0 explicitly: atan's jump where u wraps would otherwise pick a tiny mip along a seam.
     colour = vec4(textureLod(environment, uv, 0.0).rgb, 1.0);
 }

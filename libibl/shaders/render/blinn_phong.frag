@@ -5,6 +5,7 @@
 
 #include "render/material.glsl"
 #include "render/ambient.glsl"
+#include "render/latlong.glsl"
 
 out vec4 colour;
 
@@ -24,8 +25,7 @@ uniform sampler2D glossy_environment;
 // reflected ray's (r·l)^(s/4), of spread σ = 2/√s, and level k of the prefiltered probe holds the
 // spread 4π / width_k.
 vec3 glossy_reflection(vec3 r, float s) {
-    vec3 d = normalize(world_to_probe * r);
-    vec2 uv = vec2(0.5 + atan(d.x, -d.z) / (2.0 * pi), acos(clamp(d.y, -1.0, 1.0)) / pi);
+    vec2 uv = latlong_uv(normalize(world_to_probe * r));
     float sigma = 2.0 / sqrt(max(s, 1e-6));
     float level = log2(sigma * float(textureSize(glossy_environment, 0).x) / (4.0 * pi));
     return textureLod(glossy_environment, uv, max(level, 0.0)).rgb;

@@ -37,7 +37,7 @@ uniform int light_count;
 uniform sampler2DArrayShadow shadow_maps;
 uniform sampler2DArray shadow_depths;  // the same maps read as depths, for the blocker search
 
-#ifndef IBL_PI  // ambient.glsl and blinn_phong_lights.glsl both declare it
+#ifndef IBL_PI  // ambient.glsl, blinn_phong_lights.glsl and latlong.glsl declare it
 #define IBL_PI
 const float pi = 3.14159265358979;
 #endif
