@@ -81,8 +81,8 @@ Probe::Probe(Image radiance, ProbeLayout layout, double rotation_degrees, double
 }
 
 Probe Probe::load(const std::filesystem::path& path, const ProbeLoadOptions& options) {
-    const std::string name = path.string();
     ImageFile file = read_image(path);
+    const std::string name = path.string();
     if (options.flip_vertical) flip_rows(file.image);
     const int w = file.image.width(), h = file.image.height();
     const ProbeLayout layout = options.layout ? *options.layout : detect_layout(w, h, file.texture_format, name);
@@ -90,7 +90,8 @@ Probe Probe::load(const std::filesystem::path& path, const ProbeLoadOptions& opt
     const double convention =
         (layout == ProbeLayout::LatLong && file.texture_format == "LatLong Environment") ? 180.0 : 0.0;
     Probe probe(std::move(file.image), layout, options.rotation_degrees, convention, name, path);
-    return options.intensity == 1.0 ? probe : probe.scaled(options.intensity);
+    if (options.intensity != 1.0) return probe.scaled(options.intensity);
+    return probe;  // moved out, where the conditional operator would have copied it
 }
 
 Probe Probe::scaled(double intensity) const {

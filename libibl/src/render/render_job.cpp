@@ -150,7 +150,8 @@ Scene job_scene(const RenderJob& job) {
 
 Probe job_probe(const RenderJob& job) {
     if (!job.probe.empty()) return Probe::load(job.probe, job.probe_options);
-    Probe sky = make_sky_probe(job.sky).scaled(job.probe_options.intensity);
+    Probe sky = make_sky_probe(job.sky);
+    if (job.probe_options.intensity != 1.0) sky = sky.scaled(job.probe_options.intensity);
     sky.set_rotation_degrees(job.probe_options.rotation_degrees);
     return sky;
 }
