@@ -139,10 +139,11 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
 // The light groups' contribution at surface point p with shading normal n, geometric normal ng
 // (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the material pass
 // multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
-// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks), and the diffuse
-// irradiance the groups would give without shadows (what share of the sky p sees).
-void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffuse, out vec3 specular,
-                        out vec3 open_diffuse) {
+// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks; left at zero unless
+// `highlights`), and the diffuse irradiance the groups would give without shadows (what share of
+// the sky p sees).
+void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, bool highlights, out vec3 diffuse,
+                        out vec3 specular, out vec3 open_diffuse) {
     diffuse = specular = open_diffuse = vec3(0.0);
     for (int i = 0; i < light_count; ++i) {
         Light light = lights[i];
@@ -165,7 +166,7 @@ void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, out vec3 diffu
         float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
         if (lit <= 0.0) continue;
         diffuse += light.diffuse.rgb * (falloff * cosine * lit);
-        if (n_dot_l <= 0.0) continue;
+        if (!highlights || n_dot_l <= 0.0) continue;
         // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
         // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not
         // brighter. The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp;

@@ -15,6 +15,7 @@ uniform vec3 camera_position;
 uniform sampler2D scene_depth;       // the G-buffer's, window-space
 uniform sampler2D normal_shininess;  // gbuffer.frag's outputs
 uniform sampler2D geometric_normal;
+uniform bool reflections;  // the highlights come from the probe in the material pass, not from here
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
@@ -28,7 +29,7 @@ void main() {
     vec4 ns = texelFetch(normal_shininess, pixel, 0);
     vec3 n = normalize(ns.xyz), ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
     vec3 diffuse, specular, open_diffuse;
-    blinn_phong_lights(p, n, ng, normalize(camera_position - p), ns.w, diffuse, specular, open_diffuse);
+    blinn_phong_lights(p, n, ng, normalize(camera_position - p), ns.w, !reflections, diffuse, specular, open_diffuse);
     const vec3 y = vec3(0.2126, 0.7152, 0.0722);
     float open = dot(open_diffuse, y);
     diffuse_light = vec4(diffuse, open > 0.0 ? dot(diffuse, y) / open : 1.0);

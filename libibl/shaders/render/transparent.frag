@@ -20,6 +20,6 @@ void main() {
     surface_normals(n, ng);
     vec3 p = vertex.position;
     vec3 diffuse, specular, open_diffuse;
-    blinn_phong_lights(p, n, ng, normalize(camera_position - p), shininess, diffuse, specular, open_diffuse);
+    blinn_phong_lights(p, n, ng, normalize(camera_position - p), shininess, true, diffuse, specular, open_diffuse);
     colour = vec4(emission + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, opacity);
 }

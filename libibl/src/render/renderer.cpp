@@ -365,6 +365,7 @@ void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    glUniform1i(p.uniform("reflections"), options.reflections ? 1 : 0);
     bind_lights(p);
     glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
     bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
