@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include <glm/geometric.hpp>
@@ -18,6 +19,10 @@ struct Seen {
     double distance;        ///< 0 for a directional light.
     double weight;          ///< Luminance of `irradiance`.
 };
+
+/// Strong directional lights closer than this to a stronger one join its group (1°: the sun's
+/// disc is 0.53° across).
+constexpr double coincident_radians = 1.0 * std::numbers::pi / 180.0;
 
 /// What a light counts for in the means of its group and in the clustering: its strength, or a
 /// share too small to matter where it has no luminance (a pure blue), so such lights still count
@@ -159,6 +164,7 @@ std::vector<LightGroup> group_lights(const LightRig& rig, const Bounds& bounds, 
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return seen[a].weight > seen[b].weight; });
     double remaining = 0.0;
     for (const Seen& s : seen) remaining += s.weight;
+    std::vector<std::vector<std::size_t>> alone;
     std::vector<std::size_t> rest;
     std::size_t budget = std::size_t(max_groups);
     for (std::size_t i : order) {
@@ -167,13 +173,24 @@ std::vector<LightGroup> group_lights(const LightRig& rig, const Bounds& bounds, 
         // kept for the rest (where point lights inside the bounds beyond the budget go too).
         const bool strong = seen[i].weight > 0.0 && seen[i].weight >= remaining / double(budget);
         if (budget > 1 && (inside || strong)) {
-            groups.push_back(make_group(rig, seen, {i}, centre));
             remaining -= seen[i].weight;
+            // A probe's sun covers several texels, which a median cut splits into pieces a
+            // fraction of a degree apart: one light, whose shadow is as soft as its spread.
+            const auto same_sun = std::find_if(alone.begin(), alone.end(), [&](const std::vector<std::size_t>& g) {
+                return rig.lights[i].directional && rig.lights[g.front()].directional &&
+                       glm::dot(seen[i].direction, seen[g.front()].direction) >= std::cos(coincident_radians);
+            });
+            if (same_sun != alone.end()) {
+                same_sun->push_back(i);
+                continue;
+            }
+            alone.push_back({i});
             --budget;
         } else {
             rest.push_back(i);
         }
     }
+    for (std::vector<std::size_t>& members : alone) groups.push_back(make_group(rig, seen, std::move(members), centre));
     // Sky and ground are clustered apart, while there are two groups to share by strength: a
     // cluster across the horizon would light the ground from below it, and the horizon is where
     // most probes change the most.

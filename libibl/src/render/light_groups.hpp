@@ -39,7 +39,8 @@ struct LightGroup {
 
 /// Groups the rig's lights into at most `max_groups` groups (0: every light its own group, the
 /// first paper's shading). With more lights than groups, a light that gives at least a group's
-/// share of the total irradiance stands alone, point lights inside the bounds' sphere stand alone
+/// share of the total irradiance stands alone (with any others as strong less than a degree from
+/// it: the pieces of a sun), point lights inside the bounds' sphere stand alone
 /// (their direction changes across the scene) while groups are left for them, and the rest are
 /// clustered by direction, above and below the horizon apart, with
 /// spherical k-means weighted by strength (Lloyd's iteration, seeded deterministically with the
