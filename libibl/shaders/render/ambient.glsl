@@ -1,5 +1,6 @@
-// The rig's residual ambient, added once per fragment by the material pass (blinn_phong.frag):
-// irradiance from nine spherical-harmonic coefficients.
+// The rig's residual ambient, added once per pixel by the lighting pass (lighting.frag), and by
+// the passes that shade a surface themselves (lit_samples.frag for what the G-buffer missed,
+// transparent.frag): irradiance from nine spherical-harmonic coefficients.
 
 uniform vec3 ambient_sh[9];  // LightRig::ambient, spherical_harmonics.hpp's order and basis
 

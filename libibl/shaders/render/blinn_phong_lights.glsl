@@ -10,7 +10,11 @@
 // highlight; diffuse.rgb: Σ E (lᵢ·l), for the diffuse term. shape.x: sin α, shape.y: tan α, for
 // the group's angular radius α (0 for a single light); shape.z: the members' mean squared angle
 // from xyz over 8 (the lobe's widening). shadow.x: first shadow-map layer (-1: unshadowed),
-// shadow.y: layers (1: one view of the whole scene, 6: cube faces +X, -X, +Y, -Y, +Z, -Z).
+// shadow.y: layers (1: one view of the whole scene, 6: cube faces +X, -X, +Y, -Y, +Z, -Z),
+// shadow.z: the shadow filter's taps, shadow.w: the blocker search's gathers (0 for a single
+// light). The counts come with the group, not as constants, because a CPU driver (llvmpipe)
+// runs both sides of every branch for all the pixels it shades together and skips only a loop
+// that none of them still needs: a constant count would be unrolled into code that always runs.
 struct Light {
     vec4 position;
     vec4 specular;
@@ -93,51 +97,48 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     float det = q1.x * q2.y - q1.y * q2.x;
     vec2 gradient = abs(det) > 1e-12 ? vec2(q1.z * q2.y - q2.z * q1.y, q2.z * q1.x - q1.z * q2.x) / det : vec2(0.0);
 
+    // Blocker search (clusters): occluders between p and the light within the group's cone, at
+    // most 32 texels away; gathers of 2x2 depths (five: at the centre and at the corners of half
+    // the search square), turned per pixel and group like the filter's taps so that what falls
+    // between them is found by the neighbours. Where none of the depths found is a blocker the
+    // point is lit, where all are it is in the umbra, and the filter is skipped (Fernando's own
+    // shortcut). The blockers' distance is that of their mean depth: exact for the orthographic
+    // maps of directional groups, close enough for a penumbra's width in perspective ones.
     float tan_alpha = light.shape.y;
-    if (tan_alpha <= 0.0) {
-        float lit = 0.0;
-        for (int y = -1; y <= 1; ++y)
-            for (int x = -1; x <= 1; ++x) {
-                vec2 o = vec2(x, y) * step;
-                lit += texture(shadow_maps, vec4(q.xy + o, float(layer), q.z + dot(gradient, o)));
-            }
-        return lit / 9.0;
-    }
-
-    // Blocker search: occluders between p and the light within the group's cone, at most 32
-    // texels away; five gathers of 2x2 depths, at the centre and at the corners of half the
-    // search square, turned per pixel and group like the filter's taps so that what falls between
-    // them is found by the neighbours.
+    bool single = tan_alpha <= 0.0;
     const float golden_angle = 2.39996323;
     float turn = 2.0 * pi * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))) +
                                   0.618034 * float(index));
     mat2 rotation = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
     float receiver = distance_from_light(view, q.z);
     float reach = clamp(tan_alpha * (receiver - view.depth.x) / texel, 1.0, 32.0);
-    float blockers = 0.0, found = 0.0;
-    for (int k = 0; k < 5; ++k) {
+    float blocker_depths = 0.0, found = 0.0;
+    int gathers = light.shadow.w;
+    for (int k = 0; k < gathers; ++k) {
         vec2 o = k == 4 ? vec2(0.0) : rotation * (vec2(k & 1, k >> 1) - 0.5) * reach * step;
         vec4 d = textureGather(shadow_depths, vec3(q.xy + o, float(layer)));
-        float reference = q.z + dot(gradient, o);
-        for (int c = 0; c < 4; ++c)
-            if (d[c] < reference) {
-                blockers += distance_from_light(view, d[c]);
-                found += 1.0;
-            }
+        vec4 blocked = vec4(lessThan(d, vec4(q.z + dot(gradient, o))));
+        found += dot(blocked, vec4(1.0));
+        blocker_depths += dot(blocked, d);
     }
-    if (found == 0.0) return 1.0;
-    float penumbra = clamp(tan_alpha * (receiver - blockers / found) / texel, 1.0, 32.0);
+    if (!single && found == 0.0) return 1.0;
+    if (!single && found == float(4 * gathers)) return 0.0;
+
+    // The filter: a single light's 3x3 grid, a cluster's penumbra on the turned Vogel spiral.
+    float penumbra = single ? 1.0 : clamp(tan_alpha * (receiver - distance_from_light(view, blocker_depths / found)) / texel, 1.0, 32.0);
+    int taps = light.shadow.z;
     float lit = 0.0;
-    for (int k = 0; k < 16; ++k) {
+    for (int k = 0; k < taps; ++k) {
         float angle = float(k) * golden_angle + turn;
-        vec2 o = sqrt((float(k) + 0.5) / 16.0) * penumbra * vec2(cos(angle), sin(angle)) * step;
+        vec2 o = single ? vec2(k % 3 - 1, k / 3 - 1) * step
+                        : sqrt((float(k) + 0.5) / float(taps)) * penumbra * vec2(cos(angle), sin(angle)) * step;
         lit += texture(shadow_maps, vec4(q.xy + o, float(layer), q.z + dot(gradient, o)));
     }
-    return lit / 16.0;
+    return lit / float(max(taps, 1));
 }
 
 // The light groups' contribution at surface point p with shading normal n, geometric normal ng
-// (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the material pass
+// (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the caller
 // multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
 // Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks; left at zero unless
 // `highlights`), and the diffuse irradiance the groups would give without shadows (what share of

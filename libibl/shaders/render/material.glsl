@@ -1,7 +1,7 @@
 // A mesh's material as the scene passes read it (blinn_phong.vert's outputs, the Material's
-// uniforms and textures, which the Renderer sets per mesh) and the shading normal it gives:
-// included by the G-buffer pass (gbuffer.frag), the material pass (blinn_phong.frag), which must
-// agree on it, and the transparent pass (transparent.frag).
+// uniforms and textures, which the Renderer sets per mesh) and the colours and shading normal it
+// gives: included by the G-buffer pass (gbuffer.frag), the MSAA samples' pass (lit_samples.frag)
+// and the transparent pass (transparent.frag).
 
 in VertexData {
     vec3 position;
@@ -24,6 +24,9 @@ uniform sampler2D diffuse_map;
 uniform sampler2D specular_map;
 uniform sampler2D bump_map;
 uniform sampler2D normal_map;
+// Which mesh is drawn (its index + 1): the G-buffer keeps it, so that an MSAA sample takes the
+// lighting of a pixel that saw its own surface, also where two meshes meet at equal depth.
+uniform int mesh_id;
 
 // The shading normal: the interpolated normal, turned by the normal map and the bump map's height
 // gradient in tangent space. Tangent-space normal from the height h(u, v) (Blinn, "Simulation of
@@ -50,6 +53,14 @@ vec3 shading_normal(vec3 n, bool front) {
     }
     vec3 perturbed = normalize(t * nt.x + b * nt.y + n * nt.z);
     return front ? perturbed : -perturbed;
+}
+
+// The diffuse albedo and the specular colour at the fragment: the material's, times its maps.
+vec3 surface_albedo() {
+    return has_diffuse_map ? diffuse_colour * texture(diffuse_map, vertex.uv).rgb : diffuse_colour;
+}
+vec3 surface_specular() {
+    return has_specular_map ? specular_colour * texture(specular_map, vertex.uv).rgb : specular_colour;
 }
 
 // The shading normal on the side the fragment is seen from (meshes are lit on both faces: CAD

@@ -12,10 +12,7 @@ out vec4 colour;
 uniform vec3 camera_position;
 
 void main() {
-    vec3 albedo = diffuse_colour;
-    if (has_diffuse_map) albedo *= texture(diffuse_map, vertex.uv).rgb;
-    vec3 ks = specular_colour;
-    if (has_specular_map) ks *= texture(specular_map, vertex.uv).rgb;
+    vec3 albedo = surface_albedo(), ks = surface_specular();
     vec3 n, ng;
     surface_normals(n, ng);
     vec3 p = vertex.position;

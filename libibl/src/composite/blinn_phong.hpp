@@ -1,5 +1,5 @@
 #pragma once
-// The GL renderer's specular lobe (libibl/shaders/render/blinn_phong.frag) on the CPU, for the
+// The GL renderer's specular lobe (libibl/shaders/render/blinn_phong_lights.glsl) on the CPU, for the
 // compositor's highlights: Blinn-Phong (Blinn 1977, "Models of Light Reflection for Computer
 // Synthesized Pictures"), energy-normalised, f_s = k_s (s + 8) / (8π) (n·h)^s (Akenine-Möller,
 // Haines & Hoffman, "Real-Time Rendering", 3rd ed., eq. 7.49), so that a shinier highlight is

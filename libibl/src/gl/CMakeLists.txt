@@ -19,7 +19,7 @@ ibl_stage(gl
   LINKS PkgConfig::epoxy PkgConfig::egl)
 
 # The GLSL files under libibl/shaders/ are embedded into the library, so every front end draws
-# with the same text; a shader is named by its path there ("render/blinn_phong.frag").
+# with the same text; a shader is named by its path there ("render/lighting.frag").
 set(IBL_SHADER_DIR ${PROJECT_SOURCE_DIR}/libibl/shaders)
 file(GLOB IBL_SHADERS CONFIGURE_DEPENDS ${IBL_SHADER_DIR}/*/*.vert ${IBL_SHADER_DIR}/*/*.frag
      ${IBL_SHADER_DIR}/*/*.comp ${IBL_SHADER_DIR}/*/*.glsl)

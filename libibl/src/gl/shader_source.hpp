@@ -4,7 +4,7 @@
 
 namespace ibl::detail {
 
-/// The text of a shader file from libibl/shaders/ (e.g. "render/blinn_phong.frag"), embedded into the
+/// The text of a shader file from libibl/shaders/ (e.g. "render/lighting.frag"), embedded into the
 /// library at build time by cmake/embed_shaders.cmake. Throws ibl::Error for an unknown name.
 std::string_view shader_source(std::string_view file_name);
 

@@ -36,7 +36,8 @@ constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 // Texture units, one per sampler: GL refuses to draw when samplers of different types share one.
 constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5,
                 unit_shadow_depths = 6, unit_scene_depth = 7, unit_normal_shininess = 8, unit_geometric_normal = 9,
-                unit_diffuse_light = 10, unit_specular_light = 11, unit_glossy = 12;
+                unit_diffuse_light = 10, unit_specular_light = 11, unit_glossy = 12, unit_albedo = 13,
+                unit_specular_colour = 14, unit_emission = 15, unit_radiance = 16;
 
 // Uniform-block bindings and sizes, as blinn_phong_lights.glsl declares them.
 constexpr GLuint binding_lights = 0, binding_shadow_views = 1;
@@ -50,6 +51,23 @@ struct GpuLight {
     glm::vec4 shape;
     glm::ivec4 shadow;
 };
+
+/// A group as blinn_phong_lights.glsl reads it. Its shadow is filtered by visibility() there: a
+/// single light (tan α = 0) with 3x3 taps, a cluster with a blocker search of five gathers and
+/// 16 filter taps.
+GpuLight gpu_light(const detail::LightGroup& g, int first_layer, int layers) {
+    GpuLight light;
+    light.position = g.directional ? glm::vec4(glm::vec3(g.direction), 0.0f) : glm::vec4(glm::vec3(g.position), 1.0f);
+    light.specular = glm::vec4(glm::vec3(g.specular_intensity), 0.0f);
+    light.diffuse = glm::vec4(glm::vec3(g.diffuse_intensity), 0.0f);
+    light.shape = glm::vec4(float(std::sin(g.angular_radius)), float(std::tan(std::min(g.angular_radius, 1.4))),
+                            float(g.angle_variance / 8.0), 0.0f);
+    const bool cluster = light.shape.y > 0.0f;
+    light.shadow = first_layer < 0 ? glm::ivec4(-1, 0, 0, 0)
+                 : cluster         ? glm::ivec4(first_layer, layers, 16, 5)
+                                   : glm::ivec4(first_layer, layers, 9, 0);
+    return light;
+}
 
 GLint gl_integer(GLenum name) {
     GLint value = 0;
@@ -120,12 +138,13 @@ GLName make_depth_sampler() {
 
 struct Renderer::Impl {
     RenderOptions options;
-    // The passes of a frame, in order (docs/renderer.md): G-buffer and lighting once a pixel,
-    // then depth and material for every sample, the background, and transparent meshes last.
+    // The passes of a frame, in order (docs/renderer.md): shadow maps when the lights change,
+    // G-buffer and lighting once a pixel, then every sample: the lit pixels' radiance, the
+    // background, and transparent meshes last.
+    detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
     detail::GLProgram gbuffer{"render/blinn_phong.vert", "render/gbuffer.frag"};
     detail::GLProgram lighting{"render/fullscreen.vert", "render/lighting.frag"};
-    detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
-    detail::GLProgram shading{"render/blinn_phong.vert", "render/blinn_phong.frag"};
+    detail::GLProgram lit_samples{"render/blinn_phong.vert", "render/lit_samples.frag"};
     detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
     detail::GLProgram transparent_shading{"render/blinn_phong.vert", "render/transparent.frag"};
     GLName empty_vertex_array = detail::make_vertex_array();  // the full-screen triangle has no attributes
@@ -175,6 +194,9 @@ struct Renderer::Impl {
     void bind_lights(const detail::GLProgram& program) const;
     /// Sets what ambient.glsl reads: the rig's residual ambient.
     void set_ambient(const detail::GLProgram& program) const;
+    /// Sets what glossy.glsl reads: whether reflections replace the lights' highlights, and the
+    /// prefiltered probe.
+    void bind_glossy(const detail::GLProgram& program) const;
     void draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const;
     void draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const;
     void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
@@ -212,12 +234,7 @@ void Renderer::Impl::update_lights() {
                     std::to_string(max_light_groups) + " the shader holds");
     std::vector<GpuLight> gpu_lights(max_light_groups);
     for (std::size_t i = 0; i < groups.size(); ++i) {
-        const detail::LightGroup& g = groups[i];
-        gpu_lights[i] = {g.directional ? glm::vec4(glm::vec3(g.direction), 0.0f) : glm::vec4(glm::vec3(g.position), 1.0f),
-                         glm::vec4(glm::vec3(g.specular_intensity), 0.0f), glm::vec4(glm::vec3(g.diffuse_intensity), 0.0f),
-                         glm::vec4(float(std::sin(g.angular_radius)), float(std::tan(std::min(g.angular_radius, 1.4))),
-                                   float(g.angle_variance / 8.0), 0.0f),
-                         glm::ivec4(plan.first_layer[i], plan.layer_count[i], 0, 0)};
+        gpu_lights[i] = gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]);
     }
     light_count = int(groups.size());
     glBindBuffer(GL_UNIFORM_BUFFER, light_buffer.id());
@@ -267,7 +284,7 @@ void Renderer::Impl::update_lights() {
     glDepthMask(GL_TRUE);
     // Slope-scaled depth bias (the factor) plus a few units of depth resolution, so surfaces
     // facing the light at a slant do not shadow themselves (acne). The normal offset in
-    // blinn_phong.frag covers the PCF kernel's reach.
+    // blinn_phong_lights.glsl covers the PCF kernel's reach.
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(2.0f, 4.0f);
     glUseProgram(depth.id());
@@ -296,7 +313,7 @@ void Renderer::Impl::draw_meshes(const detail::GLProgram& p, const glm::mat4& wo
                 u_emission = p.uniform("emission"), u_bump_scale = p.uniform("bump_scale"),
                 u_has_diffuse = p.uniform("has_diffuse_map"), u_has_specular = p.uniform("has_specular_map"),
                 u_has_bump = p.uniform("has_bump_map"), u_has_normal = p.uniform("has_normal_map"),
-                u_opacity = p.uniform("opacity");
+                u_opacity = p.uniform("opacity"), u_mesh_id = p.uniform("mesh_id");
     const auto texture = [&](GLint unit, GLint flag, int index) {
         const bool present = index >= 0 && std::size_t(index) < textures.size();
         glUniform1i(flag, present ? 1 : 0);
@@ -316,6 +333,7 @@ void Renderer::Impl::draw_meshes(const detail::GLProgram& p, const glm::mat4& wo
         texture(unit_bump, u_has_bump, m.bump_texture);
         texture(unit_normal, u_has_normal, m.normal_texture);
         glUniform1f(u_opacity, m.opacity);
+        glUniform1i(u_mesh_id, int(i) + 1);
         mesh.draw();
     }
 }
@@ -329,6 +347,13 @@ void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
     glUniform1i(p.uniform("shadow_depths"), unit_shadow_depths);
     bind_texture(unit_shadow_depths, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
     glBindSampler(GLuint(unit_shadow_depths), depth_sampler.id());
+}
+
+void Renderer::Impl::bind_glossy(const detail::GLProgram& p) const {
+    glUniform1i(p.uniform("reflections"), options.reflections ? 1 : 0);
+    glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
+    glUniform1i(p.uniform("glossy_environment"), unit_glossy);
+    bind_texture(unit_glossy, GL_TEXTURE_2D, glossy.id());
 }
 
 void Renderer::Impl::set_ambient(const detail::GLProgram& p) const {
@@ -365,7 +390,6 @@ void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
-    glUniform1i(p.uniform("reflections"), options.reflections ? 1 : 0);
     bind_lights(p);
     glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
     bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
@@ -373,6 +397,14 @@ void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_
     bind_texture(unit_normal_shininess, GL_TEXTURE_2D, buffers->normal_shininess());
     glUniform1i(p.uniform("geometric_normal"), unit_geometric_normal);
     bind_texture(unit_geometric_normal, GL_TEXTURE_2D, buffers->geometric_normal());
+    glUniform1i(p.uniform("albedo_colour"), unit_albedo);
+    bind_texture(unit_albedo, GL_TEXTURE_2D, buffers->albedo());
+    glUniform1i(p.uniform("specular_colour"), unit_specular_colour);
+    bind_texture(unit_specular_colour, GL_TEXTURE_2D, buffers->specular_colour());
+    glUniform1i(p.uniform("emitted"), unit_emission);
+    bind_texture(unit_emission, GL_TEXTURE_2D, buffers->emission());
+    set_ambient(p);
+    bind_glossy(p);
     glDisable(GL_DEPTH_TEST);
     glBindVertexArray(empty_vertex_array.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -508,20 +540,10 @@ Image Renderer::render(const Camera& camera) {
     glDepthMask(GL_TRUE);
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
 
-    // Once a pixel: the surface through its centre, then the light groups on it. The light loop
-    // is the cost of a frame; here it runs once a pixel whatever the MSAA samples.
+    // Once a pixel: the surface through its centre (depth first, so the G-buffer's material and
+    // normal maps are read only where a surface is seen), then the light groups on it. The light
+    // loop is the cost of a frame; here it runs once a pixel whatever the MSAA samples.
     r.buffers->bind_gbuffer();
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    r.draw_meshes(r.gbuffer, world_to_clip, r.opaque);
-    r.buffers->bind_lighting();
-    glClear(GL_COLOR_BUFFER_BIT);
-    r.draw_lighting(camera, world_to_clip);
-
-    // Every sample: depth first, then the material of the fragments that survive, which reads
-    // the lighting of its pixel.
-    r.target->bind();
-    glEnable(GL_MULTISAMPLE);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glUseProgram(r.depth.id());
     glUniformMatrix4fv(r.depth.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
@@ -530,23 +552,33 @@ Image Renderer::render(const Camera& camera) {
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthFunc(GL_EQUAL);
     glDepthMask(GL_FALSE);
-    const detail::GLProgram& p = r.shading;
+    r.draw_meshes(r.gbuffer, world_to_clip, r.opaque);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    r.buffers->bind_lighting();
+    glClear(GL_COLOR_BUFFER_BIT);
+    r.draw_lighting(camera, world_to_clip);
+
+    // Every sample: the radiance of the pixel that saw its surface, or for a surface no pixel
+    // centre saw (thinner than a pixel), its material's colours lit by its nearest pixel.
+    r.target->bind();
+    glEnable(GL_MULTISAMPLE);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    const detail::GLProgram& p = r.lit_samples;
     glUseProgram(p.id());
     r.set_ambient(p);
     glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
     bind_texture(unit_scene_depth, GL_TEXTURE_2D, r.buffers->depth());
+    glUniform1i(p.uniform("emitted"), unit_emission);
+    bind_texture(unit_emission, GL_TEXTURE_2D, r.buffers->emission());
+    glUniform1i(p.uniform("radiance"), unit_radiance);
+    bind_texture(unit_radiance, GL_TEXTURE_2D, r.buffers->radiance());
     glUniform1i(p.uniform("diffuse_light"), unit_diffuse_light);
     bind_texture(unit_diffuse_light, GL_TEXTURE_2D, r.buffers->diffuse_light());
     glUniform1i(p.uniform("specular_light"), unit_specular_light);
     bind_texture(unit_specular_light, GL_TEXTURE_2D, r.buffers->specular_light());
-    glUniform1i(p.uniform("reflections"), o.reflections ? 1 : 0);
-    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
-    glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(r.world_to_probe));
-    glUniform1i(p.uniform("glossy_environment"), unit_glossy);
-    bind_texture(unit_glossy, GL_TEXTURE_2D, r.glossy.id());
     r.draw_meshes(p, world_to_clip, r.opaque);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
     if (o.background) r.draw_background(camera, world_to_clip);
     r.draw_transparent(camera, world_to_clip);
     glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling

@@ -31,24 +31,30 @@ void attach(GLuint framebuffer, GLenum attachment, GLuint texture) {
 ShadingBuffers::ShadingBuffers(int width, int height)
     : width_(width), height_(height),
       depth_(texture_2d(GL_DEPTH_COMPONENT32F, width, height)),
-      // Normals in half floats are exact to 1e-3; the exponent to 0.1%. Lighting in full floats:
-      // a sun's highlight exceeds the half-float range.
+      // Normals in half floats are exact to 1e-3; the exponent and the colours to 0.1%. Emission
+      // and lighting in full floats: a lamp's radiance and a sun's highlight exceed the half-float
+      // range.
       normal_shininess_(texture_2d(GL_RGBA16F, width, height)),
       geometric_normal_(texture_2d(GL_RGBA16F, width, height)),
+      albedo_(texture_2d(GL_RGBA16F, width, height)),
+      specular_colour_(texture_2d(GL_RGBA16F, width, height)),
+      emission_(texture_2d(GL_RGBA32F, width, height)),
       diffuse_light_(texture_2d(GL_RGBA32F, width, height)),
       specular_light_(texture_2d(GL_RGBA32F, width, height)),
+      radiance_(texture_2d(GL_RGBA32F, width, height)),
       gbuffer_(make_framebuffer()), lighting_(make_framebuffer()) {
     if (glGetError() == GL_OUT_OF_MEMORY)
         throw Error("out of GPU memory for the " + std::to_string(width) + "x" + std::to_string(height) + " shading buffers");
-    const GLenum two[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    const GLenum outputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3,
+                              GL_COLOR_ATTACHMENT4};
     attach(gbuffer_.id(), GL_DEPTH_ATTACHMENT, depth_.id());
-    attach(gbuffer_.id(), GL_COLOR_ATTACHMENT0, normal_shininess_.id());
-    attach(gbuffer_.id(), GL_COLOR_ATTACHMENT1, geometric_normal_.id());
-    glDrawBuffers(2, two);
+    const GLuint gbuffer[] = {normal_shininess_.id(), geometric_normal_.id(), albedo_.id(), specular_colour_.id(), emission_.id()};
+    for (int i = 0; i < 5; ++i) attach(gbuffer_.id(), outputs[i], gbuffer[i]);
+    glDrawBuffers(5, outputs);
     check_framebuffer("G-buffer");
-    attach(lighting_.id(), GL_COLOR_ATTACHMENT0, diffuse_light_.id());
-    attach(lighting_.id(), GL_COLOR_ATTACHMENT1, specular_light_.id());
-    glDrawBuffers(2, two);
+    const GLuint lighting[] = {diffuse_light_.id(), specular_light_.id(), radiance_.id()};
+    for (int i = 0; i < 3; ++i) attach(lighting_.id(), outputs[i], lighting[i]);
+    glDrawBuffers(3, outputs);
     check_framebuffer("lighting");
 }
 

@@ -4,9 +4,10 @@
 namespace ibl::detail {
 
 /// The one-sample-a-pixel buffers between the renderer's passes: the G-buffer (depth, shading
-/// normal and Blinn-Phong exponent, geometric normal) that gbuffer.frag writes, and the lighting
-/// (diffuse irradiance, specular sum) that lighting.frag computes from it once a pixel and the
-/// material pass reads for every sample.
+/// normal and Blinn-Phong exponent, geometric normal, albedo, specular colour, emission) that
+/// gbuffer.frag writes, and what lighting.frag computes from it once a pixel: the shaded
+/// radiance, which every MSAA sample of the surface takes (lit_samples.frag), and the diffuse
+/// irradiance and specular sum, for the samples of surfaces the G-buffer missed.
 class ShadingBuffers {
 public:
     /// Throws ibl::Error when the GPU has no memory for them or cannot draw into them.
@@ -22,12 +23,17 @@ public:
     GLuint depth() const noexcept { return depth_.id(); }
     GLuint normal_shininess() const noexcept { return normal_shininess_.id(); }
     GLuint geometric_normal() const noexcept { return geometric_normal_.id(); }
+    GLuint albedo() const noexcept { return albedo_.id(); }
+    GLuint specular_colour() const noexcept { return specular_colour_.id(); }
+    GLuint emission() const noexcept { return emission_.id(); }
     GLuint diffuse_light() const noexcept { return diffuse_light_.id(); }
     GLuint specular_light() const noexcept { return specular_light_.id(); }
+    GLuint radiance() const noexcept { return radiance_.id(); }
 
 private:
     int width_, height_;
-    GLName depth_, normal_shininess_, geometric_normal_, diffuse_light_, specular_light_;
+    GLName depth_, normal_shininess_, geometric_normal_, albedo_, specular_colour_, emission_;
+    GLName diffuse_light_, specular_light_, radiance_;
     GLName gbuffer_, lighting_;
 };
 
