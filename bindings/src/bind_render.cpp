@@ -217,7 +217,7 @@ probe_options) are changed in place: job.render.width = 640.)doc")
           "ibl.Error naming the file and the field.");
     m.def(
         "run_render_job",
-        [](const ibl::RenderJob& job, const py::object& progress) {
+        [](const ibl::RenderJob& job, const py::object& progress, const std::optional<ibl::Scene>& scene) {
             ibl::RenderProgress report;
             if (!progress.is_none()) {
                 if (!PyCallable_Check(progress.ptr())) throw py::type_error("progress: expected a callable taking a RenderStep");
@@ -228,12 +228,14 @@ probe_options) are changed in place: job.render.width = 640.)doc")
                 };
             }
             py::gil_scoped_release release;
-            return ibl::run_render_job(job, report);
+            return scene ? ibl::run_render_job(job, *scene, report) : ibl::run_render_job(job, report);
         },
-        "job"_a, "progress"_a = py::none(), R"doc(
+        "job"_a, "progress"_a = py::none(), "scene"_a = py::none(), R"doc(
 Runs a RenderJob: loads or builds the model and the probe, extracts and places the lights, renders
 on a headless OpenGL context of its own (EGL), tone maps on the GPU, writes the job's files, and
 returns a RenderJobResult. progress, when given, is called with a RenderStep as each stage starts
-and ends; an exception it raises stops the job and is raised from here. Raises ibl.Error for bad
-input (naming the file or the field) and when no GL driver can give a context.)doc");
+and ends; an exception it raises stops the job and is raised from here. scene, when given, is
+rendered instead of a model file (job.model must then be empty): a front end's own model, such
+as a FreeCAD document's. Raises ibl.Error for bad input (naming the file or the field) and when
+no GL driver can give a context.)doc");
 }

@@ -337,6 +337,38 @@ def test_render_job_from_python_reports_every_stage(tmp_path):
         ibl.validate(job)
 
 
+def test_render_job_renders_a_scene_the_caller_holds(tmp_path):
+    # A front end's own model (FreeCAD's shapes): a white floor under the built-in sky, seen
+    # from above; every pixel is floor, lit by the sky's whole upper hemisphere.
+    floor = ibl.Mesh()
+    floor.positions = [[-50, 0, -50], [50, 0, -50], [50, 0, 50], [-50, 0, 50]]
+    floor.normals = [[0, 1, 0]] * 4
+    floor.indices = [[0, 2, 1], [0, 3, 2]]
+    scene = ibl.Scene()
+    scene.name = "held floor"
+    scene.materials.append(ibl.Material())
+    scene.meshes.append(floor)
+    job = ibl.RenderJob()
+    job.render.width, job.render.height = 32, 24
+    job.lights.count = 16
+    job.sky.width = 64
+    job.background = False
+    job.view = ibl.Camera(position=(0, 10, 0.01), target=(0, 0, 0))
+    steps = []
+    result = ibl.run_render_job(job, progress=steps.append, scene=scene)
+    assert steps[0].stage == "taking the scene 'held floor'" and result.model == "held floor"
+    assert len(steps) == 16
+    hdr = np.asarray(result.hdr)
+    assert hdr.min() > 0.2 * hdr.max() > 0  # the floor fills the frame, lit
+    empty = ibl.Scene()
+    empty.name = "nothing"
+    with pytest.raises(ibl.Error, match="the scene 'nothing' has no triangles"):
+        ibl.run_render_job(job, scene=empty)
+    job.model = tmp_path / "model.obj"
+    with pytest.raises(ibl.Error, match="given with a scene to render; leave model empty"):
+        ibl.run_render_job(job, scene=scene)
+
+
 def test_render_real_model_with_a_probe(run_cli, data_file, blender_probe, tmp_path):
     png, exr = tmp_path / "cornell.png", tmp_path / "cornell.exr"
     result = run_cli("render", data_file(CORNELL), "--probe", blender_probe("sunrise"), "--size", "160x120",

@@ -98,6 +98,11 @@ IBL_API void validate(const RenderJob& job);
 /// driver can give a context.
 IBL_API RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress = {});
 
+/// Runs a job on a model the caller already holds (a FreeCAD document's shapes, a VTK
+/// renderer's actors) instead of job.model, which then must be empty. Throws ibl::Error for a
+/// scene without triangles, as for bad input to the job above.
+IBL_API RenderJobResult run_render_job(const RenderJob& job, const Scene& scene, const RenderProgress& progress = {});
+
 /// The job's model: its file (load_scene with model_options), or the built-in demo cloister.
 IBL_API Scene job_scene(const RenderJob& job);
 

@@ -176,14 +176,10 @@ Camera job_camera(const RenderJob& job, const Scene& scene) {
                 (names.empty() ? "the model has no cameras" : "the model has cameras: " + names));
 }
 
-RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress) {
-    validate(job);
-    const auto started = Clock::now();
-    Stages stages(progress, job_stages);
+namespace {
 
-    const std::string model = job.model.empty() ? "the demo scene" : job.model.string();
-    stages.start(job.model.empty() ? "building the demo cloister" : "loading model " + job.model.string());
-    const Scene scene = job_scene(job);
+/// The job's stages after `stages.start` named where `scene` comes from.
+RenderJobResult run_on(const RenderJob& job, const Scene& scene, std::string model, Stages& stages, Clock::time_point started) {
     const Bounds bounds = scene.bounds();
     stages.done(format("%zu meshes, %zu triangles, %zu materials, %zu textures, %zu cameras; bounds %s to %s m",
                        scene.meshes.size(), scene.triangle_count(), scene.materials.size(), scene.textures.size(),
@@ -242,9 +238,33 @@ RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progr
     if (!job.hdr.empty()) write_image(hdr, job.hdr, ImageEncoding::Linear);
     stages.done();
 
-    return RenderJobResult{model, std::move(probe), std::move(lights), std::move(rig), camera, used,
+    return RenderJobResult{std::move(model), std::move(probe), std::move(lights), std::move(rig), camera, used,
                            std::move(hdr), std::move(display), std::move(gl), render_seconds,
                            std::chrono::duration<double>(Clock::now() - started).count()};
+}
+
+}  // namespace
+
+RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress) {
+    validate(job);
+    const auto started = Clock::now();
+    Stages stages(progress, job_stages);
+    stages.start(job.model.empty() ? "building the demo cloister" : "loading model " + job.model.string());
+    const Scene scene = job_scene(job);
+    return run_on(job, scene, job.model.empty() ? "the demo scene" : job.model.string(), stages, started);
+}
+
+RenderJobResult run_render_job(const RenderJob& job, const Scene& scene, const RenderProgress& progress) {
+    if (!job.model.empty())
+        throw Error("render job: model " + job.model.string() + " given with a scene to render; leave model empty");
+    validate(job);
+    if (scene.triangle_count() == 0)
+        throw Error("render job: the scene " + (scene.name.empty() ? std::string() : "'" + scene.name + "' ") +
+                    "has no triangles to render");
+    const auto started = Clock::now();
+    Stages stages(progress, job_stages);
+    stages.start("taking the scene " + (scene.name.empty() ? std::string("given") : "'" + scene.name + "'"));
+    return run_on(job, scene, scene.name.empty() ? "the given scene" : scene.name, stages, started);
 }
 
 }  // namespace ibl
