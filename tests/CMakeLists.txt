@@ -35,6 +35,29 @@ if(IBL_BUILD_PYTHON)
     TIMEOUT 1200)
 endif()
 
+# The FreeCAD workbench's tests in FreeCAD's own headless interpreter (scripts/setup.sh installs
+# FreeCAD). Not in a sanitizer build: FreeCAD cannot load a module built with the sanitizers.
+# The GUI test runs FreeCAD under Xvfb (tests/freecad/run_gui_test.sh).
+find_program(IBL_FREECADCMD freecadcmd)
+find_program(IBL_FREECAD freecad)
+find_program(IBL_XVFB_RUN xvfb-run)
+if(IBL_BUILD_PYTHON AND NOT IBL_SANITIZE)
+  if(IBL_FREECADCMD AND IBL_FREECAD AND IBL_XVFB_RUN)
+    add_test(NAME freecad_workbench
+      COMMAND ${IBL_FREECADCMD} ${CMAKE_CURRENT_SOURCE_DIR}/freecad/run_workbench_tests.py)
+    set_tests_properties(freecad_workbench PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${IBL_PYTHON_BUILD_DIR};IBL_FREECAD_PLUGIN=${PROJECT_SOURCE_DIR}/plugins/freecad"
+      TIMEOUT 600)
+    add_test(NAME freecad_workbench_gui
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/freecad/run_gui_test.sh ${PROJECT_SOURCE_DIR}/plugins/freecad
+              ${IBL_PYTHON_BUILD_DIR})
+    set_tests_properties(freecad_workbench_gui PROPERTIES TIMEOUT 600)
+  else()
+    message(WARNING "freecad, freecadcmd or xvfb-run not found: the FreeCAD workbench's tests are left out "
+                    "(scripts/setup.sh installs them)")
+  endif()
+endif()
+
 # find_package(ibl) from an installed copy, in a project of its own (a plain build: the consumer
 # is compiled without the sanitizers a sanitizer build's library needs).
 if(NOT IBL_SANITIZE)

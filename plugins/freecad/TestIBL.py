@@ -1,0 +1,187 @@
+"""The workbench's tests without the GUI, run by `freecadcmd -t TestIBL` (and ctest): a FreeCAD
+document becomes the right ibl.Scene (triangles, normals, placements in metres with Y up,
+colours, visibility), a view's camera the right ibl.Camera, and a render of a box on a slab under
+a probe with one bright light has the box's shadow on the side away from the light."""
+
+import math
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+import FreeCAD as App
+import Part
+
+import ibl
+from freecad_ibl import camera, render, scene, units
+from freecad_ibl.preferences import Preferences
+
+
+def add_box(doc, name, size, at=(0, 0, 0), rotation=None):
+    box = doc.addObject("Part::Box", name)
+    box.Length, box.Width, box.Height = size
+    box.Placement = App.Placement(App.Vector(*at), rotation or App.Rotation())
+    return box
+
+
+class DocumentTest(unittest.TestCase):
+    def setUp(self):
+        self.doc = App.newDocument("IBLTest")
+
+    def tearDown(self):
+        App.closeDocument(self.doc.Name)
+
+
+class SceneFromDocument(DocumentTest):
+    def test_a_box_is_twelve_triangles_with_outward_unit_normals(self):
+        add_box(self.doc, "Box", (1000, 2000, 3000))
+        self.doc.recompute()
+        s = scene.SceneBuilder().build(self.doc)
+        self.assertEqual(s.triangle_count(), 12)
+        centre = np.array([0.5, 1.5, -1.0])  # the box's centre in metres, Y up
+        for mesh in s.meshes:
+            p, n = np.asarray(mesh.positions), np.asarray(mesh.normals)
+            np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-6)
+            # Outward: along the normal, away from the centre.
+            self.assertTrue(np.all(np.einsum("ij,ij->i", p - centre, n) > 0))
+
+    def test_a_placed_part_lands_where_its_placement_says_in_metres_y_up(self):
+        turn = App.Rotation(App.Vector(0, 0, 1), 90)  # about FreeCAD's Z, libibl's Y
+        add_box(self.doc, "Box", (1000, 1000, 1000), at=(2000, 3000, 500), rotation=turn)
+        self.doc.recompute()
+        b = scene.SceneBuilder().build(self.doc).bounds()
+        # Turned 90 degrees about Z the box spans x 1000..2000, y 3000..4000 mm, z 500..1500.
+        np.testing.assert_allclose(b.min, (1.0, 0.5, -4.0), atol=1e-6)
+        np.testing.assert_allclose(b.max, (2.0, 1.5, -3.0), atol=1e-6)
+
+    def test_a_yellow_face_is_yellow_and_transparency_is_opacity(self):
+        add_box(self.doc, "Box", (1000, 1000, 1000))
+        self.doc.recompute()
+        yellow, grey = (1.0, 1.0, 0.0), (0.5, 0.5, 0.5)
+        faces = [grey] * 6
+        faces[5] = yellow  # the top face
+        s = scene.SceneBuilder().build(self.doc, look=lambda obj: scene.ObjectLook(grey, faces, 40))
+        by_colour = {tuple(round(c, 4) for c in s.materials[m.material].diffuse): m for m in s.meshes}
+        top = by_colour[tuple(round(units.linear(c), 4) for c in yellow)]
+        self.assertEqual(top.triangle_count, 2)
+        np.testing.assert_allclose(np.asarray(top.positions)[:, 1], 1.0)  # at the top, y = 1 m
+        self.assertAlmostEqual(units.linear(0.5), 0.21404, places=4)
+        for m in s.materials:
+            self.assertAlmostEqual(m.opacity, 0.6)
+
+    def test_a_mesh_feature_is_its_facets_at_its_placement(self):
+        import Mesh
+
+        feature = self.doc.addObject("Mesh::Feature", "Mesh")
+        feature.Mesh = Mesh.createBox(1000, 1000, 1000)  # centred on the origin
+        feature.Placement.Base = App.Vector(0, 0, 2000)
+        self.doc.recompute()
+        s = scene.SceneBuilder().build(self.doc)
+        self.assertEqual(s.triangle_count(), 12)
+        b = s.bounds()
+        np.testing.assert_allclose(b.min, (-0.5, 1.5, -0.5), atol=1e-6)
+        np.testing.assert_allclose(b.max, (0.5, 2.5, 0.5), atol=1e-6)
+
+    def test_hidden_objects_and_containers_are_left_out(self):
+        add_box(self.doc, "Shown", (1000, 1000, 1000))
+        hidden = add_box(self.doc, "Hidden", (1000, 1000, 1000), at=(5000, 0, 0))
+        hidden.Visibility = False
+        self.doc.recompute()
+        s = scene.SceneBuilder().build(self.doc)
+        self.assertEqual(s.triangle_count(), 12)
+        self.assertLess(s.bounds().max[0], 1.5)
+
+    def test_nothing_visible_is_an_error_naming_the_document(self):
+        add_box(self.doc, "Box", (1000, 1000, 1000)).Visibility = False
+        self.doc.recompute()
+        with self.assertRaisesRegex(ibl.Error, "IBLTest: nothing visible"):
+            scene.SceneBuilder().build(self.doc)
+
+    def test_an_unchanged_object_is_not_tessellated_again(self):
+        box = add_box(self.doc, "Box", (1000, 1000, 1000))
+        cylinder = self.doc.addObject("Part::Cylinder", "Cylinder")
+        cylinder.Radius, cylinder.Height = 300, 1000
+        cylinder.Placement.Base = App.Vector(3000, 0, 0)
+        self.doc.recompute()
+        builder = scene.SceneBuilder()
+        builder.build(self.doc)
+        self.assertEqual(builder.tessellated, 2)
+        builder.build(self.doc)
+        self.assertEqual(builder.tessellated, 0)
+        box.Length = 2000
+        self.doc.recompute()
+        builder.build(self.doc)
+        self.assertEqual(builder.tessellated, 1)
+
+    def test_a_cylinders_normals_point_away_from_its_axis(self):
+        cylinder = self.doc.addObject("Part::Cylinder", "Cylinder")
+        cylinder.Radius, cylinder.Height = 500, 1000
+        # Laid on its side along FreeCAD's X and moved: the normals must follow the placement.
+        cylinder.Placement = App.Placement(App.Vector(1000, 2000, 3000), App.Rotation(App.Vector(0, 1, 0), 90))
+        self.doc.recompute()
+        s = scene.SceneBuilder().build(self.doc, tolerance_mm=1.0)
+        axis_point = np.array(units.point((0, 2000, 3000)))  # the axis runs along x
+        for mesh in s.meshes:
+            p, n = np.asarray(mesh.positions), np.asarray(mesh.normals)
+            radial = p - axis_point
+            radial[:, 0] = 0.0
+            side = np.abs(n[:, 0]) < 0.5  # the curved face, not the end caps
+            r = np.linalg.norm(radial[side], axis=1)
+            if side.any():
+                np.testing.assert_allclose(r, 0.5, atol=2e-3)
+                cos = np.einsum("ij,ij->i", radial[side] / r[:, None], n[side])
+                self.assertGreater(cos.min(), 0.99)
+
+
+class CameraFromView(unittest.TestCase):
+    def test_a_perspective_view_from_above(self):
+        # Coin's default orientation looks down its -Z: from above in FreeCAD, Y up on screen.
+        c = camera.camera_from_view((1000, 2000, 10000), App.Rotation(), 10000, height_angle=math.radians(45))
+        np.testing.assert_allclose(c.position, (1.0, 10.0, -2.0), atol=1e-9)
+        np.testing.assert_allclose(c.target, (1.0, 0.0, -2.0), atol=1e-9)
+        np.testing.assert_allclose(c.up, (0.0, 0.0, -1.0), atol=1e-9)  # FreeCAD's +Y is libibl's -Z
+        self.assertAlmostEqual(c.vertical_fov_degrees, 45.0)
+
+    def test_a_front_view_looking_along_plus_y(self):
+        # FreeCAD's front view: the camera on -Y looking at +Y with Z up.
+        turn = App.Rotation(App.Vector(1, 0, 0), 90)
+        c = camera.camera_from_view((0, -5000, 0), turn, 5000, height_angle=math.radians(30))
+        np.testing.assert_allclose(c.position, (0.0, 0.0, 5.0), atol=1e-9)
+        np.testing.assert_allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
+        np.testing.assert_allclose(c.up, (0.0, 1.0, 0.0), atol=1e-9)
+
+    def test_an_orthographic_view_frames_the_same_height_from_far(self):
+        c = camera.camera_from_view((0, 0, 10000), App.Rotation(), 10000, orthographic_height=4000)
+        np.testing.assert_allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
+        distance = np.linalg.norm(np.subtract(c.position, c.target))
+        height = 2 * distance * math.tan(math.radians(c.vertical_fov_degrees) / 2)
+        self.assertAlmostEqual(height, 4.0, places=6)
+
+
+class RenderADocument(DocumentTest):
+    def test_the_box_casts_its_shadow_away_from_the_light(self):
+        add_box(self.doc, "Slab", (10000, 10000, 200), at=(-5000, -5000, -200))
+        add_box(self.doc, "Box", (2000, 2000, 2000), at=(-1000, -1000, 0))
+        self.doc.recompute()
+        with tempfile.TemporaryDirectory() as folder:
+            # A dim uniform sky and one bright texel 45 degrees up towards FreeCAD's +X (libibl's
+            # +X, +Y): u = 0.5 + atan2(x, -z) / 2 pi = 0.75, v = acos(y) / pi = 0.25.
+            sky = np.full((32, 64, 3), 0.05, np.float32)
+            sky[8, 48] = 5000.0
+            probe = os.path.join(folder, "one_light.exr")
+            ibl.write_image(sky, probe, ibl.ImageEncoding.Linear)
+            prefs = Preferences()
+            prefs.probe, prefs.output = probe, folder
+            view = camera.camera_from_view((0, 0, 20000), App.Rotation(), 20000,
+                                           height_angle=2 * math.atan(6 / 20))
+            result, rendered, image = render.render_document(self.doc, view, (160, 120), prefs=prefs)
+            self.assertTrue(os.path.exists(image) and os.path.exists(image[:-4] + ".exr"))
+        self.assertEqual(rendered.triangle_count(), 24)
+        hdr = result.hdr.array
+        # 0.1 m a pixel on the slab: x = -2 m (in the shadow) is column 60, x = +2 m column 100,
+        # and y = +-2 m (beside the box, lit) rows 40 and 80.
+        shadow, lit = hdr[60, 60].mean(), hdr[60, 100].mean()
+        self.assertLess(shadow, 0.3 * lit)
+        self.assertGreater(hdr[40, 60].mean(), 0.7 * lit)
+        self.assertGreater(hdr[80, 60].mean(), 0.7 * lit)

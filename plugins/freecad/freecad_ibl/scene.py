@@ -1,0 +1,181 @@
+"""A FreeCAD document as an ibl.Scene: every visible solid, shell or mesh (Part, PartDesign, Arch
+and BIM objects, Mesh features) at its global placement, tessellated face by face, one mesh and
+one material per object and colour. Tessellation is cached per object and recomputed only when
+its shape, placement or the tolerance change."""
+
+import FreeCAD as App
+
+import ibl
+
+from . import units
+
+#: Default look of a face whose object has no colour (headless documents): FreeCAD's grey.
+DEFAULT_COLOUR = (0.8, 0.8, 0.8)
+
+
+class ObjectLook:
+    """How an object is seen: one colour per face (or None for all faces `colour`), and its
+    transparency in per cent, as FreeCAD's view provider keeps them."""
+
+    def __init__(self, colour=DEFAULT_COLOUR, face_colours=None, transparency=0):
+        self.colour = tuple(colour[:3])
+        self.face_colours = [tuple(c[:3]) for c in face_colours] if face_colours else None
+        self.transparency = transparency
+
+
+def view_provider_look(obj):
+    """The look FreeCAD's GUI gives `obj` (ShapeColor, per-face DiffuseColor, Transparency)."""
+    vo = getattr(obj, "ViewObject", None)
+    if vo is None:
+        return ObjectLook()
+    colour = getattr(vo, "ShapeColor", DEFAULT_COLOUR)
+    faces = getattr(vo, "DiffuseColor", None)
+    shape = getattr(obj, "Shape", None)
+    # DiffuseColor holds one colour for all faces unless it names each one.
+    per_face = faces if faces and shape is not None and len(faces) == len(shape.Faces) > 1 else None
+    return ObjectLook(colour, per_face, getattr(vo, "Transparency", 0))
+
+
+def is_visible(obj):
+    """Shown in the 3D view: visible itself, not a container (its children are drawn instead)."""
+    if not getattr(obj, "Visibility", False):
+        return False
+    if obj.isDerivedFrom("App::DocumentObjectGroup") or obj.isDerivedFrom("App::Part"):
+        return False
+    if obj.isDerivedFrom("Mesh::Feature"):
+        return obj.Mesh.CountFacets > 0
+    shape = getattr(obj, "Shape", None)
+    return shape is not None and not shape.isNull() and len(shape.Faces) > 0
+
+
+class Tessellation:
+    """One object's triangles in libibl's frame: per colour group, positions, normals and
+    triangles (lists), and the face count for the report."""
+
+    def __init__(self):
+        self.groups = {}  # colour -> [positions, normals, triangles]
+
+    def add(self, colour, points, normals, triangles):
+        positions, ns, tris = self.groups.setdefault(colour, [[], [], []])
+        base = len(positions)
+        positions.extend(units.point(p) for p in points)
+        ns.extend(units.direction(n) for n in normals)
+        tris.extend((base + a, base + b, base + c) for a, b, c in triangles)
+
+
+def face_normals(face, points):
+    """The face's outward unit normal at each of `points` (on it, global coordinates)."""
+    normals = []
+    for p in points:
+        try:
+            u, v = face.Surface.parameter(p)
+            n = face.normalAt(u, v)
+        except Exception:  # a degenerate point (a cone's apex): the face's normal at its centre
+            u0, u1, v0, v1 = face.ParameterRange
+            n = face.normalAt((u0 + u1) / 2, (v0 + v1) / 2)
+        normals.append((n.x, n.y, n.z))
+    return normals
+
+
+def tessellate_shape(shape, look, tolerance_mm):
+    """A placed Part shape's faces as a Tessellation, coloured by `look`."""
+    out = Tessellation()
+    for i, face in enumerate(shape.Faces):
+        points, triangles = face.tessellate(tolerance_mm)
+        if not triangles:
+            continue
+        colour = look.face_colours[i] if look.face_colours else look.colour
+        out.add(colour, points, face_normals(face, points), triangles)
+    return out
+
+
+def tessellate_mesh(mesh, look):
+    """A placed Mesh feature's facets as a Tessellation, with vertex normals: the area-weighted
+    sum of the facets around each vertex."""
+    out = Tessellation()
+    points, facets = mesh.Topology
+    sums = [App.Vector() for _ in points]
+    for a, b, c in facets:
+        n = (points[b] - points[a]).cross(points[c] - points[a])
+        for k in (a, b, c):
+            sums[k] += n
+    normals = [tuple(s.normalize()) if s.Length > 0 else (0.0, 0.0, 1.0) for s in sums]
+    out.add(look.colour, [(p.x, p.y, p.z) for p in points], normals, facets)
+    return out
+
+
+class SceneBuilder:
+    """Turns documents into scenes, keeping each object's tessellation until its shape, its
+    placement or the tolerance changes (re-rendering an unchanged model re-tessellates nothing)."""
+
+    def __init__(self):
+        self._cache = {}  # (document, object name) -> (key, Tessellation)
+        self.tessellated = 0  # objects tessellated by the last build (the rest came from the cache)
+
+    def _key(self, obj, tolerance_mm):
+        placement = tuple(obj.getGlobalPlacement().toMatrix().A)
+        if obj.isDerivedFrom("Mesh::Feature"):
+            return ("mesh", obj.Mesh.CountFacets, obj.Mesh.BoundBox.DiagonalLength, placement)
+        return ("shape", obj.Shape.hashCode(), placement, tolerance_mm)
+
+    def tessellation(self, obj, look, tolerance_mm):
+        key = self._key(obj, tolerance_mm)
+        cached = self._cache.get((obj.Document.Name, obj.Name))
+        if cached and cached[0] == key and cached[2] == look.__dict__:
+            return cached[1]
+        if obj.isDerivedFrom("Mesh::Feature"):
+            mesh = obj.Mesh.copy()
+            mesh.Placement = obj.getGlobalPlacement()
+            result = tessellate_mesh(mesh, look)
+        else:
+            shape = obj.Shape.copy()
+            shape.Placement = obj.getGlobalPlacement()
+            result = tessellate_shape(shape, look, tolerance_mm)
+        self._cache[(obj.Document.Name, obj.Name)] = (key, result, dict(look.__dict__))
+        self.tessellated += 1
+        return result
+
+    def build(self, doc, tolerance_mm=0.5, look=view_provider_look, objects=None, progress=None):
+        """The visible objects of `doc` (or `objects`) as an ibl.Scene. `look(obj)` gives each
+        object's ObjectLook; `progress(done, total, name)` is called before each object. Raises
+        ibl.Error naming the document when nothing visible has faces, and naming the object when
+        its shape cannot be tessellated."""
+        self.tessellated = 0
+        chosen = [o for o in (objects if objects is not None else doc.Objects) if is_visible(o)]
+        if not chosen:
+            raise ibl.Error(f"{doc.Label}: nothing visible to render (no visible solid, shell or mesh with faces)")
+        scene = ibl.Scene()
+        scene.name = doc.Label
+        materials = {}
+        for done, obj in enumerate(chosen):
+            if progress:
+                progress(done, len(chosen), obj.Label)
+            the_look = look(obj)
+            try:
+                t = self.tessellation(obj, the_look, tolerance_mm)
+            except Exception as e:
+                raise ibl.Error(f"{doc.Label}: {obj.Label} ({obj.TypeId}) cannot be tessellated: {e}") from e
+            opacity = 1.0 - min(max(the_look.transparency, 0), 100) / 100.0
+            for colour, (positions, normals, triangles) in t.groups.items():
+                if not triangles:
+                    continue
+                key = (colour, opacity)
+                if key not in materials:
+                    m = ibl.Material()
+                    m.name = f"{obj.Label} {colour}"
+                    m.diffuse = tuple(units.linear(c) for c in colour)
+                    m.specular = (0.04, 0.04, 0.04)  # a dielectric's reflectance at normal incidence
+                    m.shininess = 32.0
+                    m.opacity = opacity
+                    materials[key] = len(scene.materials)
+                    scene.materials.append(m)
+                mesh = ibl.Mesh()
+                mesh.name = obj.Label
+                mesh.positions = positions
+                mesh.normals = normals
+                mesh.indices = triangles
+                mesh.material = materials[key]
+                scene.meshes.append(mesh)
+        if scene.triangle_count() == 0:
+            raise ibl.Error(f"{doc.Label}: the visible objects tessellate to no triangles")
+        return scene

@@ -1,0 +1,78 @@
+"""The workbench in FreeCAD's GUI (ctest runs it under Xvfb with a throwaway HOME where the
+workbench is linked into FreeCAD's Mod folder): it is listed and activates, its command is
+active with a document open, Render view on a slab and a coloured box writes the picture and its
+EXR and opens it in an image window, and FreeCAD's own 3D view draws the same pixels afterwards;
+package.xml parses with App.Metadata and names the workbench's class. Exits through os._exit
+with the status (FreeCAD exits 0 whatever a script does)."""
+
+import os
+import sys
+import tempfile
+import traceback
+
+failures = []
+
+
+def check(condition, what):
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+try:
+    import FreeCAD as App
+    import FreeCADGui as Gui
+    from PySide import QtGui
+
+    metadata = App.Metadata(os.path.join(os.environ["IBL_FREECAD_PLUGIN"], "package.xml"))
+    check([w.Classname for w in metadata.Content["workbench"]] == ["IBLWorkbench"], "package.xml names IBLWorkbench")
+    check("IBLWorkbench" in Gui.listWorkbenches(), "the workbench is listed")
+    Gui.activateWorkbench("IBLWorkbench")
+    check(Gui.activeWorkbench().name() == "IBLWorkbench", "the workbench activates")
+
+    doc = App.newDocument("GuiTest")
+    slab = doc.addObject("Part::Box", "Slab")
+    slab.Length, slab.Width, slab.Height = 10000, 10000, 200
+    slab.Placement.Base = App.Vector(-5000, -5000, -200)
+    box = doc.addObject("Part::Box", "Box")
+    box.Length = box.Width = box.Height = 2000
+    box.Placement.Base = App.Vector(-1000, -1000, 0)
+    doc.recompute()
+    box.ViewObject.ShapeColor = (1.0, 0.8, 0.0)
+    view = Gui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    Gui.updateGui()
+    check(Gui.Command.get("IBL_RenderView").isActive(), "Render view is active with a document open")
+
+    folder = tempfile.mkdtemp()
+    App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL").SetString("OutputFolder", folder)
+    App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL").SetInt("Width", 320)
+    App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL").SetInt("Height", 240)
+    before = os.path.join(folder, "view_before.png")
+    view.saveImage(before, 200, 150, "Current")
+    mdi = Gui.getMainWindow().findChild(QtGui.QMdiArea)
+    windows = len(mdi.subWindowList())
+    Gui.runCommand("IBL_RenderView")
+    Gui.updateGui()
+    pictures = sorted(f for f in os.listdir(folder) if f.startswith("GuiTest-"))
+    check(len(pictures) == 2 and pictures[0].endswith(".exr") and pictures[1].endswith(".png"),
+          f"Render view wrote the PNG and the EXR ({pictures})")
+    check(len(mdi.subWindowList()) == windows + 1, "the picture opened in a window of its own")
+    if len(pictures) == 2:
+        image = QtGui.QImage(os.path.join(folder, pictures[1]))
+        check((image.width(), image.height()) == (320, 240), "the picture has the preferences' size")
+        yellow = QtGui.QColor(image.pixel(160, 100))  # the box, in the middle of the view
+        check(yellow.red() > yellow.blue() + 40 and yellow.green() > yellow.blue() + 20,
+              f"the box is yellow in the picture ({yellow.getRgb()})")
+    after = os.path.join(folder, "view_after.png")
+    view.saveImage(after, 200, 150, "Current")
+    a, b = QtGui.QImage(before), QtGui.QImage(after)
+    differing = sum(a.pixel(x, y) != b.pixel(x, y) for x in range(a.width()) for y in range(a.height()))
+    check(a.size() == b.size() and differing == 0, f"FreeCAD's own view is unchanged ({differing} pixels differ)")
+except BaseException:
+    traceback.print_exc(file=sys.stdout)
+    failures.append("an exception")
+print("FAILED" if failures else "PASSED", len(failures))
+sys.stdout.flush()
+os._exit(1 if failures else 0)
