@@ -17,9 +17,11 @@ class IBLWorkbench(Gui.Workbench):
 
     def Initialize(self):
         from freecad_ibl import commands
+        from freecad_ibl.preferences_page import PreferencesPage
 
         self.appendToolbar("IBL", commands.COMMANDS)
         self.appendMenu("&IBL", commands.COMMANDS)
+        Gui.addPreferencePage(PreferencesPage, "IBL")
 
     def GetClassName(self):
         return "Gui::PythonWorkbench"

@@ -45,6 +45,20 @@ try:
     Gui.updateGui()
     check(Gui.Command.get("IBL_RenderView").isActive(), "Render view is active with a document open")
 
+    # The preferences page shows the parameter store and writes it back.
+    from freecad_ibl.preferences_page import PreferencesPage
+
+    params = App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL")
+    params.SetInt("Lights", 64)
+    page = PreferencesPage()
+    page.loadSettings()
+    check(page.lights.value() == 64 and page.method.currentText() == "median-cut", "the preferences page loads")
+    page.shadowed.setValue(16)
+    page.tone.setCurrentText("reinhard")
+    page.saveSettings()
+    check(params.GetInt("ShadowedLights") == 16 and params.GetString("ToneOperator") == "reinhard",
+          "the preferences page saves")
+
     folder = tempfile.mkdtemp()
     App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL").SetString("OutputFolder", folder)
     App.ParamGet("User parameter:BaseApp/Preferences/Mod/IBL").SetInt("Width", 320)
