@@ -14,7 +14,7 @@ import FreeCAD as App
 import Part
 
 import ibl
-from freecad_ibl import camera, render, scene, units
+from freecad_ibl import camera, light_setup, render, scene, units
 from freecad_ibl.preferences import Preferences
 
 
@@ -82,6 +82,18 @@ class SceneFromDocument(DocumentTest):
         b = s.bounds()
         np.testing.assert_allclose(b.min, (-0.5, 1.5, -0.5), atol=1e-6)
         np.testing.assert_allclose(b.max, (0.5, 2.5, 0.5), atol=1e-6)
+
+    def test_an_object_inside_a_moved_part_lands_at_its_global_placement(self):
+        part = self.doc.addObject("App::Part", "Part")
+        part.Placement = App.Placement(App.Vector(10000, 0, 0), App.Rotation(App.Vector(0, 0, 1), 90))
+        box = add_box(self.doc, "Box", (1000, 2000, 500), at=(1000, 0, 0))
+        part.addObject(box)
+        self.doc.recompute()
+        b = scene.SceneBuilder().build(self.doc).bounds()
+        # The part turns the box 90 degrees about Z, then moves it 10 m along X: x 8000..10000,
+        # y 1000..2000 mm, z 0..500.
+        np.testing.assert_allclose(b.min, (8.0, 0.0, -2.0), atol=1e-6)
+        np.testing.assert_allclose(b.max, (10.0, 0.5, -1.0), atol=1e-6)
 
     def test_hidden_objects_and_containers_are_left_out(self):
         add_box(self.doc, "Shown", (1000, 1000, 1000))
@@ -185,3 +197,60 @@ class RenderADocument(DocumentTest):
         self.assertLess(shadow, 0.3 * lit)
         self.assertGreater(hdr[40, 60].mean(), 0.7 * lit)
         self.assertGreater(hdr[80, 60].mean(), 0.7 * lit)
+
+
+class LightSetupInTheDocument(DocumentTest):
+    def test_the_setup_fills_the_job_and_is_saved_with_the_document(self):
+        setup = light_setup.create(self.doc)
+        setup.Rotation, setup.Intensity, setup.Lights, setup.ShadowedLights = 90, 2.5, 64, 8
+        setup.Latitude, setup.Year, setup.Month, setup.Day, setup.HourUTC = 51.5, 2027, 3, 20, 9.5
+        setup.LightMethod, setup.ToneOperator, setup.Exposure = "lloyd", "reinhard", -1.0
+        job = light_setup.apply(setup, ibl.RenderJob())
+        self.assertIsNone(job.probe)
+        self.assertEqual((job.probe_options.rotation_degrees, job.probe_options.intensity), (90.0, 2.5))
+        self.assertEqual((job.sky.latitude_degrees, job.sky.year, job.sky.month, job.sky.day, job.sky.hour_utc),
+                         (51.5, 2027, 3, 20, 9.5))
+        self.assertEqual((job.lights.method, job.lights.count, job.render.shadowed_lights),
+                         (ibl.LightMethod.Lloyd, 64, 8))
+        self.assertEqual((job.tone.op, job.tone.exposure), (ibl.ToneOperator.Reinhard, -1.0))
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "setup.FCStd")
+            self.doc.saveAs(path)
+            App.closeDocument(self.doc.Name)
+            self.doc = App.openDocument(path)
+            again = light_setup.find(self.doc)
+            self.assertIsNotNone(again)
+            self.assertEqual((float(again.Rotation), again.Intensity, again.LightMethod), (90.0, 2.5, "lloyd"))
+
+    def test_a_new_setup_takes_the_arch_sites_place(self):
+        import Arch
+
+        site = Arch.makeSite()
+        site.Latitude, site.Longitude = 48.85, 2.35
+        setup = light_setup.create(self.doc)
+        self.assertEqual((setup.Latitude, setup.Longitude), (48.85, 2.35))
+
+    def test_render_view_uses_the_documents_setup(self):
+        add_box(self.doc, "Slab", (10000, 10000, 200), at=(-5000, -5000, -200))
+        self.doc.recompute()
+        view = camera.camera_from_view((0, 0, 20000), App.Rotation(), 20000, height_angle=math.radians(20))
+        setup = light_setup.create(self.doc)
+        setup.Lights = 16
+        with tempfile.TemporaryDirectory() as folder:
+            prefs = Preferences()
+            prefs.output = folder
+            once = render.render_document(self.doc, view, (64, 48), prefs=prefs)[0]
+            setup.Intensity = 2.0
+            twice = render.render_document(self.doc, view, (64, 48), prefs=prefs)[0]
+        self.assertEqual(len(once.lights), 16)
+        # The sky's radiance doubled: so does every pixel of the linear picture.
+        ratio = twice.hdr.array.mean() / once.hdr.array.mean()
+        self.assertAlmostEqual(ratio, 2.0, delta=0.02)
+
+    def test_the_preview_shows_the_sky_with_its_lights(self):
+        job = ibl.RenderJob()
+        job.lights.count = 16
+        rgb = light_setup.preview(job, 128)
+        self.assertEqual(rgb.shape, (64, 128, 3))
+        self.assertGreater(rgb.max(), 0.5)
+

@@ -19,6 +19,14 @@ def check(condition, what):
         failures.append(what)
 
 
+def slot_exception(kind, value, trace):
+    """An exception raised in a Qt slot (a timer, a button) reaches sys.excepthook, not our try."""
+    traceback.print_exception(kind, value, trace, file=sys.stdout)
+    failures.append(f"an exception in a Qt slot: {value}")
+
+
+sys.excepthook = slot_exception
+
 try:
     import FreeCAD as App
     import FreeCADGui as Gui
@@ -44,6 +52,25 @@ try:
     view.fitAll()
     Gui.updateGui()
     check(Gui.Command.get("IBL_RenderView").isActive(), "Render view is active with a document open")
+
+    # The light setup panel: a thumbnail of the sky and its lights that follows the rotation, and
+    # on OK a setup object in the document.
+    from freecad_ibl import light_setup
+    from freecad_ibl.light_setup_panel import LightSetupPanel
+
+    check(Gui.Command.get("IBL_LightSetup").isActive(), "Light setup is active with a document open")
+    panel = LightSetupPanel(doc)
+    first = panel.thumbnail.pixmap().toImage()
+    check(not first.isNull() and first.width() == 256, "the panel shows the sky's thumbnail")
+    panel.boxes["Rotation"].setValue(90.0)
+    panel.boxes["Lights"].setValue(16)
+    panel.update_thumbnail()
+    check(panel.thumbnail.pixmap().toImage() != first, "the thumbnail follows the rotation")
+    Gui.Control.showDialog(panel)
+    panel.accept()
+    setup = light_setup.find(doc)
+    check(setup is not None and float(setup.Rotation) == 90.0 and setup.Lights == 16,
+          "OK stores the setup in the document")
 
     # The preferences page shows the parameter store and writes it back.
     from freecad_ibl.preferences_page import PreferencesPage

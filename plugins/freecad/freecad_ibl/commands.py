@@ -2,8 +2,10 @@
 
 import FreeCADGui as Gui
 
+from .light_setup_panel import LightSetupCommand
 from .render_view import RenderViewCommand
 
-COMMANDS = ["IBL_RenderView"]
+COMMANDS = ["IBL_LightSetup", "IBL_RenderView"]
 
+Gui.addCommand("IBL_LightSetup", LightSetupCommand())
 Gui.addCommand("IBL_RenderView", RenderViewCommand())

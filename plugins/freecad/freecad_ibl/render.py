@@ -6,6 +6,7 @@ import os
 
 import ibl
 
+from . import light_setup
 from .preferences import Preferences
 from .scene import SceneBuilder, view_provider_look
 
@@ -35,13 +36,18 @@ def output_base(prefs, doc):
 
 
 def prepare(doc, camera, size, builder=None, prefs=None, look=view_provider_look, progress=None):
-    """The job and the scene that render `doc`'s visible objects from `camera` at `size`: the
-    document's part, done where FreeCAD's objects may be read (its main thread).
+    """The job and the scene that render `doc`'s visible objects from `camera` at `size`, lit as
+    the document's light setup says (else as the preferences say): the document's part, done
+    where FreeCAD's objects may be read (its main thread).
     `progress(done, total, name)` is called before each object is tessellated."""
     prefs = prefs or Preferences()
     builder = builder or SceneBuilder()
     scene = builder.build(doc, prefs.tolerance_mm, look, progress=progress)
-    return make_job(prefs, camera, size, output_base(prefs, doc)), scene
+    job = make_job(prefs, camera, size, output_base(prefs, doc))
+    setup = light_setup.find(doc)
+    if setup is not None:
+        light_setup.apply(setup, job)
+    return job, scene
 
 
 def render_document(doc, camera, size, builder=None, prefs=None, look=view_provider_look):

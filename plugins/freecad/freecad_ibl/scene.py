@@ -4,6 +4,7 @@ one material per object and colour. Tessellation is cached per object and recomp
 its shape, placement or the tolerance change."""
 
 import FreeCAD as App
+import Part
 
 import ibl
 
@@ -65,6 +66,9 @@ class Tessellation:
 
 def face_normals(face, points):
     """The face's outward unit normal at each of `points` (on it, global coordinates)."""
+    if isinstance(face.Surface, Part.Plane):  # most of a building: one normal, not one a point
+        n = face.normalAt(0.0, 0.0)
+        return [(n.x, n.y, n.z)] * len(points)
     normals = []
     for p in points:
         try:
@@ -77,15 +81,23 @@ def face_normals(face, points):
     return normals
 
 
-def tessellate_shape(shape, look, tolerance_mm):
-    """A placed Part shape's faces as a Tessellation, coloured by `look`."""
+def tessellate_shape(shape, look, tolerance_mm, to_global=None):
+    """A Part shape's faces as a Tessellation, coloured by `look`; `to_global` (an App.Placement)
+    moves them from the shape's placement to the object's global one (inside an App::Part)."""
     out = Tessellation()
+    # The whole shape at once (shared edges meshed once, no cracks between faces); each face's
+    # triangles are then read from the triangulation this leaves on it.
+    shape.tessellate(tolerance_mm)
     for i, face in enumerate(shape.Faces):
         points, triangles = face.tessellate(tolerance_mm)
         if not triangles:
             continue
         colour = look.face_colours[i] if look.face_colours else look.colour
-        out.add(colour, points, face_normals(face, points), triangles)
+        normals = face_normals(face, points)
+        if to_global is not None:
+            points = [to_global.multVec(p) for p in points]
+            normals = [tuple(to_global.Rotation.multVec(App.Vector(*n))) for n in normals]
+        out.add(colour, points, normals, triangles)
     return out
 
 
@@ -128,9 +140,11 @@ class SceneBuilder:
             mesh.Placement = obj.getGlobalPlacement()
             result = tessellate_mesh(mesh, look)
         else:
-            shape = obj.Shape.copy()
-            shape.Placement = obj.getGlobalPlacement()
-            result = tessellate_shape(shape, look, tolerance_mm)
+            # The object's own shape, not a copy (a copy would be meshed again): its points are
+            # at the shape's placement, which is the global one unless the object sits in a part.
+            shape = obj.Shape
+            to_global = obj.getGlobalPlacement().multiply(shape.Placement.inverse())
+            result = tessellate_shape(shape, look, tolerance_mm, None if to_global.isIdentity() else to_global)
         self._cache[(obj.Document.Name, obj.Name)] = (key, result, dict(look.__dict__))
         self.tessellated += 1
         return result
