@@ -199,6 +199,24 @@ class RenderADocument(DocumentTest):
         self.assertGreater(hdr[80, 60].mean(), 0.7 * lit)
 
 
+class BadInput(DocumentTest):
+    def test_an_unreadable_probe_is_an_error_naming_the_file(self):
+        add_box(self.doc, "Box", (1000, 1000, 1000))
+        self.doc.recompute()
+        view = camera.camera_from_view((0, 0, 20000), App.Rotation(), 20000, height_angle=math.radians(20))
+        with tempfile.TemporaryDirectory() as folder:
+            broken = os.path.join(folder, "broken.exr")
+            with open(broken, "wb") as f:
+                f.write(b"not an image")
+            prefs = Preferences()
+            prefs.output, prefs.probe = folder, broken
+            with self.assertRaisesRegex(ibl.Error, "broken.exr"):
+                render.render_document(self.doc, view, (64, 48), prefs=prefs)
+            prefs.probe = os.path.join(folder, "missing.hdr")
+            with self.assertRaisesRegex(ibl.Error, "missing.hdr: no such file"):
+                render.render_document(self.doc, view, (64, 48), prefs=prefs)
+
+
 class LightSetupInTheDocument(DocumentTest):
     def test_the_setup_fills_the_job_and_is_saved_with_the_document(self):
         setup = light_setup.create(self.doc)

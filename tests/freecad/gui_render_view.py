@@ -45,6 +45,18 @@ try:
     box = doc.addObject("Part::Box", "Box")
     box.Length = box.Width = box.Height = 2000
     box.Placement.Base = App.Vector(-1000, -1000, 0)
+    # An Arch wall with a window and a slab beside it, as a user draws them (the wall's baseline
+    # hidden, as Arch does).
+    import Arch
+    import Draft
+
+    line = Draft.makeWire([App.Vector(-5000, 8000, 0), App.Vector(5000, 8000, 0)])
+    wall = Arch.makeWall(line, width=300, height=3000)
+    window = Arch.makeWindowPreset("Open 1-pane", width=1200, height=1400, h1=100, h2=100, h3=100, w1=200,
+                                   w2=100, o1=0, o2=100,
+                                   placement=App.Placement(App.Vector(-600, 8000, 800), App.Rotation(App.Vector(1, 0, 0), 90)))
+    window.Hosts = [wall]
+    Arch.makeStructure(length=10000, width=3000, height=200).Placement.Base = App.Vector(0, 9700, -200)
     doc.recompute()
     box.ViewObject.ShapeColor = (1.0, 0.8, 0.0)
     view = Gui.ActiveDocument.ActiveView
@@ -96,6 +108,10 @@ try:
     windows = len(mdi.subWindowList())
     Gui.runCommand("IBL_RenderView")
     Gui.updateGui()
+    from freecad_ibl import render_view
+
+    check(render_view.BUILDER.tessellated >= 5, f"the slab, the box and the Arch wall, window and slab were "
+          f"tessellated ({render_view.BUILDER.tessellated} objects)")
     pictures = sorted(f for f in os.listdir(folder) if f.startswith("GuiTest-"))
     check(len(pictures) == 2 and pictures[0].endswith(".exr") and pictures[1].endswith(".png"),
           f"Render view wrote the PNG and the EXR ({pictures})")
@@ -103,9 +119,9 @@ try:
     if len(pictures) == 2:
         image = QtGui.QImage(os.path.join(folder, pictures[1]))
         check((image.width(), image.height()) == (320, 240), "the picture has the preferences' size")
-        yellow = QtGui.QColor(image.pixel(160, 100))  # the box, in the middle of the view
-        check(yellow.red() > yellow.blue() + 40 and yellow.green() > yellow.blue() + 20,
-              f"the box is yellow in the picture ({yellow.getRgb()})")
+        colours = [QtGui.QColor(image.pixel(x, y)) for x in range(0, 320, 2) for y in range(0, 240, 2)]
+        yellow = sum(c.red() > c.blue() + 40 and c.green() > c.blue() + 20 for c in colours) / len(colours)
+        check(yellow > 0.005, f"the box is yellow in the picture ({yellow:.1%} of it)")
     after = os.path.join(folder, "view_after.png")
     view.saveImage(after, 200, 150, "Current")
     a, b = QtGui.QImage(before), QtGui.QImage(after)
