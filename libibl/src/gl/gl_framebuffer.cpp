@@ -23,6 +23,9 @@ std::string status_name(GLenum status) {
     }
 }
 
+
+}  // namespace
+
 GLName renderbuffer(GLenum format, int width, int height, int samples) {
     GLName name = make_renderbuffer();
     glBindRenderbuffer(GL_RENDERBUFFER, name.id());
@@ -34,7 +37,20 @@ GLName renderbuffer(GLenum format, int width, int height, int samples) {
     return name;
 }
 
-}  // namespace
+GLName texel_texture(GLenum format, int width, int height) {
+    GLName name = make_texture();
+    glBindTexture(GL_TEXTURE_2D, name.id());
+    glTexStorage2D(GL_TEXTURE_2D, 1, format, width, height);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return name;
+}
+
+void attach_texture(GLuint framebuffer, GLenum attachment, GLuint texture) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, attachment, GL_TEXTURE_2D, texture, 0);
+}
 
 void check_framebuffer(const char* what) {
     const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);

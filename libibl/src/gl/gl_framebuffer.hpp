@@ -7,6 +7,15 @@ namespace ibl::detail {
 /// Throws ibl::Error naming `what` and the status when the bound draw framebuffer is incomplete.
 void check_framebuffer(const char* what);
 
+/// A renderbuffer of `format`, multisampled when samples > 1.
+GLName renderbuffer(GLenum format, int width, int height, int samples);
+/// A one-level 2D texture read with texelFetch (nearest, no mipmaps): a pass's target that a
+/// later pass reads pixel by pixel.
+GLName texel_texture(GLenum format, int width, int height);
+/// Attaches `texture` (level 0) to `framebuffer` at `attachment`; leaves `framebuffer` bound for
+/// drawing.
+void attach_texture(GLuint framebuffer, GLenum attachment, GLuint texture);
+
 /// Where the scene pass draws: RGBA32F colour and 32-bit float depth, multisampled when
 /// samples > 1, and a single-sample RGBA32F target the samples are resolved into. 32-bit floats
 /// rather than halves because specular highlights of a sun can exceed 65504.

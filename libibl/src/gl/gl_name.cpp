@@ -13,6 +13,7 @@ void GLName::reset() noexcept {
         case GLKind::Program: glDeleteProgram(id_); break;
         case GLKind::Shader: glDeleteShader(id_); break;
         case GLKind::Sampler: glDeleteSamplers(1, &id_); break;
+        case GLKind::Query: glDeleteQueries(1, &id_); break;
     }
     id_ = 0;
 }
@@ -53,6 +54,12 @@ GLName make_sampler() {
     GLuint id = 0;
     glGenSamplers(1, &id);
     return {GLKind::Sampler, id};
+}
+
+GLName make_query() {
+    GLuint id = 0;
+    glGenQueries(1, &id);
+    return {GLKind::Query, id};
 }
 
 }  // namespace ibl::detail

@@ -6,7 +6,7 @@
 namespace ibl::detail {
 
 /// What kind of OpenGL object a GLName owns, which decides how it is deleted.
-enum class GLKind { Buffer, Texture, Renderbuffer, Framebuffer, VertexArray, Program, Shader, Sampler };
+enum class GLKind { Buffer, Texture, Renderbuffer, Framebuffer, VertexArray, Program, Shader, Sampler, Query };
 
 /// Sole owner of one OpenGL object name: deleted when the owner goes, on every path, so a
 /// renderer that throws half-way through an upload leaks nothing. Must be destroyed while the
@@ -44,5 +44,6 @@ GLName make_renderbuffer();
 GLName make_framebuffer();
 GLName make_vertex_array();
 GLName make_sampler();
+GLName make_query();
 
 }  // namespace ibl::detail

@@ -47,8 +47,12 @@ std::string expand_includes(std::string_view text) {
     return out;
 }
 
-GLName compile(GLenum stage, std::string_view file) {
-    const std::string text = expand_includes(shader_source(file));
+GLName compile(GLenum stage, std::string_view file, std::string_view defines = {}) {
+    std::string text = expand_includes(shader_source(file));
+    if (!defines.empty()) {
+        const std::size_t version_end = text.find('\n') + 1;  // every shader starts with #version
+        text.insert(version_end, std::string(defines) + "#line 2 0\n");
+    }
     GLName shader(GLKind::Shader, glCreateShader(stage));
     const GLchar* source = text.data();
     const GLint length = static_cast<GLint>(text.size());
@@ -62,10 +66,10 @@ GLName compile(GLenum stage, std::string_view file) {
 
 }  // namespace
 
-GLProgram::GLProgram(std::string_view vertex_file, std::string_view fragment_file)
+GLProgram::GLProgram(std::string_view vertex_file, std::string_view fragment_file, std::string_view defines)
     : program_(GLKind::Program, glCreateProgram()) {
     const GLName vertex = compile(GL_VERTEX_SHADER, vertex_file);
-    const GLName fragment = compile(GL_FRAGMENT_SHADER, fragment_file);
+    const GLName fragment = compile(GL_FRAGMENT_SHADER, fragment_file, defines);
     glAttachShader(program_.id(), vertex.id());
     glAttachShader(program_.id(), fragment.id());
     glLinkProgram(program_.id());

@@ -15,7 +15,9 @@ namespace ibl::detail {
 class GLProgram {
 public:
     /// Compiles and links; throws ibl::Error naming the shader file and quoting the driver's log.
-    GLProgram(std::string_view vertex_file, std::string_view fragment_file);
+    /// `defines` (lines such as "#define NAME\n") go after the fragment shader's #version line:
+    /// one shader file, variants without branches (a CPU driver runs every branch).
+    GLProgram(std::string_view vertex_file, std::string_view fragment_file, std::string_view defines = {});
     /// A compute program (OpenGL 4.3), same errors.
     explicit GLProgram(std::string_view compute_file);
 

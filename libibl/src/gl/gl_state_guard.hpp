@@ -28,6 +28,8 @@ public:
         polygon_offset_ = glIsEnabled(GL_POLYGON_OFFSET_FILL);
         multisample_ = glIsEnabled(GL_MULTISAMPLE);
         scissor_ = glIsEnabled(GL_SCISSOR_TEST);
+        stencil_test_ = glIsEnabled(GL_STENCIL_TEST);
+        for (int i = 0; i < 7; ++i) glGetIntegerv(stencil_names[i], &stencil_[i]);
         glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
         glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
     }
@@ -50,19 +52,29 @@ public:
         set(GL_POLYGON_OFFSET_FILL, polygon_offset_);
         set(GL_MULTISAMPLE, multisample_);
         set(GL_SCISSOR_TEST, scissor_);
+        set(GL_STENCIL_TEST, stencil_test_);
+        glStencilFunc(GLenum(stencil_[0]), stencil_[1], GLuint(stencil_[2]));
+        glStencilOp(GLenum(stencil_[3]), GLenum(stencil_[4]), GLenum(stencil_[5]));
+        glStencilMask(GLuint(stencil_[6]));
     }
     GLStateGuard(const GLStateGuard&) = delete;
     GLStateGuard& operator=(const GLStateGuard&) = delete;
 
 private:
     static void set(GLenum cap, GLboolean on) { on ? glEnable(cap) : glDisable(cap); }
+    // The front faces' stencil state (the renderer sets both faces alike): function, reference,
+    // mask; the three operations; the write mask.
+    static constexpr GLenum stencil_names[7] = {GL_STENCIL_FUNC, GL_STENCIL_REF, GL_STENCIL_VALUE_MASK, GL_STENCIL_FAIL,
+                                                GL_STENCIL_PASS_DEPTH_FAIL, GL_STENCIL_PASS_DEPTH_PASS,
+                                                GL_STENCIL_WRITEMASK};
 
     GLint draw_framebuffer_ = 0, read_framebuffer_ = 0, viewport_[4] = {}, program_ = 0, vertex_array_ = 0;
     GLint active_texture_ = GL_TEXTURE0, pack_buffer_ = 0, unpack_buffer_ = 0, depth_func_ = GL_LESS;
     GLboolean depth_mask_ = GL_TRUE, colour_mask_[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};
     GLfloat clear_colour_[4] = {};
     GLboolean depth_test_ = GL_FALSE, cull_face_ = GL_FALSE, blend_ = GL_FALSE, polygon_offset_ = GL_FALSE;
-    GLboolean multisample_ = GL_TRUE, scissor_ = GL_FALSE;
+    GLboolean multisample_ = GL_TRUE, scissor_ = GL_FALSE, stencil_test_ = GL_FALSE;
+    GLint stencil_[7] = {GL_ALWAYS, 0, -1, GL_KEEP, GL_KEEP, GL_KEEP, -1};
 };
 
 }  // namespace ibl::detail

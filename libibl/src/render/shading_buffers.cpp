@@ -8,52 +8,33 @@
 #include "ibl/error.hpp"
 
 namespace ibl::detail {
-namespace {
-
-/// A one-level texture read with texelFetch (so no filtering or mipmaps).
-GLName texture_2d(GLenum format, int width, int height) {
-    GLName name = make_texture();
-    glBindTexture(GL_TEXTURE_2D, name.id());
-    glTexStorage2D(GL_TEXTURE_2D, 1, format, width, height);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    return name;
-}
-
-void attach(GLuint framebuffer, GLenum attachment, GLuint texture) {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, attachment, GL_TEXTURE_2D, texture, 0);
-}
-
-}  // namespace
 
 ShadingBuffers::ShadingBuffers(int width, int height)
     : width_(width), height_(height),
-      depth_(texture_2d(GL_DEPTH_COMPONENT32F, width, height)),
+      depth_(texel_texture(GL_DEPTH_COMPONENT32F, width, height)),
       // Normals in half floats are exact to 1e-3; the exponent and the colours to 0.1%. Emission
       // and lighting in full floats: a lamp's radiance and a sun's highlight exceed the half-float
       // range.
-      normal_shininess_(texture_2d(GL_RGBA16F, width, height)),
-      geometric_normal_(texture_2d(GL_RGBA16F, width, height)),
-      albedo_(texture_2d(GL_RGBA16F, width, height)),
-      specular_colour_(texture_2d(GL_RGBA16F, width, height)),
-      emission_(texture_2d(GL_RGBA32F, width, height)),
-      diffuse_light_(texture_2d(GL_RGBA32F, width, height)),
-      specular_light_(texture_2d(GL_RGBA32F, width, height)),
-      radiance_(texture_2d(GL_RGBA32F, width, height)),
+      normal_shininess_(texel_texture(GL_RGBA16F, width, height)),
+      geometric_normal_(texel_texture(GL_RGBA16F, width, height)),
+      albedo_(texel_texture(GL_RGBA16F, width, height)),
+      specular_colour_(texel_texture(GL_RGBA16F, width, height)),
+      emission_(texel_texture(GL_RGBA32F, width, height)),
+      diffuse_light_(texel_texture(GL_RGBA32F, width, height)),
+      specular_light_(texel_texture(GL_RGBA32F, width, height)),
+      radiance_(texel_texture(GL_RGBA32F, width, height)),
       gbuffer_(make_framebuffer()), lighting_(make_framebuffer()) {
     if (glGetError() == GL_OUT_OF_MEMORY)
         throw Error("out of GPU memory for the " + std::to_string(width) + "x" + std::to_string(height) + " shading buffers");
     const GLenum outputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3,
                               GL_COLOR_ATTACHMENT4};
-    attach(gbuffer_.id(), GL_DEPTH_ATTACHMENT, depth_.id());
+    attach_texture(gbuffer_.id(), GL_DEPTH_ATTACHMENT, depth_.id());
     const GLuint gbuffer[] = {normal_shininess_.id(), geometric_normal_.id(), albedo_.id(), specular_colour_.id(), emission_.id()};
-    for (int i = 0; i < 5; ++i) attach(gbuffer_.id(), outputs[i], gbuffer[i]);
+    for (int i = 0; i < 5; ++i) attach_texture(gbuffer_.id(), outputs[i], gbuffer[i]);
     glDrawBuffers(5, outputs);
     check_framebuffer("G-buffer");
     const GLuint lighting[] = {diffuse_light_.id(), specular_light_.id(), radiance_.id()};
-    for (int i = 0; i < 3; ++i) attach(lighting_.id(), outputs[i], lighting[i]);
+    for (int i = 0; i < 3; ++i) attach_texture(lighting_.id(), outputs[i], lighting[i]);
     glDrawBuffers(3, outputs);
     check_framebuffer("lighting");
 }
