@@ -66,7 +66,10 @@ void bind_render(py::module_& m) {
         .def_readonly("shadow_maps", &ibl::RenderReport::shadow_maps, "Shadow-map layers (a point group's cube takes six).")
         .def_readonly("shadow_map_size", &ibl::RenderReport::shadow_map_size, "Their side in texels.")
         .def_readonly("shadow_map_updates", &ibl::RenderReport::shadow_map_updates,
-                      "How often the shadow maps were drawn; a render from a new camera draws none.");
+                      "How often the shadow maps were drawn; a render from a new camera draws none.")
+        .def_readonly("shadow_lookup_pixels", &ibl::RenderReport::shadow_lookup_pixels,
+                      "Pixels of the last frame that looked their shadows up; after a camera move most reuse the last "
+                      "frame's.");
 
     py::class_<PyRenderer>(m, "Renderer", R"doc(
 The GLSL Blinn-Phong renderer (first paper): material and texture, the rig's ambient (SH

@@ -165,3 +165,48 @@ def test_lamps_inside_the_scene_share_the_groups_too(gl, tmp_path):
     assert report.light_groups == ibl.RenderOptions().light_groups
     assert report.shadowed_lights == 300
     assert value.max() > 0  # lit
+
+
+def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
+    # Sun and sky on the sphere; the camera turns a little about the sphere between frames. Most
+    # pixels take their shadows from the frame before (the report counts the others), and the
+    # picture is the one a renderer that looks every shadow up makes from the same camera.
+    scene = sphere_on_ground()
+    rig = ibl.place_lights(ibl.extract_lights(uniform_probe(1.0)), scene.bounds())
+    sun = ibl.PlacedLight()
+    sun.directional, sun.direction, sun.intensity = True, [0.6, 0.75, 0.3], (9.0, 9.0, 9.0)
+    rig.lights = list(rig.lights) + [sun]
+
+    def camera(degrees):
+        a = math.radians(degrees)
+        return ibl.Camera(position=(9 * math.sin(a), 5, 9 * math.cos(a)), target=(0, 0.5, 0), vertical_fov_degrees=45)
+
+    gl.make_current()
+    options = ibl.RenderOptions(width=SIZE, height=SIZE)
+    orbiting = ibl.Renderer(options)
+    orbiting.set_scene(scene)
+    orbiting.set_lights(rig)
+    orbiting.render(camera(0))  # a first frame keeps nothing (a render job draws one)
+    assert orbiting.report.shadow_lookup_pixels == SIZE * SIZE
+    first = np.asarray(orbiting.render(camera(0)))  # the second keeps its shadows
+    # Pixels the scene covers (some of the edge pixels by samples only, not at their centres).
+    covered = int((first.max(axis=-1) > 0).sum())
+    assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered
+    for degrees in (2, 4, 6):
+        moved = np.asarray(orbiting.render(camera(degrees)))
+        assert orbiting.report.shadow_lookup_pixels < 0.4 * covered, degrees
+    fresh_renderer = ibl.Renderer(options)
+    fresh_renderer.set_scene(scene)
+    fresh_renderer.set_lights(rig)
+    fresh = np.asarray(fresh_renderer.render(camera(6)))
+    ibl.write_image(ibl.tonemap(moved, "reinhard"), tmp_path / "orbited.png")
+    ibl.write_image(ibl.tonemap(fresh, "reinhard"), tmp_path / "fresh.png")
+    difference = np.abs(moved - fresh).mean(axis=-1)
+    assert difference.mean() < 0.01 * fresh.mean()
+    assert np.percentile(difference, 99) < 0.1 * fresh.mean()
+    # New lights: every shadow is looked up again, and kept from the next frame on.
+    orbiting.set_lights(rig)
+    orbiting.render(camera(6))
+    orbiting.render(camera(6))
+    covered = int((fresh.max(axis=-1) > 0).sum())
+    assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered

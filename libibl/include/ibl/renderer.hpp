@@ -46,12 +46,19 @@ struct RenderReport {
     /// How often the shadow maps have been drawn since the renderer was made. They depend on the
     /// scene, the lights and the shadow options only: a render from a new camera draws none.
     int shadow_map_updates = 0;
+    /// Pixels of the last frame whose shadows were looked up in the shadow maps. From the third
+    /// frame with the same scene and lights on (the second keeps them), most pixels take their
+    /// shadows from the frame before instead, with at most 32 light groups and up to 1920x1080
+    /// (docs/renderer.md); only the newly seen ones and those the old frame saw too far off look
+    /// them up. Without the cache (a first frame, more groups, a larger frame): every pixel.
+    int shadow_lookup_pixels = 0;
 };
 
 /// The GLSL Blinn-Phong renderer (first paper): material and texture first, the rig's ambient
 /// (spherical-harmonic irradiance) once, then diffuse and energy-normalised Blinn-Phong specular
-/// for every light group, each shadowed, into a float HDR framebuffer. The lights are lit once a
-/// pixel (a G-buffer and a lighting pass), the materials for every MSAA sample; docs/renderer.md. Draws with whatever OpenGL 4.x core context is
+/// for every light group, each shadowed, into a float HDR framebuffer. Each pixel is lit and shaded
+/// once (a G-buffer and a lighting pass) and its MSAA samples take its radiance; docs/renderer.md.
+/// Draws with whatever OpenGL 4.x core context is
 /// current when it is created and used (a HeadlessGLContext, a GLFW window, a VTK window).
 class IBL_API Renderer {
 public:

@@ -137,6 +137,28 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     return lit / float(max(taps, 1));
 }
 
+// The visibility of every group at the pixel, 8 bits a group, for at most 32 groups: words[0]
+// holds groups 0 to 15, words[1] 16 to 31, four to a component, lowest byte first. The lighting
+// pass keeps them (IBL_KEEP_VISIBILITY) so that a later frame from another camera takes them
+// back where it sees the same surface point (IBL_CACHED_VISIBILITY): shadows depend on the
+// scene and the lights, not on the camera (src/render/shading_buffers.hpp).
+#if defined(IBL_KEEP_VISIBILITY) || defined(IBL_CACHED_VISIBILITY)
+uvec4 visibility_words[2];
+#endif
+
+float group_visibility(Light light, int i, vec3 p, vec3 ng, vec3 l) {
+#ifdef IBL_CACHED_VISIBILITY
+    uint word = visibility_words[i >> 4][(i >> 2) & 3];
+    return float((word >> (8u * uint(i & 3))) & 255u) / 255.0;
+#else
+    float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
+#ifdef IBL_KEEP_VISIBILITY
+    visibility_words[i >> 4][(i >> 2) & 3] |= uint(lit * 255.0 + 0.5) << (8u * uint(i & 3));
+#endif
+    return lit;
+#endif
+}
+
 // The light groups' contribution at surface point p with shading normal n, geometric normal ng
 // (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the caller
 // multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
@@ -164,7 +186,7 @@ void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, bool highlight
         if (n_dot_l <= -sin_alpha || (sin_alpha == 0.0 && n_dot_l <= 0.0)) continue;
         float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
         open_diffuse += light.diffuse.rgb * (falloff * cosine);
-        float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
+        float lit = group_visibility(light, i, p, ng, l);
         if (lit <= 0.0) continue;
         diffuse += light.diffuse.rgb * (falloff * cosine * lit);
         if (!highlights || n_dot_l <= 0.0) continue;

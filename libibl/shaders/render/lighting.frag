@@ -5,6 +5,10 @@
 // samples of surfaces the G-buffer missed (lit_samples.frag). The diffuse target's alpha is the
 // share of the groups' light that is not shadowed (it darkens reflections of the probe where the
 // scene hides it). Pixels the scene does not cover (depth 1) get none.
+//
+// Variants (src/render/visibility_cache.hpp): IBL_KEEP_VISIBILITY also writes each group's
+// visibility and the point it was computed at, for the next frame; IBL_CACHED_VISIBILITY reads
+// them, kept from the last frame at this pixel, instead of the shadow maps.
 
 #include "render/blinn_phong_lights.glsl"
 #include "render/ambient.glsl"
@@ -15,6 +19,16 @@ in vec2 ndc;
 layout(location = 0) out vec4 diffuse_light;
 layout(location = 1) out vec4 specular_light;
 layout(location = 2) out vec4 radiance;
+#ifdef IBL_KEEP_VISIBILITY
+layout(location = 3) out uvec4 visibility_low;
+layout(location = 4) out uvec4 visibility_high;
+layout(location = 5) out vec4 lit_surface;  // the point, its mesh id
+layout(location = 6) out vec4 lit_normal;   // its geometric normal
+#endif
+#ifdef IBL_CACHED_VISIBILITY
+uniform usampler2D kept_low;
+uniform usampler2D kept_high;
+#endif
 
 uniform mat4 clip_to_world;
 uniform vec3 camera_position;
@@ -28,6 +42,8 @@ uniform sampler2D emitted;
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     float depth = texelFetch(scene_depth, pixel, 0).r;
+    // Not covered: no light; the kept targets keep their clear value (mesh id 0: no mesh). A
+    // return, not a discard: a discard would make a CPU driver shade before its stencil test.
     if (depth >= 1.0) {
         diffuse_light = specular_light = radiance = vec4(0.0);
         return;
@@ -38,6 +54,13 @@ void main() {
     vec3 n = normalize(ns.xyz), ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
     vec3 v = normalize(camera_position - p);
     vec3 diffuse, specular, open_diffuse;
+#ifdef IBL_KEEP_VISIBILITY
+    visibility_words[0] = visibility_words[1] = uvec4(0u);
+#endif
+#ifdef IBL_CACHED_VISIBILITY
+    visibility_words[0] = texelFetch(kept_low, pixel, 0);
+    visibility_words[1] = texelFetch(kept_high, pixel, 0);
+#endif
     // With reflections the highlight comes from the probe instead of the groups.
     blinn_phong_lights(p, n, ng, v, ns.w, !reflections, diffuse, specular, open_diffuse);
     const vec3 y = vec3(0.2126, 0.7152, 0.0722);
@@ -46,5 +69,12 @@ void main() {
     specular_light = vec4(specular, 1.0);
     if (reflections) specular = probe_highlight(n, v, ns.w, diffuse_light.a);
     vec3 albedo = texelFetch(albedo_colour, pixel, 0).rgb, ks = texelFetch(specular_colour, pixel, 0).rgb;
-    radiance = vec4(texelFetch(emitted, pixel, 0).rgb + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, 1.0);
+    vec4 emission_id = texelFetch(emitted, pixel, 0);
+    radiance = vec4(emission_id.rgb + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, 1.0);
+#ifdef IBL_KEEP_VISIBILITY
+    visibility_low = visibility_words[0];
+    visibility_high = visibility_words[1];
+    lit_surface = vec4(p, emission_id.a);
+    lit_normal = vec4(ng, 0.0);
+#endif
 }

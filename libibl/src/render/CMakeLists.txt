@@ -14,4 +14,6 @@ ibl_stage(render
     shading_buffers.hpp
     shadow_plan.cpp
     shadow_plan.hpp
+    visibility_cache.cpp
+    visibility_cache.hpp
   LINKS PkgConfig::epoxy nlohmann_json::nlohmann_json)

@@ -23,6 +23,7 @@
 #include "ibl/log.hpp"
 #include "glossy_environment.hpp"
 #include "shading_buffers.hpp"
+#include "visibility_cache.hpp"
 #include "shadow_plan.hpp"
 
 namespace ibl {
@@ -37,7 +38,8 @@ constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5,
                 unit_shadow_depths = 6, unit_scene_depth = 7, unit_normal_shininess = 8, unit_geometric_normal = 9,
                 unit_diffuse_light = 10, unit_specular_light = 11, unit_glossy = 12, unit_albedo = 13,
-                unit_specular_colour = 14, unit_emission = 15, unit_radiance = 16;
+                unit_specular_colour = 14, unit_emission = 15, unit_radiance = 16, unit_kept_low = 17,
+                unit_kept_high = 18, unit_kept_surface = 19, unit_kept_normal = 20;
 
 // Uniform-block bindings and sizes, as blinn_phong_lights.glsl declares them.
 constexpr GLuint binding_lights = 0, binding_shadow_views = 1;
@@ -144,6 +146,12 @@ struct Renderer::Impl {
     detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
     detail::GLProgram gbuffer{"render/blinn_phong.vert", "render/gbuffer.frag"};
     detail::GLProgram lighting{"render/fullscreen.vert", "render/lighting.frag"};
+    // With the shadow cache (visibility_cache.hpp): the pixels the last frame's shadows cannot be
+    // reused for look them up and keep them; the rest read them.
+    detail::GLProgram uncovered_pixels{"render/fullscreen.vert", "render/uncovered_pixels.frag"};
+    detail::GLProgram reproject_visibility{"render/fullscreen.vert", "render/reproject_visibility.frag"};
+    detail::GLProgram lighting_keeping{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_KEEP_VISIBILITY\n"};
+    detail::GLProgram lighting_from_kept{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_CACHED_VISIBILITY\n"};
     detail::GLProgram lit_samples{"render/blinn_phong.vert", "render/lit_samples.frag"};
     detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
     detail::GLProgram transparent_shading{"render/blinn_phong.vert", "render/transparent.frag"};
@@ -181,6 +189,9 @@ struct Renderer::Impl {
 
     std::optional<detail::HdrTarget> target;
     std::optional<detail::ShadingBuffers> buffers;
+    std::optional<detail::VisibilityCache> visibility;  // for buffers, made with them when it fits
+    int frames_with_these_lights = 0;  // since update_lights
+    GLName samples_query = detail::make_query();
     RenderReport report;
 
     /// Groups and uploads the lights and draws the shadow maps of the strongest groups.
@@ -198,7 +209,9 @@ struct Renderer::Impl {
     /// prefiltered probe.
     void bind_glossy(const detail::GLProgram& program) const;
     void draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const;
-    void draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const;
+    void draw_lighting(const detail::GLProgram& program, const Camera& camera, const glm::mat4& world_to_clip) const;
+    /// The lighting pass, with the shadow cache where it is kept; sets report.shadow_lookup_pixels.
+    void light_pixels(const Camera& camera, const glm::mat4& world_to_clip);
     void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
 };
 
@@ -385,8 +398,7 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     glDisable(GL_BLEND);
 }
 
-void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_to_clip) const {
-    const detail::GLProgram& p = lighting;
+void Renderer::Impl::draw_lighting(const detail::GLProgram& p, const Camera& camera, const glm::mat4& world_to_clip) const {
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
@@ -409,6 +421,92 @@ void Renderer::Impl::draw_lighting(const Camera& camera, const glm::mat4& world_
     glBindVertexArray(empty_vertex_array.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glEnable(GL_DEPTH_TEST);
+}
+
+void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_to_clip) {
+    buffers->bind_lighting();
+    glClear(GL_COLOR_BUFFER_BIT);
+    // The first frame of new lights keeps nothing: keeping costs a little, and a render job
+    // draws one frame only. A second frame means an orbiting camera (a viewer, a host's window).
+    const bool first = frames_with_these_lights++ == 0;
+    if (first || !visibility || light_count > detail::VisibilityCache::max_groups) {
+        draw_lighting(lighting, camera, world_to_clip);
+        report.shadow_lookup_pixels = options.width * options.height;
+        return;
+    }
+    detail::VisibilityCache& cache = *visibility;
+    cache.begin_frame();
+    glEnable(GL_STENCIL_TEST);
+    glStencilMask(0xFF);
+    glDisable(GL_DEPTH_TEST);
+    glBindVertexArray(empty_vertex_array.id());
+    // Stencil: 2 where the scene covers nothing, 1 where the last frame's shadows are taken, 0
+    // where they are looked up.
+    glUseProgram(uncovered_pixels.id());
+    glUniform1i(uncovered_pixels.uniform("scene_depth"), unit_scene_depth);
+    bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
+    glStencilFunc(GL_ALWAYS, 2, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+    if (cache.has_previous()) {
+        // Pixels whose point the last frame lit take its shadows.
+        const detail::GLProgram& p = reproject_visibility;
+        glUseProgram(p.id());
+        glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
+        glUniformMatrix4fv(p.uniform("previous_world_to_clip"), 1, GL_FALSE, glm::value_ptr(cache.previous_world_to_clip()));
+        glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+        glUniform1f(p.uniform("pixel_angle"),
+                    float(2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0) / double(options.height)));
+        // Shadows from a point within three quarters of a pixel: an edge moves by less than the
+        // filters' own reach.
+        glUniform1f(p.uniform("reach"), 0.75f);
+        glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
+        bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
+        glUniform1i(p.uniform("emitted"), unit_emission);
+        bind_texture(unit_emission, GL_TEXTURE_2D, buffers->emission());
+        glUniform1i(p.uniform("geometric_normal"), unit_geometric_normal);
+        bind_texture(unit_geometric_normal, GL_TEXTURE_2D, buffers->geometric_normal());
+        glUniform1i(p.uniform("previous_low"), unit_kept_low);
+        bind_texture(unit_kept_low, GL_TEXTURE_2D, cache.previous_low());
+        glUniform1i(p.uniform("previous_high"), unit_kept_high);
+        bind_texture(unit_kept_high, GL_TEXTURE_2D, cache.previous_high());
+        glUniform1i(p.uniform("previous_surface"), unit_kept_surface);
+        bind_texture(unit_kept_surface, GL_TEXTURE_2D, cache.previous_surface());
+        glUniform1i(p.uniform("previous_normal"), unit_kept_normal);
+        bind_texture(unit_kept_normal, GL_TEXTURE_2D, cache.previous_normal());
+        glStencilFunc(GL_ALWAYS, 1, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        glDisable(GL_DEPTH_TEST);
+        glBindVertexArray(empty_vertex_array.id());
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glEnable(GL_DEPTH_TEST);
+    }
+    // The others look their shadows up and keep them.
+    cache.bind_keeping();
+    glStencilFunc(GL_EQUAL, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glBeginQuery(GL_SAMPLES_PASSED, samples_query.id());
+    draw_lighting(lighting_keeping, camera, world_to_clip);
+    glEndQuery(GL_SAMPLES_PASSED);
+    if (cache.has_previous()) {
+        cache.bind_reading();
+        glStencilFunc(GL_EQUAL, 1, 0xFF);
+        const detail::GLProgram& p = lighting_from_kept;
+        glUseProgram(p.id());
+        glUniform1i(p.uniform("kept_low"), unit_kept_low);
+        bind_texture(unit_kept_low, GL_TEXTURE_2D, cache.current_low());
+        glUniform1i(p.uniform("kept_high"), unit_kept_high);
+        bind_texture(unit_kept_high, GL_TEXTURE_2D, cache.current_high());
+        draw_lighting(p, camera, world_to_clip);
+    }
+    glDisable(GL_STENCIL_TEST);
+    GLuint looked_up = 0;
+    glGetQueryObjectuiv(samples_query.id(), GL_QUERY_RESULT, &looked_up);
+    report.shadow_lookup_pixels = int(looked_up);
+    cache.end_frame(world_to_clip);
 }
 
 void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -518,13 +616,17 @@ Image Renderer::render(const Camera& camera) {
                  "x, rendering with that");
     }
     if (!r.buffers || r.buffers->width() != o.width || r.buffers->height() != o.height) {
+        r.visibility.reset();
         r.buffers.reset();
         r.buffers.emplace(o.width, o.height);
+        if ((long long)o.width * o.height <= detail::VisibilityCache::max_pixels) r.visibility.emplace(*r.buffers);
     }
     r.report.msaa_samples = samples;
     if (o.reflections && !r.glossy) r.glossy = detail::upload_environment_levels(detail::glossy_levels(*r.probe));
     if (r.lights_dirty) {
         r.update_lights();
+        if (r.visibility) r.visibility->invalidate();  // its shadows were the old lights'
+        r.frames_with_these_lights = 0;
         r.lights_dirty = false;  // only once it all worked, so a failure is retried
     }
 
@@ -555,9 +657,7 @@ Image Renderer::render(const Camera& camera) {
     r.draw_meshes(r.gbuffer, world_to_clip, r.opaque);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
-    r.buffers->bind_lighting();
-    glClear(GL_COLOR_BUFFER_BIT);
-    r.draw_lighting(camera, world_to_clip);
+    r.light_pixels(camera, world_to_clip);
 
     // Every sample: the radiance of the pixel that saw its surface, or for a surface no pixel
     // centre saw (thinner than a pixel), its material's colours lit by its nearest pixel.

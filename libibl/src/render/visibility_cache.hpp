@@ -1,0 +1,67 @@
+#pragma once
+#include <glm/mat4x4.hpp>
+
+#include "gl/gl_name.hpp"
+#include "shading_buffers.hpp"
+
+namespace ibl::detail {
+
+/// Shadows kept across camera moves. A group's visibility at a surface point depends on the
+/// scene and the lights only, so the lighting pass keeps every pixel's visibilities (8 bits a
+/// group, at most `max_groups`) with the point they were computed at (world position, mesh id).
+/// The next frame, if only the camera moved, reprojects each pixel's point into the last frame
+/// and takes the visibilities kept there when that frame saw the same mesh, facing the same way,
+/// within a fraction of a pixel of it (the kept point travels with them, so errors never add up
+/// over frames); those
+/// pixels are marked in a stencil and lit without reading a shadow map, the others look their
+/// shadows up as in a first frame (Nehab, Sander, Lawrence, Tatarchuk & Isidoro, "Accelerating
+/// Real-Time Shading with Reverse Reprojection Caching", Graphics Hardware 2007, applied to
+/// visibility alone, which is view-independent, rather than to the shaded colour).
+///
+/// Two sets of targets, the last frame's and this one's, swapped after each frame.
+class VisibilityCache {
+public:
+    static constexpr int max_groups = 32;
+    /// Past this many pixels (1920x1080) the 100 bytes a pixel of both sets are not spent.
+    static constexpr long long max_pixels = 1920LL * 1080LL;
+
+    /// For the lighting targets of `buffers` (which must outlive it). Throws ibl::Error when the
+    /// GPU has no memory for it or cannot draw into it.
+    explicit VisibilityCache(const ShadingBuffers& buffers);
+
+    /// Clears this frame's set and the stencil and binds them for the reprojection pass
+    /// (reproject_visibility.frag's three outputs).
+    void begin_frame() const;
+    /// The lighting pass that looks shadows up and keeps them: the three lighting targets and
+    /// this frame's set (lighting.frag with IBL_KEEP_VISIBILITY).
+    void bind_keeping() const;
+    /// The lighting pass that reads them (IBL_CACHED_VISIBILITY): the three lighting targets.
+    void bind_reading() const;
+    /// After the frame: this frame's set becomes the last frame's.
+    void end_frame(const glm::mat4& world_to_clip);
+
+    /// Whether the last frame's set holds a frame of the current scene and lights.
+    bool has_previous() const noexcept { return has_previous_; }
+    void invalidate() noexcept { has_previous_ = false; }
+    const glm::mat4& previous_world_to_clip() const noexcept { return previous_world_to_clip_; }
+
+    GLuint previous_low() const noexcept { return low_[1 - current_].id(); }
+    GLuint previous_high() const noexcept { return high_[1 - current_].id(); }
+    GLuint previous_surface() const noexcept { return surface_[1 - current_].id(); }
+    GLuint previous_normal() const noexcept { return normal_[1 - current_].id(); }
+    GLuint current_low() const noexcept { return low_[current_].id(); }
+    GLuint current_high() const noexcept { return high_[current_].id(); }
+
+private:
+    int width_, height_;
+    /// RGBA32UI groups 0-15 and 16-31; RGBA32F the point and its mesh id; RGBA8 snorm its
+    /// geometric normal.
+    GLName low_[2], high_[2], surface_[2], normal_[2];
+    GLName stencil_;
+    GLName reprojecting_[2], keeping_[2], reading_;
+    int current_ = 0;
+    bool has_previous_ = false;
+    glm::mat4 previous_world_to_clip_{1.0f};
+};
+
+}  // namespace ibl::detail
