@@ -23,7 +23,7 @@ layout(location = 2) out vec4 radiance;
 layout(location = 3) out uvec4 visibility_low;
 layout(location = 4) out uvec4 visibility_high;
 layout(location = 5) out vec4 lit_surface;  // the point, its mesh id
-layout(location = 6) out vec4 lit_normal;   // its geometric normal
+layout(location = 6) out vec4 lit_normal;   // its geometric normal n, as n / 2 + 1/2
 #endif
 #ifdef IBL_CACHED_VISIBILITY
 uniform usampler2D kept_low;
@@ -75,6 +75,6 @@ void main() {
     visibility_low = visibility_words[0];
     visibility_high = visibility_words[1];
     lit_surface = vec4(p, emission_id.a);
-    lit_normal = vec4(ng, 0.0);
+    lit_normal = vec4(ng * 0.5 + 0.5, 0.0);
 #endif
 }

@@ -11,7 +11,7 @@ in vec2 ndc;
 layout(location = 0) out uvec4 visibility_low;
 layout(location = 1) out uvec4 visibility_high;
 layout(location = 2) out vec4 lit_surface;  // where they were computed, mesh id
-layout(location = 3) out vec4 lit_normal;   // the geometric normal there
+layout(location = 3) out vec4 lit_normal;   // the geometric normal there, as n / 2 + 1/2
 
 uniform mat4 clip_to_world;            // this frame
 uniform mat4 previous_world_to_clip;   // the last one
@@ -41,7 +41,7 @@ void main() {
     if (kept.w != texelFetch(emitted, pixel, 0).a) discard;
     vec3 ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
     vec4 kept_normal = texelFetch(previous_normal, there, 0);
-    if (dot(kept_normal.xyz, ng) < 0.95) discard;
+    if (dot(kept_normal.xyz * 2.0 - 1.0, ng) < 0.95) discard;
     vec3 to_camera = camera_position - p;
     float slant = max(abs(dot(ng, normalize(to_camera))), 0.25);
     if (distance(kept.xyz, p) > reach * pixel_angle * length(to_camera) / slant) discard;

@@ -38,7 +38,7 @@ VisibilityCache::VisibilityCache(const ShadingBuffers& buffers)
         low_[set] = texel_texture(GL_RGBA32UI, width_, height_);
         high_[set] = texel_texture(GL_RGBA32UI, width_, height_);
         surface_[set] = texel_texture(GL_RGBA32F, width_, height_);
-        normal_[set] = texel_texture(GL_RGBA8_SNORM, width_, height_);
+        normal_[set] = texel_texture(GL_RGBA8, width_, height_);  // n / 2 + 1/2: RGBA8 is renderable everywhere
     }
     stencil_ = renderbuffer(GL_STENCIL_INDEX8, width_, height_, 1);
     if (glGetError() == GL_OUT_OF_MEMORY)

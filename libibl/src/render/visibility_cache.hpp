@@ -54,8 +54,8 @@ public:
 
 private:
     int width_, height_;
-    /// RGBA32UI groups 0-15 and 16-31; RGBA32F the point and its mesh id; RGBA8 snorm its
-    /// geometric normal.
+    /// RGBA32UI groups 0-15 and 16-31; RGBA32F the point and its mesh id; RGBA8 its geometric
+    /// normal n as n / 2 + 1/2.
     GLName low_[2], high_[2], surface_[2], normal_[2];
     GLName stencil_;
     GLName reprojecting_[2], keeping_[2], reading_;
