@@ -26,6 +26,9 @@ class LightSetupPanel:
 
     FIELDS = ("Rotation", "Intensity", "Latitude", "Longitude", "Year", "Month", "Day", "HourUTC", "Lights",
               "ShadowedLights", "Exposure")
+    LABELS = {"Rotation": "Rotation (°)", "Latitude": "Latitude (° N)", "Longitude": "Longitude (° E)",
+              "HourUTC": "Time (h, UTC)", "ShadowedLights": "Shadowed light groups", "Exposure": "Exposure (stops)"}
+    SPECIAL = {"Lights": "the method's default", "ShadowedLights": "all"}  # at the lowest value
 
     def __init__(self, doc):
         self.doc = doc
@@ -56,8 +59,10 @@ class LightSetupPanel:
             box = QtGui.QSpinBox() if name in ("Year", "Month", "Day", "Lights", "ShadowedLights") else QtGui.QDoubleSpinBox()
             box.setRange(low, high)
             box.setSingleStep(step)
+            if name in self.SPECIAL:
+                box.setSpecialValueText(self.SPECIAL[name])
             self.boxes[name] = box
-            layout.addRow(name, box)
+            layout.addRow(self.LABELS.get(name, name), box)
         self.method = QtGui.QComboBox()
         self.method.addItems(light_setup.METHODS)
         layout.addRow("Light method", self.method)
