@@ -95,6 +95,19 @@ class SceneFromDocument(DocumentTest):
         np.testing.assert_allclose(b.min, (8.0, 0.0, -2.0), atol=1e-6)
         np.testing.assert_allclose(b.max, (10.0, 0.5, -1.0), atol=1e-6)
 
+    def test_a_shiny_material_keeps_its_highlight_and_a_plain_one_gets_a_dielectrics(self):
+        add_box(self.doc, "Plain", (1000, 1000, 1000))
+        add_box(self.doc, "Shiny", (1000, 1000, 1000), at=(3000, 0, 0))
+        self.doc.recompute()
+        looks = {"Plain": scene.ObjectLook(),
+                 "Shiny": scene.ObjectLook(specular=(1.0, 1.0, 1.0), shininess=0.5 * 128)}
+        s = scene.SceneBuilder().build(self.doc, look=lambda obj: looks[obj.Name])
+        by_name = {m.name: s.materials[m.material] for m in s.meshes}
+        np.testing.assert_allclose(by_name["Plain"].specular, scene.DEFAULT_SPECULAR, rtol=1e-6)
+        self.assertEqual(by_name["Plain"].shininess, scene.DEFAULT_SHININESS)
+        self.assertEqual(tuple(by_name["Shiny"].specular), (1.0, 1.0, 1.0))
+        self.assertEqual(by_name["Shiny"].shininess, 64.0)
+
     def test_hidden_objects_and_containers_are_left_out(self):
         add_box(self.doc, "Shown", (1000, 1000, 1000))
         hidden = add_box(self.doc, "Hidden", (1000, 1000, 1000), at=(5000, 0, 0))
@@ -238,6 +251,7 @@ class LightSetupInTheDocument(DocumentTest):
             self.doc = App.openDocument(path)
             again = light_setup.find(self.doc)
             self.assertIsNotNone(again)
+            self.assertIsInstance(again.Proxy, light_setup.LightSetup)
             self.assertEqual((float(again.Rotation), again.Intensity, again.LightMethod), (90.0, 2.5, "lloyd"))
 
     def test_a_new_setup_takes_the_arch_sites_place(self):

@@ -42,11 +42,15 @@ class LightSetup:
     def execute(self, obj):
         pass
 
-    def dumps(self):
+    # Nothing to save beyond the properties: FreeCAD 0.20 asks __getstate__/__setstate__,
+    # 0.21 and later dumps/loads.
+    def __getstate__(self):
         return None
 
-    def loads(self, state):
+    def __setstate__(self, state):
         return None
+
+    dumps, loads = __getstate__, __setstate__
 
 
 def find(doc):

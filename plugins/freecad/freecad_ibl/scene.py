@@ -14,14 +14,22 @@ from . import units
 DEFAULT_COLOUR = (0.8, 0.8, 0.8)
 
 
-class ObjectLook:
-    """How an object is seen: one colour per face (or None for all faces `colour`), and its
-    transparency in per cent, as FreeCAD's view provider keeps them."""
+#: A face's highlight when its material has none of its own (FreeCAD's default specular colour is
+#: black): a dielectric's reflectance at normal incidence, 4%, with a broad lobe.
+DEFAULT_SPECULAR, DEFAULT_SHININESS = (0.04, 0.04, 0.04), 32.0
 
-    def __init__(self, colour=DEFAULT_COLOUR, face_colours=None, transparency=0):
+
+class ObjectLook:
+    """How an object is seen: one colour per face (or None for all faces `colour`), its
+    transparency in per cent, and its highlight (specular colour, sRGB as FreeCAD keeps it, and
+    Blinn-Phong exponent), as FreeCAD's view provider keeps them."""
+
+    def __init__(self, colour=DEFAULT_COLOUR, face_colours=None, transparency=0, specular=None, shininess=None):
         self.colour = tuple(colour[:3])
         self.face_colours = [tuple(c[:3]) for c in face_colours] if face_colours else None
         self.transparency = transparency
+        self.specular = tuple(specular[:3]) if specular else None  # None: DEFAULT_SPECULAR
+        self.shininess = shininess if shininess else DEFAULT_SHININESS
 
 
 def view_provider_look(obj):
@@ -34,7 +42,14 @@ def view_provider_look(obj):
     shape = getattr(obj, "Shape", None)
     # DiffuseColor holds one colour for all faces unless it names each one.
     per_face = faces if faces and shape is not None and len(faces) == len(shape.Faces) > 1 else None
-    return ObjectLook(colour, per_face, getattr(vo, "Transparency", 0))
+    # A material the user made shiny (FreeCAD's default has a black specular colour): its
+    # specular colour, and Coin's shininess in [0, 1] as OpenGL's exponent, 128 times it.
+    material = getattr(vo, "ShapeMaterial", None)
+    specular = tuple(material.SpecularColor[:3]) if material is not None else None
+    if specular is not None and max(specular) <= 0.0:
+        specular = None
+    shininess = max(1.0, 128.0 * material.Shininess) if specular is not None else None
+    return ObjectLook(colour, per_face, getattr(vo, "Transparency", 0), specular, shininess)
 
 
 def is_visible(obj):
@@ -173,13 +188,13 @@ class SceneBuilder:
             for colour, (positions, normals, triangles) in t.groups.items():
                 if not triangles:
                     continue
-                key = (colour, opacity)
+                key = (colour, opacity, the_look.specular, the_look.shininess)
                 if key not in materials:
                     m = ibl.Material()
                     m.name = f"{obj.Label} {colour}"
                     m.diffuse = tuple(units.linear(c) for c in colour)
-                    m.specular = (0.04, 0.04, 0.04)  # a dielectric's reflectance at normal incidence
-                    m.shininess = 32.0
+                    m.specular = tuple(units.linear(c) for c in the_look.specular) if the_look.specular else DEFAULT_SPECULAR
+                    m.shininess = the_look.shininess
                     m.opacity = opacity
                     materials[key] = len(scene.materials)
                     scene.materials.append(m)
