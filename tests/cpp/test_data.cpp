@@ -1,6 +1,9 @@
 #include "test_data.hpp"
 
 #include <cstdlib>
+#include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -47,7 +50,9 @@ bool require_program(const std::string& program) {
 }
 
 std::filesystem::path scratch_dir(const std::string& test_name) {
-    auto dir = std::filesystem::temp_directory_path() / ("ibl_test_" + test_name);
+    // The process id too: ctest runs every test in a process of its own, several at once, and
+    // helpers that several tests call (VRML's probe for VTK support) ask for the same name.
+    auto dir = std::filesystem::temp_directory_path() / ("ibl_test_" + test_name + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

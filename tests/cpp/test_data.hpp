@@ -28,7 +28,7 @@ bool in_ci();
 /// everything the tests need, so a missing piece there is a failure, not a reason to skip).
 void report_missing(const std::string& what);
 
-/// A fresh empty directory for a test's outputs.
+/// A fresh empty directory for a test's outputs, of this process alone.
 std::filesystem::path scratch_dir(const std::string& test_name);
 
 }  // namespace ibl::test

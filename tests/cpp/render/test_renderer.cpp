@@ -2,7 +2,7 @@
 // law, where a box's shadow falls, which way a bump map tilts the normal, where a texture's corner
 // lands, a CPU shading of a real probe's lights, the compositor's specular lobe, flat memory over
 // many renders, refused sizes.
-// Every test writes what it rendered as a PNG under /tmp/ibl_test_<name>/ for a person to look at.
+// Every test writes what it rendered as a PNG under /tmp/ibl_test_<name>_<pid>/ for a person to look at.
 #include <unistd.h>
 
 #include <cmath>
@@ -165,11 +165,10 @@ double max_relative_error(const dvec3& got, const dvec3& expected) {
     return e;
 }
 
-void save(const ibl::Image& image, const std::string& test, const std::string& name, double exposure = 1.0) {
+void save(const ibl::Image& image, const std::filesystem::path& dir, const std::string& name, double exposure = 1.0) {
     ibl::Image scaled = image;
     for (std::size_t i = 0; i < scaled.pixel_count() * 3; ++i) scaled.data()[i] *= float(exposure);
-    ibl::write_image(scaled, std::filesystem::temp_directory_path() / ("ibl_test_" + test) / (name + ".png"),
-                     ibl::ImageEncoding::Srgb);
+    ibl::write_image(scaled, dir / (name + ".png"), ibl::ImageEncoding::Srgb);
 }
 
 // ---- One GL context for the whole suite -----------------------------------------------------
@@ -182,10 +181,11 @@ protected:
         ASSERT_TRUE(context_);
         context_->make_current();
         name_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        ibl::test::scratch_dir(name_);
+        dir_ = ibl::test::scratch_dir(name_);
     }
     static std::unique_ptr<ibl::HeadlessGLContext> context_;
     std::string name_;
+    std::filesystem::path dir_;  // where the test's pictures go
 };
 std::unique_ptr<ibl::HeadlessGLContext> Render::context_;
 
@@ -256,7 +256,7 @@ TEST_F(Render, UniformProbeGivesRadianceTimesAlbedo) {
     renderer.set_scene(scene_of({quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, 2)}, {lambertian(albedo)}));
     renderer.set_lights(rig);
     const ibl::Image image = renderer.render(look({0, 0, 3}, {0, 0, 0}));
-    save(image, name_, "uniform");
+    save(image, dir_, "uniform");
     double worst = 0;
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x) worst = std::max(worst, max_relative_error(pixel(image, x, y), radiance * dvec3(albedo)));
@@ -274,7 +274,7 @@ TEST_F(Render, DirectionalLightFollowsTheCosineLaw) {
         rig.lights = {directional({std::sin(theta), 0, std::cos(theta)}, dvec3(irradiance))};
         renderer.set_lights(rig);  // shadowed (the default): the plane must not shadow itself
         const ibl::Image image = renderer.render(look({0, 0, 3}, {0, 0, 0}));
-        save(image, name_, "theta_" + std::to_string(int(degrees)));
+        save(image, dir_, "theta_" + std::to_string(int(degrees)));
         const double expected = albedo / pi * irradiance * std::max(0.0, std::cos(theta));
         double worst = 0;
         for (int y = 0; y < image.height(); ++y)
@@ -297,7 +297,7 @@ TEST_F(Render, PointLightFallsOffWithTheInverseSquare) {
     renderer.set_lights(rig);
     const ibl::Camera camera = look({0, 0, 3}, {0, 0, 0});
     const ibl::Image image = renderer.render(camera);
-    save(image, name_, "point");
+    save(image, dir_, "point");
     for (int x : {32, 45, 58}) {
         const Ray r = pixel_ray(camera, 65, 65, x, 32);
         const dvec3 p = r.origin + r.direction * (-r.origin.z / r.direction.z);
@@ -332,7 +332,7 @@ TEST_F(Render, BoxCastsItsShadowWhereTheGeometrySays) {
     // From straight above, screen up is -Z.
     const ibl::Camera camera = look({0, 8, 0}, {0, 0, 0}, {0, 0, -1});
     const ibl::Image image = renderer.render(camera);
-    save(image, name_, "box_shadow");
+    save(image, dir_, "box_shadow");
 
     const double lit = albedo / pi * (irradiance * l.y + pi * ambient), shadowed = albedo * ambient;
     const double margin = 0.1;  // metres: the PCF penumbra and the pixel footprint
@@ -435,7 +435,7 @@ TEST_F(Render, BumpMapTiltsTheNormalAsItsGradientSays) {
             rig.lights = {directional(l, dvec3(irradiance))};
             renderer.set_lights(rig);
             const ibl::Image image = renderer.render(look({0, 0, 3}, {0, 0, 0}));
-            save(image, name_, "ramp_" + std::to_string(axis) + "_light_" + std::to_string(k));
+            save(image, dir_, "ramp_" + std::to_string(axis) + "_light_" + std::to_string(k));
             const double expected = albedo / pi * irradiance * glm::dot(tilted, l);
             values[k] = pixel(image, 32, 32).g;
             for (int y = 24; y < 40; y += 3)
@@ -470,7 +470,7 @@ TEST_F(Render, TextureCornerLandsTheRightWayRound) {
     ibl::Camera camera = look({0, 0, 2}, {0, 0, 0});
     camera.vertical_fov_degrees = 40;
     const ibl::Image image = renderer.render(camera);
-    save(image, name_, "corner");
+    save(image, dir_, "corner");
     const dvec3 bottom_left = pixel(image, 4, 59), top_left = pixel(image, 4, 4), bottom_right = pixel(image, 59, 59);
     EXPECT_GT(bottom_left.r, 0.9);
     EXPECT_LT(bottom_left.g, 0.1);
@@ -496,7 +496,7 @@ TEST_F(Render, SphereMatchesACpuShadingOfAProbesLights) {
     renderer.set_lights(rig);
     const ibl::Camera camera = look({0.5, 1.0, 3.5}, {0, 0, 0});
     const ibl::Image image = renderer.render(camera);
-    save(image, name_, "sphere", 1.0 / std::max(1e-6, luminance(pixel(image, 80, 80))) * 0.5);
+    save(image, dir_, "sphere", 1.0 / std::max(1e-6, luminance(pixel(image, 80, 80))) * 0.5);
     // The default groups' approximation of the same lights (a cluster's diffuse exact above the
     // horizon, its highlight widened by its spread).
     options.light_groups = ibl::RenderOptions{}.light_groups;
@@ -556,7 +556,7 @@ TEST_F(Render, SpecularLobeIsTheCompositors) {
         material.shininess = float(s);
         renderer.set_scene(scene_of({quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, 2)}, {material}));
         const ibl::Image image = renderer.render(camera);
-        save(image, name_, "shininess_" + std::to_string(int(s)), 0.5);
+        save(image, dir_, "shininess_" + std::to_string(int(s)), 0.5);
         double worst = 0;
         for (int y = 0; y < image.height(); ++y)
             for (int x = 0; x < image.width(); ++x) {
@@ -581,7 +581,7 @@ TEST_F(Render, ProbeBackgroundShowsTheProbeAlongEachViewRay) {
     renderer.set_probe(probe);
     const ibl::Camera camera = look({0, 0, 0}, {0, 0.2, -1});
     const ibl::Image image = renderer.render(camera);
-    save(image, name_, "background", 0.5);
+    save(image, dir_, "background", 0.5);
     double worst = 0;
     for (auto [x, y] : {std::pair{48, 32}, {10, 10}, {80, 50}, {20, 55}}) {
         const dvec3 expected = probe.radiance_at(pixel_ray(camera, 96, 64, x, y).direction);

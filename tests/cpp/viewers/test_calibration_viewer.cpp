@@ -2,7 +2,7 @@
 // compositor's projection puts it, lamps' light parts and objects in their colours, the point
 // pairs' marks at the clicked pixels; a nudge key moves the camera as documented; Enter saves a
 // job that loads back with the nudged camera and every other field as it was. Screenshots are
-// left under /tmp/ibl_test_<name>/ for a person to look at.
+// left under /tmp/ibl_test_<name>_<pid>/ for a person to look at.
 #include <cmath>
 #include <fstream>
 #include <optional>

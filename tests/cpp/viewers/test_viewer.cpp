@@ -1,6 +1,6 @@
 // The GLFW viewer, driven without a person: a few frames under a virtual X server started here,
 // keys typed from a script, the window's last frame written as a PNG and checked (written under
-// /tmp/ibl_test_<name>/ for a person to look at). And the error when there is no display at all.
+// /tmp/ibl_test_<name>_<pid>/ for a person to look at). And the error when there is no display at all.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
