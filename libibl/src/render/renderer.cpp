@@ -124,6 +124,13 @@ void bind_texture(GLint unit, GLenum target, GLuint texture) {
     glBindTexture(target, texture);
 }
 
+/// Points the program's sampler `name` at `unit` and binds `texture` there.
+void bind_sampler(const detail::GLProgram& program, const char* name, GLint unit, GLuint texture,
+                  GLenum target = GL_TEXTURE_2D) {
+    glUniform1i(program.uniform(name), unit);
+    bind_texture(unit, target, texture);
+}
+
 /// Reads a depth texture's stored depths, where the texture itself compares (the blocker search
 /// of soft shadows reads the shadow maps both ways).
 GLName make_depth_sampler() {
@@ -355,18 +362,15 @@ void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
     glUniform1i(p.uniform("light_count"), light_count);
     glBindBufferBase(GL_UNIFORM_BUFFER, binding_lights, light_buffer.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, binding_shadow_views, shadow_view_buffer.id());
-    glUniform1i(p.uniform("shadow_maps"), unit_shadows);
-    bind_texture(unit_shadows, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
-    glUniform1i(p.uniform("shadow_depths"), unit_shadow_depths);
-    bind_texture(unit_shadow_depths, GL_TEXTURE_2D_ARRAY, shadow_maps.id());
+    bind_sampler(p, "shadow_maps", unit_shadows, shadow_maps.id(), GL_TEXTURE_2D_ARRAY);
+    bind_sampler(p, "shadow_depths", unit_shadow_depths, shadow_maps.id(), GL_TEXTURE_2D_ARRAY);
     glBindSampler(GLuint(unit_shadow_depths), depth_sampler.id());
 }
 
 void Renderer::Impl::bind_glossy(const detail::GLProgram& p) const {
     glUniform1i(p.uniform("reflections"), options.reflections ? 1 : 0);
     glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
-    glUniform1i(p.uniform("glossy_environment"), unit_glossy);
-    bind_texture(unit_glossy, GL_TEXTURE_2D, glossy.id());
+    bind_sampler(p, "glossy_environment", unit_glossy, glossy.id());
 }
 
 void Renderer::Impl::set_ambient(const detail::GLProgram& p) const {
@@ -403,18 +407,12 @@ void Renderer::Impl::draw_lighting(const detail::GLProgram& p, const Camera& cam
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
     bind_lights(p);
-    glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
-    bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
-    glUniform1i(p.uniform("normal_shininess"), unit_normal_shininess);
-    bind_texture(unit_normal_shininess, GL_TEXTURE_2D, buffers->normal_shininess());
-    glUniform1i(p.uniform("geometric_normal"), unit_geometric_normal);
-    bind_texture(unit_geometric_normal, GL_TEXTURE_2D, buffers->geometric_normal());
-    glUniform1i(p.uniform("albedo_colour"), unit_albedo);
-    bind_texture(unit_albedo, GL_TEXTURE_2D, buffers->albedo());
-    glUniform1i(p.uniform("specular_colour"), unit_specular_colour);
-    bind_texture(unit_specular_colour, GL_TEXTURE_2D, buffers->specular_colour());
-    glUniform1i(p.uniform("emitted"), unit_emission);
-    bind_texture(unit_emission, GL_TEXTURE_2D, buffers->emission());
+    bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
+    bind_sampler(p, "normal_shininess", unit_normal_shininess, buffers->normal_shininess());
+    bind_sampler(p, "geometric_normal", unit_geometric_normal, buffers->geometric_normal());
+    bind_sampler(p, "albedo_colour", unit_albedo, buffers->albedo());
+    bind_sampler(p, "specular_colour", unit_specular_colour, buffers->specular_colour());
+    bind_sampler(p, "emitted", unit_emission, buffers->emission());
     set_ambient(p);
     bind_glossy(p);
     glDisable(GL_DEPTH_TEST);
@@ -443,8 +441,7 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     // Stencil: 2 where the scene covers nothing, 1 where the last frame's shadows are taken, 0
     // where they are looked up.
     glUseProgram(uncovered_pixels.id());
-    glUniform1i(uncovered_pixels.uniform("scene_depth"), unit_scene_depth);
-    bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
+    bind_sampler(uncovered_pixels, "scene_depth", unit_scene_depth, buffers->depth());
     glStencilFunc(GL_ALWAYS, 2, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -463,20 +460,13 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
         // Shadows from a point within three quarters of a pixel: an edge moves by less than the
         // filters' own reach.
         glUniform1f(p.uniform("reach"), 0.75f);
-        glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
-        bind_texture(unit_scene_depth, GL_TEXTURE_2D, buffers->depth());
-        glUniform1i(p.uniform("emitted"), unit_emission);
-        bind_texture(unit_emission, GL_TEXTURE_2D, buffers->emission());
-        glUniform1i(p.uniform("geometric_normal"), unit_geometric_normal);
-        bind_texture(unit_geometric_normal, GL_TEXTURE_2D, buffers->geometric_normal());
-        glUniform1i(p.uniform("previous_low"), unit_kept_low);
-        bind_texture(unit_kept_low, GL_TEXTURE_2D, cache.previous_low());
-        glUniform1i(p.uniform("previous_high"), unit_kept_high);
-        bind_texture(unit_kept_high, GL_TEXTURE_2D, cache.previous_high());
-        glUniform1i(p.uniform("previous_surface"), unit_kept_surface);
-        bind_texture(unit_kept_surface, GL_TEXTURE_2D, cache.previous_surface());
-        glUniform1i(p.uniform("previous_normal"), unit_kept_normal);
-        bind_texture(unit_kept_normal, GL_TEXTURE_2D, cache.previous_normal());
+        bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
+        bind_sampler(p, "emitted", unit_emission, buffers->emission());
+        bind_sampler(p, "geometric_normal", unit_geometric_normal, buffers->geometric_normal());
+        bind_sampler(p, "previous_low", unit_kept_low, cache.previous_low());
+        bind_sampler(p, "previous_high", unit_kept_high, cache.previous_high());
+        bind_sampler(p, "previous_surface", unit_kept_surface, cache.previous_surface());
+        bind_sampler(p, "previous_normal", unit_kept_normal, cache.previous_normal());
         glStencilFunc(GL_ALWAYS, 1, 0xFF);
         glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
         glDisable(GL_DEPTH_TEST);
@@ -496,10 +486,8 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
         glStencilFunc(GL_EQUAL, 1, 0xFF);
         const detail::GLProgram& p = lighting_from_kept;
         glUseProgram(p.id());
-        glUniform1i(p.uniform("kept_low"), unit_kept_low);
-        bind_texture(unit_kept_low, GL_TEXTURE_2D, cache.current_low());
-        glUniform1i(p.uniform("kept_high"), unit_kept_high);
-        bind_texture(unit_kept_high, GL_TEXTURE_2D, cache.current_high());
+        bind_sampler(p, "kept_low", unit_kept_low, cache.current_low());
+        bind_sampler(p, "kept_high", unit_kept_high, cache.current_high());
         draw_lighting(p, camera, world_to_clip);
     }
     glDisable(GL_STENCIL_TEST);
@@ -515,8 +503,7 @@ void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& worl
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
     glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
     glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
-    glUniform1i(p.uniform("environment"), unit_environment);
-    bind_texture(unit_environment, GL_TEXTURE_2D, environment.id());
+    bind_sampler(p, "environment", unit_environment, environment.id());
     // On the far plane, behind whatever the scene pass left in the depth buffer.
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
@@ -668,16 +655,11 @@ Image Renderer::render(const Camera& camera) {
     const detail::GLProgram& p = r.lit_samples;
     glUseProgram(p.id());
     r.set_ambient(p);
-    glUniform1i(p.uniform("scene_depth"), unit_scene_depth);
-    bind_texture(unit_scene_depth, GL_TEXTURE_2D, r.buffers->depth());
-    glUniform1i(p.uniform("emitted"), unit_emission);
-    bind_texture(unit_emission, GL_TEXTURE_2D, r.buffers->emission());
-    glUniform1i(p.uniform("radiance"), unit_radiance);
-    bind_texture(unit_radiance, GL_TEXTURE_2D, r.buffers->radiance());
-    glUniform1i(p.uniform("diffuse_light"), unit_diffuse_light);
-    bind_texture(unit_diffuse_light, GL_TEXTURE_2D, r.buffers->diffuse_light());
-    glUniform1i(p.uniform("specular_light"), unit_specular_light);
-    bind_texture(unit_specular_light, GL_TEXTURE_2D, r.buffers->specular_light());
+    bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
+    bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
+    bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
+    bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
+    bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
     r.draw_meshes(p, world_to_clip, r.opaque);
     if (o.background) r.draw_background(camera, world_to_clip);
     r.draw_transparent(camera, world_to_clip);
