@@ -32,6 +32,12 @@ class DocumentTest(unittest.TestCase):
     def tearDown(self):
         App.closeDocument(self.doc.Name)
 
+    def assert_bounds(self, the_scene, low, high):
+        """The scene's bounds, in metres in libibl's frame."""
+        b = the_scene.bounds()
+        np.testing.assert_allclose(b.min, low, atol=1e-6)
+        np.testing.assert_allclose(b.max, high, atol=1e-6)
+
 
 class SceneFromDocument(DocumentTest):
     def test_a_box_is_twelve_triangles_with_outward_unit_normals(self):
@@ -50,10 +56,8 @@ class SceneFromDocument(DocumentTest):
         turn = App.Rotation(App.Vector(0, 0, 1), 90)  # about FreeCAD's Z, libibl's Y
         add_box(self.doc, "Box", (1000, 1000, 1000), at=(2000, 3000, 500), rotation=turn)
         self.doc.recompute()
-        b = scene.SceneBuilder().build(self.doc).bounds()
         # Turned 90 degrees about Z the box spans x 1000..2000, y 3000..4000 mm, z 500..1500.
-        np.testing.assert_allclose(b.min, (1.0, 0.5, -4.0), atol=1e-6)
-        np.testing.assert_allclose(b.max, (2.0, 1.5, -3.0), atol=1e-6)
+        self.assert_bounds(scene.SceneBuilder().build(self.doc), (1.0, 0.5, -4.0), (2.0, 1.5, -3.0))
 
     def test_a_yellow_face_is_yellow_and_transparency_is_opacity(self):
         add_box(self.doc, "Box", (1000, 1000, 1000))
@@ -79,9 +83,7 @@ class SceneFromDocument(DocumentTest):
         self.doc.recompute()
         s = scene.SceneBuilder().build(self.doc)
         self.assertEqual(s.triangle_count(), 12)
-        b = s.bounds()
-        np.testing.assert_allclose(b.min, (-0.5, 1.5, -0.5), atol=1e-6)
-        np.testing.assert_allclose(b.max, (0.5, 2.5, 0.5), atol=1e-6)
+        self.assert_bounds(s, (-0.5, 1.5, -0.5), (0.5, 2.5, 0.5))
 
     def test_an_object_inside_a_moved_part_lands_at_its_global_placement(self):
         part = self.doc.addObject("App::Part", "Part")
@@ -89,11 +91,9 @@ class SceneFromDocument(DocumentTest):
         box = add_box(self.doc, "Box", (1000, 2000, 500), at=(1000, 0, 0))
         part.addObject(box)
         self.doc.recompute()
-        b = scene.SceneBuilder().build(self.doc).bounds()
         # The part turns the box 90 degrees about Z, then moves it 10 m along X: x 8000..10000,
         # y 1000..2000 mm, z 0..500.
-        np.testing.assert_allclose(b.min, (8.0, 0.0, -2.0), atol=1e-6)
-        np.testing.assert_allclose(b.max, (10.0, 0.5, -1.0), atol=1e-6)
+        self.assert_bounds(scene.SceneBuilder().build(self.doc), (8.0, 0.0, -2.0), (10.0, 0.5, -1.0))
 
     def test_a_shiny_material_keeps_its_highlight_and_a_plain_one_gets_a_dielectrics(self):
         add_box(self.doc, "Plain", (1000, 1000, 1000))

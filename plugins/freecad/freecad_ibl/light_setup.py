@@ -4,39 +4,53 @@ built-in sky (date, time and place, taken from an Arch Site when the document ha
 method and count, the shadowed lights, and the tone operator and exposure. Render view uses the
 document's setup where there is one, else the preferences."""
 
-import FreeCAD as App
+import types
 
 import ibl
 
 NAME = "IBLLightSetup"
-METHODS = ["median-cut", "lloyd", "brightest"]
+#: The choices offered (the setup panel, the preferences page), the defaults first.
+METHODS = [ibl.method_name(m) for m in (ibl.LightMethod.MedianCut, ibl.LightMethod.Lloyd, ibl.LightMethod.Brightest)]
 TONE_OPERATORS = [ibl.tone_operator_name(op) for op in ibl.all_tone_operators()]
+DEFAULT_TONE = ibl.tone_operator_name(ibl.RenderJob().tone.op)  # the render job's
+
+
+def defaults(doc):
+    """A light setup's values before anyone chose them: the built-in sky at the document's Arch
+    Site (else the sky's own default place) and the render job's defaults."""
+    sky = ibl.SkyOptions()
+    latitude, longitude = site_place(doc) or (sky.latitude_degrees, sky.longitude_degrees)
+    return types.SimpleNamespace(
+        Probe="", Rotation=0.0, Intensity=1.0, FlipVertical=False, Latitude=latitude, Longitude=longitude,
+        Year=sky.year, Month=sky.month, Day=sky.day, HourUTC=sky.hour_utc, LightMethod=METHODS[0], Lights=0,
+        ShadowedLights=-1, ToneOperator=DEFAULT_TONE, Exposure=0.0)
 
 
 class LightSetup:
-    """The object's proxy: it only declares the properties (nothing to recompute)."""
+    """The object's proxy: it declares the properties, valued as `defaults` says (nothing to
+    recompute)."""
 
     def __init__(self, obj):
-        sky = ibl.SkyOptions()
         add = obj.addProperty
         add("App::PropertyFile", "Probe", "Probe", "A light probe file in any layout libibl reads; empty: the built-in sky")
         add("App::PropertyAngle", "Rotation", "Probe", "Turns the probe (or the sky) about the vertical")
-        add("App::PropertyFloat", "Intensity", "Probe", "Scales the probe's radiance").Intensity = 1.0
+        add("App::PropertyFloat", "Intensity", "Probe", "Scales the probe's radiance")
         add("App::PropertyBool", "FlipVertical", "Probe", "The probe file is stored upside down")
-        add("App::PropertyFloat", "Latitude", "Sky", "Degrees north").Latitude = sky.latitude_degrees
-        add("App::PropertyFloat", "Longitude", "Sky", "Degrees east").Longitude = sky.longitude_degrees
-        add("App::PropertyInteger", "Year", "Sky", "Date of the sky").Year = sky.year
-        add("App::PropertyInteger", "Month", "Sky", "Date of the sky").Month = sky.month
-        add("App::PropertyInteger", "Day", "Sky", "Date of the sky").Day = sky.day
-        add("App::PropertyFloat", "HourUTC", "Sky", "Time of the sky, hours UTC").HourUTC = sky.hour_utc
+        add("App::PropertyFloat", "Latitude", "Sky", "Degrees north")
+        add("App::PropertyFloat", "Longitude", "Sky", "Degrees east")
+        add("App::PropertyInteger", "Year", "Sky", "Date of the sky")
+        add("App::PropertyInteger", "Month", "Sky", "Date of the sky")
+        add("App::PropertyInteger", "Day", "Sky", "Date of the sky")
+        add("App::PropertyFloat", "HourUTC", "Sky", "Time of the sky, hours UTC")
         add("App::PropertyEnumeration", "LightMethod", "Lights", "How lights are found in the probe")
         obj.LightMethod = METHODS
         add("App::PropertyInteger", "Lights", "Lights", "How many; 0: the method's default")
-        add("App::PropertyInteger", "ShadowedLights", "Lights", "Shadowed light groups; -1: all").ShadowedLights = -1
+        add("App::PropertyInteger", "ShadowedLights", "Lights", "Shadowed light groups; -1: all")
         add("App::PropertyEnumeration", "ToneOperator", "Tone", "The picture's tone operator")
         obj.ToneOperator = TONE_OPERATORS
-        obj.ToneOperator = "aces"
         add("App::PropertyFloat", "Exposure", "Tone", "Stops added to the automatic exposure")
+        for name, value in vars(defaults(obj.Document)).items():
+            setattr(obj, name, value)
         obj.Proxy = self
 
     def execute(self, obj):
@@ -67,13 +81,10 @@ def site_place(doc):
 
 
 def create(doc):
-    """A new light setup in `doc`, its sky at the Arch Site's place when there is one."""
+    """A new light setup in `doc` with the defaults (its sky at the Arch Site's place)."""
     obj = doc.addObject("App::FeaturePython", NAME)
     LightSetup(obj)
     obj.Label = "Light setup"
-    place = site_place(doc)
-    if place:
-        obj.Latitude, obj.Longitude = place
     return obj
 
 

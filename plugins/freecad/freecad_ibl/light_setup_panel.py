@@ -83,7 +83,7 @@ class LightSetupPanel:
         self.update_thumbnail()
 
     def load(self, setup):
-        values = setup if setup is not None else _Defaults(self.doc)
+        values = setup if setup is not None else light_setup.defaults(self.doc)
         self.probe.setText(values.Probe)
         self.flip.setChecked(values.FlipVertical)
         for name, box in self.boxes.items():
@@ -100,7 +100,7 @@ class LightSetupPanel:
         target.ToneOperator = self.tone.currentText()
 
     def job(self):
-        values = _Defaults(self.doc)
+        values = light_setup.defaults(self.doc)
         self.store(values)
         return light_setup.apply(values, ibl.RenderJob())
 
@@ -132,19 +132,6 @@ class LightSetupPanel:
         self.timer.stop()
         Gui.Control.closeDialog()
         return True
-
-
-class _Defaults:
-    """A light setup's values without a document object: the defaults, the sky at the Arch
-    Site's place when the document has one."""
-
-    def __init__(self, doc):
-        sky = ibl.SkyOptions()
-        self.Probe, self.FlipVertical, self.Rotation, self.Intensity = "", False, 0.0, 1.0
-        self.Latitude, self.Longitude = light_setup.site_place(doc) or (sky.latitude_degrees, sky.longitude_degrees)
-        self.Year, self.Month, self.Day, self.HourUTC = sky.year, sky.month, sky.day, sky.hour_utc
-        self.LightMethod, self.Lights, self.ShadowedLights = "median-cut", 0, -1
-        self.ToneOperator, self.Exposure = "aces", 0.0
 
 
 class LightSetupCommand:

@@ -5,6 +5,8 @@ import os
 
 import FreeCAD as App
 
+from .light_setup import DEFAULT_TONE, METHODS
+
 PATH = "User parameter:BaseApp/Preferences/Mod/IBL"
 
 
@@ -23,10 +25,10 @@ class Preferences:
         self.probe = g.GetString("Probe", "")
         self.width = g.GetInt("Width", 0)
         self.height = g.GetInt("Height", 0)
-        self.method = g.GetString("LightMethod", "median-cut")
+        self.method = g.GetString("LightMethod", METHODS[0])
         self.lights = g.GetInt("Lights", 0)
         self.shadowed_lights = g.GetInt("ShadowedLights", -1)
-        self.tone = g.GetString("ToneOperator", "aces")
+        self.tone = g.GetString("ToneOperator", DEFAULT_TONE)
         self.output = g.GetString("OutputFolder", "") or os.path.join(App.getUserAppDataDir(), "IBL", "renders")
         self.tolerance_mm = g.GetFloat("TessellationTolerance", 0.0) or 0.5
 

@@ -5,9 +5,8 @@ from PySide import QtGui
 
 import ibl
 
+from .light_setup import METHODS, TONE_OPERATORS
 from .preferences import Preferences
-
-LIGHT_METHODS = [ibl.method_name(m) for m in (ibl.LightMethod.MedianCut, ibl.LightMethod.Lloyd, ibl.LightMethod.Brightest)]
 
 
 def browse_row(edit, choose):
@@ -46,7 +45,7 @@ class PreferencesPage:
         form.addRow("Width (px)", self.width)
         form.addRow("Height (px)", self.height)
         self.method = QtGui.QComboBox()
-        self.method.addItems(LIGHT_METHODS)
+        self.method.addItems(METHODS)
         form.addRow("Light method", self.method)
         self.lights = QtGui.QSpinBox()
         self.lights.setRange(0, 4096)
@@ -57,7 +56,7 @@ class PreferencesPage:
         self.shadowed.setSpecialValueText("all")
         form.addRow("Shadowed light groups", self.shadowed)
         self.tone = QtGui.QComboBox()
-        self.tone.addItems([ibl.tone_operator_name(op) for op in ibl.all_tone_operators()])
+        self.tone.addItems(TONE_OPERATORS)
         form.addRow("Tone operator", self.tone)
         self.output = QtGui.QLineEdit()
         form.addRow("Output folder", browse_row(self.output, lambda: QtGui.QFileDialog.getExistingDirectory(

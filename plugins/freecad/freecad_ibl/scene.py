@@ -139,16 +139,19 @@ class SceneBuilder:
         self._cache = {}  # (document, object name) -> (key, Tessellation)
         self.tessellated = 0  # objects tessellated by the last build (the rest came from the cache)
 
-    def _key(self, obj, tolerance_mm):
+    def _key(self, obj, look, tolerance_mm):
+        """What the tessellation depends on: the shape, its placement, the tolerance and the
+        colours it is grouped by (not the rest of the look, which only makes materials)."""
         placement = tuple(obj.getGlobalPlacement().toMatrix().A)
+        colours = (look.colour, look.face_colours)
         if obj.isDerivedFrom("Mesh::Feature"):
-            return ("mesh", obj.Mesh.CountFacets, obj.Mesh.BoundBox.DiagonalLength, placement)
-        return ("shape", obj.Shape.hashCode(), placement, tolerance_mm)
+            return ("mesh", obj.Mesh.CountFacets, obj.Mesh.BoundBox.DiagonalLength, placement, colours)
+        return ("shape", obj.Shape.hashCode(), placement, tolerance_mm, colours)
 
     def tessellation(self, obj, look, tolerance_mm):
-        key = self._key(obj, tolerance_mm)
+        key = self._key(obj, look, tolerance_mm)
         cached = self._cache.get((obj.Document.Name, obj.Name))
-        if cached and cached[0] == key and cached[2] == look.__dict__:
+        if cached and cached[0] == key:
             return cached[1]
         if obj.isDerivedFrom("Mesh::Feature"):
             mesh = obj.Mesh.copy()
@@ -160,7 +163,7 @@ class SceneBuilder:
             shape = obj.Shape
             to_global = obj.getGlobalPlacement().multiply(shape.Placement.inverse())
             result = tessellate_shape(shape, look, tolerance_mm, None if to_global.isIdentity() else to_global)
-        self._cache[(obj.Document.Name, obj.Name)] = (key, result, dict(look.__dict__))
+        self._cache[(obj.Document.Name, obj.Name)] = (key, result)
         self.tessellated += 1
         return result
 
