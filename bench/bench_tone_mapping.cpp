@@ -109,7 +109,7 @@ int main() {
         options.op = op;
         options.auto_exposure = true;
         const auto on_texture = [&] {
-            mapper.apply(on_gpu.texture, width, height, options, on_gpu.framebuffer);
+            mapper.apply(on_gpu.texture, width, height, options, {on_gpu.framebuffer});
             glFinish();
         };
         on_texture();

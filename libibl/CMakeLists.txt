@@ -85,6 +85,9 @@ install(TARGETS ibl EXPORT iblTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ibl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT iblTargets NAMESPACE ibl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ibl)
+# The build tree is a package too: a consumer (plugins/vtk's C++ example, a user's project)
+# finds it with -Dibl_DIR=<build>/libibl without installing.
+export(EXPORT iblTargets NAMESPACE ibl:: FILE ${CMAKE_CURRENT_BINARY_DIR}/iblTargets.cmake)
 
 include(CMakePackageConfigHelpers)
 configure_package_config_file(iblConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/iblConfig.cmake

@@ -67,6 +67,16 @@ they raise ibl.Error afterwards.)doc")
         .def("make_current", &PyGLContext::make_current,
              "Makes the context current on this thread (a renderer made next belongs to it). Raises ibl.Error when "
              "it is closed or current on another thread.")
+        .def(
+            "release",
+            [](PyGLContext& c) {
+                c.check();
+                c.context->release();
+                if (auto current = t_current_context.lock(); current.get() == &c) t_current_context.reset();
+            },
+            "Makes no context current on this thread if this one is, so that another API's context (GLX: a VTK or "
+            "FreeCAD window) can be current on it: EGL and GLX contexts cannot both be. Renderers made current it "
+            "again when used.")
         .def_property_readonly(
             "description",
             [](const PyGLContext& c) {

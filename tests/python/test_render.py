@@ -173,6 +173,23 @@ def test_context_manager_closes_the_context_and_its_renderers():
     context.close()  # twice: nothing
 
 
+def test_release_leaves_the_thread_without_a_context(current):
+    # For a host with a GLX window (VTK, FreeCAD): EGL's current context must be given up first.
+    import ctypes
+    egl = ctypes.CDLL("libEGL.so.1")
+    egl.eglGetCurrentContext.restype = ctypes.c_void_p
+    renderer = ibl.Renderer(ibl.RenderOptions(width=8, height=8))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    assert egl.eglGetCurrentContext()
+    current.release()
+    assert not egl.eglGetCurrentContext()
+    current.release()  # twice: nothing
+    # The renderer takes its context up again.
+    np.testing.assert_allclose(renderer.render(ibl.Camera(position=(0, 0, 3))).array, 0.5, rtol=0.02)
+    assert egl.eglGetCurrentContext()
+
+
 def test_two_contexts_keep_their_renderers_apart(current):
     # A renderer made in one context keeps drawing there after another one was made current.
     first = ibl.Renderer(ibl.RenderOptions(width=8, height=8))

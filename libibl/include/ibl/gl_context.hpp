@@ -19,6 +19,10 @@ public:
     HeadlessGLContext& operator=(const HeadlessGLContext&) = delete;
 
     void make_current();
+    /// Makes no context current on this thread if this one is, so that another API's context
+    /// (GLX: a VTK or FreeCAD window) can be made current on it; EGL and GLX contexts cannot
+    /// both be current on one thread. make_current() takes it up again.
+    void release();
     /// GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
     std::string description() const;
 

@@ -12,6 +12,17 @@
 
 namespace ibl {
 
+/// Where GpuToneMapper::apply(texture, ...) draws.
+struct ToneMapTarget {
+    unsigned framebuffer = 0;  ///< Its colour buffer 0 receives the picture; 0: the default framebuffer.
+    /// The lower-left corner of the picture in the framebuffer (a host's viewport origin).
+    int x = 0, y = 0;
+    /// A depth texture the size of the picture (GpuFrame::depth_texture): when set, its depths go
+    /// into the framebuffer's depth buffer with the colours, so that what the host draws after
+    /// (translucent objects, overlays) is hidden behind the rendered surfaces as behind its own.
+    unsigned depth_texture = 0;
+};
+
 /// The GPU tone mapping passes, compiled once for a context. Create, use and destroy it while
 /// the context it was made in (or one sharing with it) is current. Calls leave the context's
 /// state (bindings, viewport, program, enables) as they found it.
@@ -33,13 +44,13 @@ public:
     Image apply(const Image& hdr, const ToneMapOptions& options = {});
 
     /// Tone maps the corner (0, 0)-(width, height) of a 2D texture already on the GPU (a
-    /// renderer's float HDR colour, RGBA32F or RGB(A)16F; alpha is ignored) into the same
-    /// corner of `framebuffer`'s colour buffer 0 (0: the context's default framebuffer), without
-    /// a read-back. Writes display-encoded values with alpha 1; into an 8-bit (RGBA8) target
-    /// they round as the CPU result written to PNG does. GL_FRAMEBUFFER_SRGB is off while it
-    /// draws, so an sRGB target is not encoded twice. Error positions count rows as the
-    /// texture stores them (GL: the bottom row is 0).
-    void apply(unsigned texture, int width, int height, const ToneMapOptions& options, unsigned framebuffer);
+    /// renderer's float HDR colour, RGBA32F or RGB(A)16F; alpha is ignored) into the rectangle of
+    /// the same size at (target.x, target.y) of target.framebuffer, without a read-back. Writes
+    /// display-encoded values with alpha 1; into an 8-bit (RGBA8) target they round as the CPU
+    /// result written to PNG does. GL_FRAMEBUFFER_SRGB is off while it draws, so an sRGB target
+    /// is not encoded twice. Error positions count rows as the texture stores them (GL: the
+    /// bottom row is 0).
+    void apply(unsigned texture, int width, int height, const ToneMapOptions& options, const ToneMapTarget& target = {});
 
 private:
     struct Impl;

@@ -54,6 +54,18 @@ struct RenderReport {
     int shadow_lookup_pixels = 0;
 };
 
+/// A frame render_on_gpu left on the GPU, in the renderer's own textures: valid until the next
+/// render or until the renderer is destroyed, in the context it was rendered in.
+struct GpuFrame {
+    /// Linear HDR radiance, RGBA32F (alpha 1), MSAA resolved; GL's rows (the bottom row first).
+    unsigned colour_texture = 0;
+    /// The opaque surfaces' depth at each pixel centre, DEPTH_COMPONENT32F in [0, 1] of the
+    /// camera's projection with the clip planes the render used (Camera::near_plane and
+    /// far_plane where given); 1 where no surface is.
+    unsigned depth_texture = 0;
+    int width = 0, height = 0;
+};
+
 /// The GLSL Blinn-Phong renderer (first paper): material and texture first, the rig's ambient
 /// (spherical-harmonic irradiance) once, then diffuse and energy-normalised Blinn-Phong specular
 /// for every light group, each shadowed, into a float HDR framebuffer. Each pixel is lit and shaded
@@ -80,6 +92,9 @@ public:
     /// Renders the scene and returns linear HDR RGB, row 0 at the top. An MSAA count above the
     /// GPU's maximum is lowered to it with a warning.
     Image render(const Camera& camera);
+    /// Renders as render() does and leaves the frame on the GPU instead of reading it back: for
+    /// a host that draws it into its own framebuffer (GpuToneMapper::apply with a ToneMapTarget).
+    GpuFrame render_on_gpu(const Camera& camera);
 
     /// What the last render used (all zero before the first).
     const RenderReport& report() const noexcept;

@@ -7,6 +7,9 @@
 out vec4 colour;
 
 uniform sampler2D hdr;
+uniform sampler2D depth;  // the picture's depth, written when write_depth (ToneMapTarget)
+uniform bool write_depth;
+uniform ivec2 origin;  // of the picture in the target framebuffer
 uniform int op;  // ToneOperator's declaration order
 uniform float scale;
 uniform float gamma;
@@ -31,7 +34,7 @@ float map_luminance(float Y, ivec2 p) {
 }
 
 void main() {
-    ivec2 p = ivec2(gl_FragCoord.xy);
+    ivec2 p = ivec2(gl_FragCoord.xy) - origin;
     // Negatives read as zero (the statistics pass has counted them for the warning).
     vec3 c = max(texelFetch(hdr, p, 0).rgb, vec3(0.0));
     vec3 d;
@@ -49,4 +52,5 @@ void main() {
         d = srgb_encode(apply_luminance(c, Y, map_luminance(Y, p), saturation));
     }
     colour = vec4(d, 1.0);
+    gl_FragDepth = write_depth ? texelFetch(depth, p, 0).r : gl_FragCoord.z;
 }

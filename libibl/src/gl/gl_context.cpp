@@ -176,6 +176,12 @@ void HeadlessGLContext::make_current() {
         throw Error("eglMakeCurrent failed (" + egl_error_name(eglGetError()) + ")");
 }
 
+void HeadlessGLContext::release() {
+    if (eglGetCurrentContext() != state_->context) return;
+    if (!eglMakeCurrent(state_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT))
+        throw Error("eglMakeCurrent(no context) failed (" + egl_error_name(eglGetError()) + ")");
+}
+
 std::string HeadlessGLContext::description() const {
     const auto text = [](GLenum name) {
         const GLubyte* s = glGetString(name);

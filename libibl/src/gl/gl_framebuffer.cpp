@@ -69,13 +69,10 @@ HdrTarget::HdrTarget(int width, int height, int samples)
     glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_.id());
     glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
     check_framebuffer("HDR colour");
-    if (samples > 1) {
-        resolved_colour_ = renderbuffer(GL_RGBA32F, width, height, 1);
-        resolved_ = make_framebuffer();
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_.id());
-        glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolved_colour_.id());
-        check_framebuffer("MSAA resolve");
-    }
+    resolved_colour_ = texel_texture(GL_RGBA32F, width, height);
+    resolved_ = make_framebuffer();
+    attach_texture(resolved_.id(), GL_COLOR_ATTACHMENT0, resolved_colour_.id());
+    check_framebuffer("MSAA resolve");
 }
 
 void HdrTarget::bind() const {
@@ -83,15 +80,14 @@ void HdrTarget::bind() const {
     glViewport(0, 0, width_, height_);
 }
 
+void HdrTarget::resolve() const {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_.id());
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
 Image HdrTarget::read() const {
-    GLuint source = framebuffer_.id();
-    if (samples_ > 1) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.id());
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_.id());
-        glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-        source = resolved_.id();
-    }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolved_.id());
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glPixelStorei(GL_PACK_ROW_LENGTH, 0);

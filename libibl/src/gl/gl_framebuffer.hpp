@@ -17,7 +17,7 @@ GLName texel_texture(GLenum format, int width, int height);
 void attach_texture(GLuint framebuffer, GLenum attachment, GLuint texture);
 
 /// Where the scene pass draws: RGBA32F colour and 32-bit float depth, multisampled when
-/// samples > 1, and a single-sample RGBA32F target the samples are resolved into. 32-bit floats
+/// samples > 1, and a single-sample RGBA32F texture the samples are resolved into. 32-bit floats
 /// rather than halves because specular highlights of a sun can exceed 65504.
 class HdrTarget {
 public:
@@ -29,8 +29,12 @@ public:
 
     /// Binds the drawing framebuffer and sets the viewport to cover it.
     void bind() const;
-    /// Resolves the samples (box filter over each pixel's samples, in linear radiance) and reads
-    /// the result back as RGB, row 0 at the top (GL's rows run bottom-up).
+    /// Resolves the samples (box filter over each pixel's samples, in linear radiance) into
+    /// resolved_colour().
+    void resolve() const;
+    /// The resolved texture (after resolve()), GL's rows: the bottom row first.
+    GLuint resolved_colour() const noexcept { return resolved_colour_.id(); }
+    /// Reads the resolved texture back as RGB, row 0 at the top.
     Image read() const;
 
 private:

@@ -587,6 +587,12 @@ void Renderer::set_probe(const Probe& probe) {
 }
 
 Image Renderer::render(const Camera& camera) {
+    render_on_gpu(camera);
+    detail::GLStateGuard guard;
+    return impl_->target->read();
+}
+
+GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     Impl& r = *impl_;
     if (!r.bounds) throw Error("Renderer::render: no scene (call set_scene first)");
     if (r.options.background && !r.environment) throw Error("Renderer::render: background needs a probe (call set_probe first)");
@@ -664,7 +670,8 @@ Image Renderer::render(const Camera& camera) {
     if (o.background) r.draw_background(camera, world_to_clip);
     r.draw_transparent(camera, world_to_clip);
     glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling
-    return r.target->read();
+    r.target->resolve();
+    return {r.target->resolved_colour(), r.buffers->depth(), o.width, o.height};
 }
 
 }  // namespace ibl

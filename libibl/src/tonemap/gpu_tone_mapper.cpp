@@ -76,27 +76,31 @@ struct Buffer {
     }
 };
 
-/// What GLStateGuard leaves to others and these passes change: the 2D texture and the sampler
-/// of unit 0, and sRGB encoding on write.
+/// What GLStateGuard leaves to others and these passes change: the 2D textures and samplers of
+/// units 0 (the picture) and 1 (its depth), and sRGB encoding on write.
 class TonemapStateGuard {
 public:
     TonemapStateGuard() {
-        glActiveTexture(GL_TEXTURE0);
-        glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture_);
-        glGetIntegerv(GL_SAMPLER_BINDING, &sampler_);
+        for (GLuint unit : {0u, 1u}) {
+            glActiveTexture(GL_TEXTURE0 + unit);
+            glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture_[unit]);
+            glGetIntegerv(GL_SAMPLER_BINDING, &sampler_[unit]);
+        }
         srgb_ = glIsEnabled(GL_FRAMEBUFFER_SRGB);
     }
     ~TonemapStateGuard() {
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, GLuint(texture_));
-        glBindSampler(0, GLuint(sampler_));
+        for (GLuint unit : {1u, 0u}) {
+            glActiveTexture(GL_TEXTURE0 + unit);
+            glBindTexture(GL_TEXTURE_2D, GLuint(texture_[unit]));
+            glBindSampler(unit, GLuint(sampler_[unit]));
+        }
         srgb_ ? glEnable(GL_FRAMEBUFFER_SRGB) : glDisable(GL_FRAMEBUFFER_SRGB);
     }
     TonemapStateGuard(const TonemapStateGuard&) = delete;
     TonemapStateGuard& operator=(const TonemapStateGuard&) = delete;
 
 private:
-    GLint texture_ = 0, sampler_ = 0;
+    GLint texture_[2] = {}, sampler_[2] = {};
     GLboolean srgb_ = GL_FALSE;
 };
 
@@ -141,13 +145,13 @@ struct GpuToneMapper::Impl {
     detail::GLName input, output, output_framebuffer;
     int output_width = 0, output_height = 0;
 
-    void run(GLuint texture, int width, int height, const ToneMapOptions& options, GLuint framebuffer);
+    void run(GLuint texture, int width, int height, const ToneMapOptions& options, const ToneMapTarget& target);
     Statistics measure(GLuint texture, int width, int height);
     std::array<double, 2> percentiles(std::size_t positive, std::size_t pixels);
     void centre_blur(const Buffer& destination, int width, int height, float to_L, double s);
     void local_adaptation(int width, int height, const ToneMapOptions& options, const detail::ToneConstants& k);
-    void draw(GLuint texture, int width, int height, const ToneMapOptions& options, const detail::ToneConstants& k,
-              GLuint framebuffer);
+    void draw(GLuint texture, int width, int height, ToneOperator op, const ToneMapOptions& options,
+              const detail::ToneConstants& k, const ToneMapTarget& target);
     void upload(const Image& hdr);
     void prepare_output(int width, int height);
 };
@@ -273,17 +277,33 @@ void GpuToneMapper::Impl::local_adaptation(int width, int height, const ToneMapO
     }
 }
 
-void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, const ToneMapOptions& options,
-                               const detail::ToneConstants& k, GLuint framebuffer) {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-    glViewport(0, 0, width, height);
-    for (GLenum cap : {GL_DEPTH_TEST, GL_CULL_FACE, GL_BLEND, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(cap);
+void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, ToneOperator op, const ToneMapOptions& options,
+                               const detail::ToneConstants& k, const ToneMapTarget& target) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
+    glViewport(target.x, target.y, width, height);
+    for (GLenum cap : {GL_CULL_FACE, GL_BLEND, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(cap);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    const bool with_depth = target.depth_texture != 0;
+    // Depth is written only with the depth test on; ALWAYS lets every pixel through.
+    if (with_depth) {
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_ALWAYS);
+        glDepthMask(GL_TRUE);
+    } else {
+        glDisable(GL_DEPTH_TEST);
+    }
     const detail::GLProgram& p = curves;
     glUseProgram(p.id());
+    glActiveTexture(GL_TEXTURE1);
+    glBindSampler(1, level_zero.id());
+    glBindTexture(GL_TEXTURE_2D, target.depth_texture);
+    glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, texture);
     glUniform1i(p.uniform("hdr"), 0);
-    glUniform1i(p.uniform("op"), int(options.op));
+    glUniform1i(p.uniform("depth"), 1);
+    glUniform1i(p.uniform("write_depth"), with_depth ? 1 : 0);
+    glUniform2i(p.uniform("origin"), target.x, target.y);
+    glUniform1i(p.uniform("op"), int(op));
     glUniform1i(p.uniform("width"), width);
     glUniform1f(p.uniform("scale"), k.scale);
     glUniform1f(p.uniform("gamma"), float(options.gamma));
@@ -300,7 +320,7 @@ void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, const Tone
 }
 
 void GpuToneMapper::Impl::run(GLuint texture, int width, int height, const ToneMapOptions& options,
-                              GLuint framebuffer) {
+                              const ToneMapTarget& target) {
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, level_zero.id());
     const Statistics s = measure(texture, width, height);
@@ -312,12 +332,10 @@ void GpuToneMapper::Impl::run(GLuint texture, int width, int height, const ToneM
     if (detail::uses_statistics(options)) {
         if (s.positive == 0) {
             warn(detail::kBlackImageMessage);
-            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-            glEnable(GL_SCISSOR_TEST);
-            glScissor(0, 0, width, height);
-            glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-            const GLfloat black[] = {0.0f, 0.0f, 0.0f, 1.0f};
-            glClearBufferfv(GL_COLOR, 0, black);
+            // Black through the gamma curve at scale 0, so the depth goes out as with any picture.
+            detail::ToneConstants black;
+            black.scale = 0.0f;
+            draw(texture, width, height, ToneOperator::Gamma, options, black, target);
             return;
         }
         // As statistics_of: the log average of Y > 0, in double from the double sum.
@@ -333,7 +351,7 @@ void GpuToneMapper::Impl::run(GLuint texture, int width, int height, const ToneM
     }
     const detail::ToneConstants k = detail::tone_constants(options, stats);
     if (options.op == ToneOperator::ReinhardLocal) local_adaptation(width, height, options, k);
-    draw(texture, width, height, options, k, framebuffer);
+    draw(texture, width, height, options.op, options, k, target);
 }
 
 void GpuToneMapper::Impl::upload(const Image& hdr) {
@@ -392,7 +410,7 @@ Image GpuToneMapper::apply(const Image& hdr, const ToneMapOptions& options) {
     TonemapStateGuard tonemap_guard;
     impl_->upload(hdr);
     impl_->prepare_output(hdr.width(), hdr.height());
-    impl_->run(impl_->input.id(), hdr.width(), hdr.height(), options, impl_->output_framebuffer.id());
+    impl_->run(impl_->input.id(), hdr.width(), hdr.height(), options, {impl_->output_framebuffer.id()});
 
     Image out(hdr.width(), hdr.height(), 3);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->output_framebuffer.id());
@@ -403,13 +421,16 @@ Image GpuToneMapper::apply(const Image& hdr, const ToneMapOptions& options) {
     return out;
 }
 
-void GpuToneMapper::apply(unsigned texture, int width, int height, const ToneMapOptions& options, unsigned framebuffer) {
+void GpuToneMapper::apply(unsigned texture, int width, int height, const ToneMapOptions& options,
+                          const ToneMapTarget& target) {
     validate(options);
     if (width <= 0 || height <= 0) throw Error(detail::empty_image_message(width, height));
     if (glIsTexture(texture) != GL_TRUE) throw Error("GPU tone mapping: " + std::to_string(texture) + " is not a texture name");
+    if (target.depth_texture != 0 && glIsTexture(target.depth_texture) != GL_TRUE)
+        throw Error("GPU tone mapping: depth " + std::to_string(target.depth_texture) + " is not a texture name");
     detail::GLStateGuard guard;
     TonemapStateGuard tonemap_guard;
-    impl_->run(texture, width, height, options, framebuffer);
+    impl_->run(texture, width, height, options, target);
 }
 
 }  // namespace ibl

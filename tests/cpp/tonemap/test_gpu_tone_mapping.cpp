@@ -204,7 +204,7 @@ TEST_F(GpuToneMapping, TextureEntryWritesTheCpuResultIntoAnEightBitFramebuffer) 
     for (ToneOperator op : {ToneOperator::Reinhard, ToneOperator::ReinhardLocal, ToneOperator::Aces}) {
         ibl::ToneMapOptions o;
         o.op = op;
-        mapper_->apply(texture, w, h, o, framebuffer);
+        mapper_->apply(texture, w, h, o, {framebuffer});
         std::vector<std::uint8_t> bytes(std::size_t(w) * std::size_t(h) * 4);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -228,10 +228,84 @@ TEST_F(GpuToneMapping, TextureEntryWritesTheCpuResultIntoAnEightBitFramebuffer) 
     EXPECT_EQ(viewport[0], 1);
     EXPECT_EQ(viewport[3], 4);
     EXPECT_EQ(bound, 0);
-    EXPECT_THROW(mapper_->apply(texture + 1000, w, h, {}, framebuffer), ibl::Error);
+    EXPECT_THROW(mapper_->apply(texture + 1000, w, h, {}, {framebuffer}), ibl::Error);
     glDeleteFramebuffers(1, &framebuffer);
     glDeleteTextures(1, &target);
     glDeleteTextures(1, &texture);
+}
+
+TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
+    // A host (a VTK window) with its own colour and depth: the renderer's frame goes into a
+    // viewport at (16, 8) of it, the depths with the colours, and nothing outside is touched.
+    const ibl::Scene scene = ibl::make_demo_scene();
+    ibl::RenderOptions options;
+    options.width = 96;
+    options.height = 64;
+    options.shadow_map_size = 256;
+    ibl::Renderer renderer(options);
+    renderer.set_scene(scene);
+    renderer.set_lights(ibl::place_lights(ibl::extract_lights(ibl::make_sky_probe()), scene.bounds()));
+    ibl::Camera camera = ibl::Camera::framing(scene.bounds());
+    camera.near_plane = 1.0;
+    camera.far_plane = 200.0;
+    const ibl::Image cpu = ibl::tone_map(renderer.render(camera), {});
+    const ibl::GpuFrame frame = renderer.render_on_gpu(camera);
+    ASSERT_EQ(frame.width, 96);
+    std::vector<float> depth(std::size_t(frame.width) * std::size_t(frame.height));
+    glBindTexture(GL_TEXTURE_2D, frame.depth_texture);
+    glGetTexImage(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+
+    const int W = 128, H = 80, X = 16, Y = 8;
+    GLuint colour = 0, depth_buffer = 0, framebuffer = 0;
+    glGenRenderbuffers(1, &colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, W, H);
+    glGenRenderbuffers(1, &depth_buffer);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, W, H);
+    glGenFramebuffers(1, &framebuffer);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_buffer);
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+    glClearColor(0.0f, 0.0f, 1.0f, 1.0f);
+    glClearDepth(0.25);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+    mapper_->apply(frame.colour_texture, frame.width, frame.height, {}, {framebuffer, X, Y, frame.depth_texture});
+
+    std::vector<std::uint8_t> bytes(std::size_t(W) * std::size_t(H) * 4);
+    std::vector<float> host_depth(std::size_t(W) * std::size_t(H));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, host_depth.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    int worst_colour = 0, outside_touched = 0, surfaces = 0;
+    double worst_depth = 0.0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::uint8_t* b = &bytes[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 4];
+            const float d = host_depth[std::size_t(y) * std::size_t(W) + std::size_t(x)];
+            const int fx = x - X, fy = y - Y;  // in the frame, GL rows
+            if (fx < 0 || fy < 0 || fx >= frame.width || fy >= frame.height) {
+                outside_touched += (b[0] != 0 || b[1] != 0 || b[2] != 255 || std::abs(d - 0.25f) > 1e-6f) ? 1 : 0;
+                continue;
+            }
+            for (int c = 0; c < 3; ++c)
+                worst_colour = std::max(worst_colour, std::abs(int(b[c]) - code(cpu.pixel(fx, frame.height - 1 - fy)[c])));
+            const float expected = depth[std::size_t(fy) * std::size_t(frame.width) + std::size_t(fx)];
+            surfaces += expected < 1.0f ? 1 : 0;
+            worst_depth = std::max(worst_depth, double(std::abs(d - expected)));
+        }
+    EXPECT_EQ(outside_touched, 0);
+    EXPECT_LE(worst_colour, 1);
+    EXPECT_GT(surfaces, frame.width * frame.height / 8);  // the framed cloister covers a sixth
+    EXPECT_LT(worst_depth, 1e-6);  // 24-bit depth
+    glDeleteFramebuffers(1, &framebuffer);
+    glDeleteRenderbuffers(1, &colour);
+    glDeleteRenderbuffers(1, &depth_buffer);
 }
 
 TEST_F(GpuToneMapping, GreyAndAlphaImagesMatchTheCpu) {
@@ -264,7 +338,7 @@ TEST_F(GpuToneMapping, BadInputGivesTheCpuErrorsAndWarnings) {
     EXPECT_NE(cpu_nan.find("2 pixels are NaN or infinite (first at x=3, y=1)"), std::string::npos) << cpu_nan;
 
     EXPECT_EQ(error_of([&] { mapper_->apply(ibl::Image(), {}); }), error_of([] { ibl::tone_map(ibl::Image(), {}); }));
-    EXPECT_NE(error_of([&] { mapper_->apply(0u, 0, 5, {}, 0u); }).find("empty"), std::string::npos);
+    EXPECT_NE(error_of([&] { mapper_->apply(0u, 0, 5, {}); }).find("empty"), std::string::npos);
 
     ibl::ToneMapOptions bad;
     bad.key = 1.5;
