@@ -13,9 +13,10 @@ ibl_stage(scene
     texture_loading.hpp
     three_ds_cameras.hpp
     vrml_import.hpp
+    vtk_actor_mesh.hpp
   LINKS PkgConfig::assimp PkgConfig::OpenImageIO)
 if(VTK_FOUND)
-  target_sources(ibl_scene PRIVATE vrml_import.cpp)
+  target_sources(ibl_scene PRIVATE vrml_import.cpp vtk_actor_mesh.cpp)
   target_compile_definitions(ibl_scene PRIVATE IBL_HAVE_VTK)
   set(vtk_components VTK::IOImport VTK::RenderingCore VTK::FiltersCore VTK::CommonCore)
   target_link_libraries(ibl_scene PRIVATE ${vtk_components})

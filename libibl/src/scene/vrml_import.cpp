@@ -8,30 +8,23 @@
 #include <string_view>
 #include <vector>
 
-#include <glm/geometric.hpp>
-#include <glm/mat3x3.hpp>
 
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
 #include <vtkCallbackCommand.h>
-#include <vtkCellArray.h>
-#include <vtkDataArray.h>
 #include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataNormals.h>
-#include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkTriangleFilter.h>
 #include <vtkVRMLImporter.h>
 
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "mesh_tangents.hpp"
 #include "texture_loading.hpp"
+#include "vtk_actor_mesh.hpp"
 
 namespace ibl::detail {
 
@@ -54,13 +47,6 @@ struct QuietVtk {
     QuietVtk(const QuietVtk&) = delete;
     QuietVtk& operator=(const QuietVtk&) = delete;
 };
-
-glm::dmat4 to_glm(vtkMatrix4x4* m) {
-    glm::dmat4 r(1.0);
-    for (int row = 0; row < 4; ++row)
-        for (int column = 0; column < 4; ++column) r[column][row] = m->GetElement(row, column);
-    return r;
-}
 
 // vtkVRMLImporter (VTK 9.1) reads texture coordinates but ignores ImageTexture nodes. The texture
 // of each Shape is found here by scanning the file's tokens: Shapes come out as actors in file
@@ -121,20 +107,6 @@ std::vector<std::string> shape_texture_urls(const std::filesystem::path& path) {
     return urls;
 }
 
-Material material_of(vtkProperty* p, const std::string& name) {
-    Material m;
-    m.name = name;
-    double c[3];
-    p->GetDiffuseColor(c);
-    m.diffuse = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetDiffuse());
-    p->GetSpecularColor(c);
-    m.specular = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetSpecular());
-    // VTK turns VRML's shininess (0..1) into a Phong exponent of 128 * shininess.
-    m.shininess = std::max(1.0f, float(p->GetSpecularPower()));
-    m.opacity = float(p->GetOpacity());
-    return m;
-}
-
 }  // namespace
 
 Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& options, const glm::dmat4& correction) {
@@ -158,7 +130,6 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
 
     Scene scene;
     scene.name = path.stem().string();
-    const glm::dmat3 normal_correction = glm::transpose(glm::inverse(glm::dmat3(correction)));
     vtkActorCollection* actors = importer->GetRenderer()->GetActors();
     actors->InitTraversal();
     int shape = 0;
@@ -172,61 +143,12 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
         if (!mapper) continue;
         mapper->Update();
         vtkPolyData* input = vtkPolyData::SafeDownCast(mapper->GetInputDataObject(0, 0));
-        if (!input || input->GetNumberOfPolys() + input->GetNumberOfStrips() == 0) continue;
-
-        vtkNew<vtkTriangleFilter> triangles;
-        triangles->SetInputData(input);
-        triangles->PassVertsOff();
-        triangles->PassLinesOff();
-        vtkNew<vtkPolyDataNormals> normals;
-        normals->SetInputConnection(triangles->GetOutputPort());
-        normals->SetFeatureAngle(options.crease_angle_degrees);
-        normals->SplittingOn();
-        normals->ConsistencyOn();
-        normals->ComputePointNormalsOn();
-        normals->ComputeCellNormalsOff();
-        // A file's own normals win: recompute only where it has none.
-        vtkPolyData* mesh_data = nullptr;
-        if (input->GetPointData()->GetNormals()) {
-            triangles->Update();
-            mesh_data = triangles->GetOutput();
-        } else {
-            normals->Update();
-            mesh_data = normals->GetOutput();
-        }
+        if (!input) continue;
 
         vtkNew<vtkMatrix4x4> actor_matrix;
         actor->GetMatrix(actor_matrix);
-        const glm::dmat4 to_world = correction * to_glm(actor_matrix);
-        const glm::dmat3 normal_to_world = normal_correction * glm::transpose(glm::inverse(glm::dmat3(to_glm(actor_matrix))));
-
-        Mesh mesh;
+        Mesh mesh = mesh_of_polydata(input, correction * to_glm(actor_matrix), options.crease_angle_degrees);
         mesh.name = name;
-        vtkDataArray* point_normals = mesh_data->GetPointData()->GetNormals();
-        vtkDataArray* tcoords = mesh_data->GetPointData()->GetTCoords();
-        for (vtkIdType i = 0; i < mesh_data->GetNumberOfPoints(); ++i) {
-            double p[3];
-            mesh_data->GetPoint(i, p);
-            mesh.positions.push_back(glm::vec3(to_world * glm::dvec4(p[0], p[1], p[2], 1.0)));
-            glm::dvec3 n(0.0, 1.0, 0.0);
-            if (point_normals) {
-                double v[3];
-                point_normals->GetTuple(i, v);
-                n = glm::dvec3(v[0], v[1], v[2]);
-            }
-            mesh.normals.push_back(glm::vec3(glm::normalize(normal_to_world * n)));
-            if (tcoords) {
-                double t[3] = {0, 0, 0};
-                tcoords->GetTuple(i, t);
-                mesh.uvs.emplace_back(float(t[0]), float(t[1]));
-            }
-        }
-        vtkCellArray* polys = mesh_data->GetPolys();
-        polys->InitTraversal();
-        vtkNew<vtkIdList> cell;
-        while (polys->GetNextCell(cell))
-            if (cell->GetNumberOfIds() == 3)
-                for (int k = 0; k < 3; ++k) mesh.indices.push_back(std::uint32_t(cell->GetId(k)));
         if (mesh.indices.empty()) continue;
 
         Material material = material_of(actor->GetProperty(), name);

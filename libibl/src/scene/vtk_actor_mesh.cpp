@@ -1,0 +1,101 @@
+#include "vtk_actor_mesh.hpp"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkIdList.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkTriangleFilter.h>
+
+namespace ibl::detail {
+
+glm::dmat4 to_glm(vtkMatrix4x4* m) {
+    glm::dmat4 r(1.0);
+    for (int row = 0; row < 4; ++row)
+        for (int column = 0; column < 4; ++column) r[column][row] = m->GetElement(row, column);
+    return r;
+}
+
+Material material_of(vtkProperty* p, const std::string& name) {
+    Material m;
+    m.name = name;
+    double c[3];
+    p->GetDiffuseColor(c);
+    m.diffuse = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetDiffuse());
+    p->GetSpecularColor(c);
+    m.specular = glm::vec3(float(c[0]), float(c[1]), float(c[2])) * float(p->GetSpecular());
+    // VTK turns VRML's shininess (0..1) into a Phong exponent of 128 * shininess.
+    m.shininess = std::max(1.0f, float(p->GetSpecularPower()));
+    m.opacity = float(p->GetOpacity());
+    return m;
+}
+
+Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double crease_angle_degrees,
+                      DroppedCells* dropped) {
+    Mesh mesh;
+    if (dropped) dropped->lines_and_vertices = surface->GetNumberOfLines() + surface->GetNumberOfVerts();
+    if (surface->GetNumberOfPolys() + surface->GetNumberOfStrips() == 0) return mesh;
+    vtkNew<vtkTriangleFilter> triangles;
+    triangles->SetInputData(surface);
+    triangles->PassVertsOff();
+    triangles->PassLinesOff();
+    vtkNew<vtkPolyDataNormals> normals;
+    normals->SetInputConnection(triangles->GetOutputPort());
+    normals->SetFeatureAngle(crease_angle_degrees);
+    normals->SplittingOn();
+    normals->ConsistencyOn();
+    normals->ComputePointNormalsOn();
+    normals->ComputeCellNormalsOff();
+    // The data's own normals win: recompute only where it has none.
+    vtkPolyData* triangulated = nullptr;
+    if (surface->GetPointData()->GetNormals()) {
+        triangles->Update();
+        triangulated = triangles->GetOutput();
+    } else {
+        normals->Update();
+        triangulated = normals->GetOutput();
+    }
+
+    const glm::dmat3 normal_to_world = glm::transpose(glm::inverse(glm::dmat3(to_world)));
+    vtkDataArray* point_normals = triangulated->GetPointData()->GetNormals();
+    vtkDataArray* tcoords = triangulated->GetPointData()->GetTCoords();
+    const vtkIdType points = triangulated->GetNumberOfPoints();
+    mesh.positions.reserve(std::size_t(points));
+    mesh.normals.reserve(std::size_t(points));
+    for (vtkIdType i = 0; i < points; ++i) {
+        double p[3];
+        triangulated->GetPoint(i, p);
+        mesh.positions.push_back(glm::vec3(to_world * glm::dvec4(p[0], p[1], p[2], 1.0)));
+        glm::dvec3 n(0.0, 1.0, 0.0);
+        if (point_normals) {
+            double v[3];
+            point_normals->GetTuple(i, v);
+            n = glm::dvec3(v[0], v[1], v[2]);
+        }
+        const glm::dvec3 world = normal_to_world * n;
+        mesh.normals.push_back(glm::length(world) > 0.0 ? glm::vec3(glm::normalize(world)) : glm::vec3(0.0f, 1.0f, 0.0f));
+        if (tcoords) {
+            double t[3] = {0, 0, 0};
+            tcoords->GetTuple(i, t);
+            mesh.uvs.emplace_back(float(t[0]), float(t[1]));
+        }
+    }
+    vtkCellArray* polys = triangulated->GetPolys();
+    polys->InitTraversal();
+    vtkNew<vtkIdList> cell;
+    while (polys->GetNextCell(cell))
+        if (cell->GetNumberOfIds() == 3)
+            for (int k = 0; k < 3; ++k) mesh.indices.push_back(std::uint32_t(cell->GetId(k)));
+    return mesh;
+}
+
+}  // namespace ibl::detail
