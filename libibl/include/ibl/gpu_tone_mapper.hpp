@@ -21,6 +21,10 @@ struct ToneMapTarget {
     /// into the framebuffer's depth buffer with the colours, so that what the host draws after
     /// (translucent objects, overlays) is hidden behind the rendered surfaces as behind its own.
     unsigned depth_texture = 0;
+    /// Composites the picture over what the framebuffer holds by the texture's alpha, taken as
+    /// coverage that multiplies the colour (a GpuFrame's), instead of replacing it: the host's
+    /// own background shows where the picture has none, and antialiased edges blend into it.
+    bool over = false;
 };
 
 /// The GPU tone mapping passes, compiled once for a context. Create, use and destroy it while

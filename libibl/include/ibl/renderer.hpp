@@ -57,7 +57,9 @@ struct RenderReport {
 /// A frame render_on_gpu left on the GPU, in the renderer's own textures: valid until the next
 /// render or until the renderer is destroyed, in the context it was rendered in.
 struct GpuFrame {
-    /// Linear HDR radiance, RGBA32F (alpha 1), MSAA resolved; GL's rows (the bottom row first).
+    /// Linear HDR radiance, RGBA32F, MSAA resolved; GL's rows (the bottom row first). Alpha is
+    /// the share of the pixel covered (surfaces, glass by its opacity, the background): 0 where
+    /// nothing was drawn, fractions at antialiased edges, whose colour it multiplies.
     unsigned colour_texture = 0;
     /// The opaque surfaces' depth at each pixel centre, DEPTH_COMPONENT32F in [0, 1] of the
     /// camera's projection with the clip planes the render used (Camera::near_plane and

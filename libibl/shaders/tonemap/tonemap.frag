@@ -10,6 +10,7 @@ uniform sampler2D hdr;
 uniform sampler2D depth;  // the picture's depth, written when write_depth (ToneMapTarget)
 uniform bool write_depth;
 uniform ivec2 origin;  // of the picture in the target framebuffer
+uniform bool over;  // alpha is coverage: un-premultiply, write it for blending (ToneMapTarget::over)
 uniform int op;  // ToneOperator's declaration order
 uniform float scale;
 uniform float gamma;
@@ -36,7 +37,10 @@ float map_luminance(float Y, ivec2 p) {
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy) - origin;
     // Negatives read as zero (the statistics pass has counted them for the warning).
-    vec3 c = max(texelFetch(hdr, p, 0).rgb, vec3(0.0));
+    vec4 texel = texelFetch(hdr, p, 0);
+    vec3 c = max(texel.rgb, vec3(0.0));
+    float alpha = over ? clamp(texel.a, 0.0, 1.0) : 1.0;
+    if (over && alpha > 0.0) c /= alpha;
     vec3 d;
     if (op == GAMMA) {
         vec3 v = scale * c;
@@ -51,6 +55,6 @@ void main() {
         float Y = luminance709(c);
         d = srgb_encode(apply_luminance(c, Y, map_luminance(Y, p), saturation));
     }
-    colour = vec4(d, 1.0);
+    colour = vec4(d, alpha);
     gl_FragDepth = write_depth ? texelFetch(depth, p, 0).r : gl_FragCoord.z;
 }

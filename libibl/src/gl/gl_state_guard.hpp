@@ -25,6 +25,7 @@ public:
         depth_test_ = glIsEnabled(GL_DEPTH_TEST);
         cull_face_ = glIsEnabled(GL_CULL_FACE);
         blend_ = glIsEnabled(GL_BLEND);
+        for (int i = 0; i < 4; ++i) glGetIntegerv(blend_names[i], &blend_function_[i]);
         polygon_offset_ = glIsEnabled(GL_POLYGON_OFFSET_FILL);
         multisample_ = glIsEnabled(GL_MULTISAMPLE);
         scissor_ = glIsEnabled(GL_SCISSOR_TEST);
@@ -49,6 +50,8 @@ public:
         set(GL_DEPTH_TEST, depth_test_);
         set(GL_CULL_FACE, cull_face_);
         set(GL_BLEND, blend_);
+        glBlendFuncSeparate(GLenum(blend_function_[0]), GLenum(blend_function_[1]), GLenum(blend_function_[2]),
+                            GLenum(blend_function_[3]));
         set(GL_POLYGON_OFFSET_FILL, polygon_offset_);
         set(GL_MULTISAMPLE, multisample_);
         set(GL_SCISSOR_TEST, scissor_);
@@ -68,6 +71,8 @@ private:
                                                 GL_STENCIL_PASS_DEPTH_FAIL, GL_STENCIL_PASS_DEPTH_PASS,
                                                 GL_STENCIL_WRITEMASK};
 
+    static constexpr GLenum blend_names[4] = {GL_BLEND_SRC_RGB, GL_BLEND_DST_RGB, GL_BLEND_SRC_ALPHA, GL_BLEND_DST_ALPHA};
+    GLint blend_function_[4] = {GL_ONE, GL_ZERO, GL_ONE, GL_ZERO};
     GLint draw_framebuffer_ = 0, read_framebuffer_ = 0, viewport_[4] = {}, program_ = 0, vertex_array_ = 0;
     GLint active_texture_ = GL_TEXTURE0, pack_buffer_ = 0, unpack_buffer_ = 0, depth_func_ = GL_LESS;
     GLboolean depth_mask_ = GL_TRUE, colour_mask_[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};

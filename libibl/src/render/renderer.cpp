@@ -394,7 +394,8 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     set_ambient(p);
     bind_lights(p);
     glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    // Alpha composites "over" too: glass in front of nothing covers its opacity's share.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_FALSE);
     draw_meshes(p, world_to_clip, order);
@@ -656,7 +657,7 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     // centre saw (thinner than a pixel), its material's colours lit by its nearest pixel.
     r.target->bind();
     glEnable(GL_MULTISAMPLE);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    // Alpha 0 where nothing is drawn: resolved, alpha is the coverage a host composites by.
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     const detail::GLProgram& p = r.lit_samples;
     glUseProgram(p.id());

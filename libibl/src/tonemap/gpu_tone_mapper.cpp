@@ -282,6 +282,10 @@ void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, ToneOperat
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
     glViewport(target.x, target.y, width, height);
     for (GLenum cap : {GL_CULL_FACE, GL_BLEND, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(cap);
+    if (target.over) {
+        glEnable(GL_BLEND);
+        glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     const bool with_depth = target.depth_texture != 0;
     // Depth is written only with the depth test on; ALWAYS lets every pixel through.
@@ -303,6 +307,7 @@ void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, ToneOperat
     glUniform1i(p.uniform("depth"), 1);
     glUniform1i(p.uniform("write_depth"), with_depth ? 1 : 0);
     glUniform2i(p.uniform("origin"), target.x, target.y);
+    glUniform1i(p.uniform("over"), target.over ? 1 : 0);
     glUniform1i(p.uniform("op"), int(op));
     glUniform1i(p.uniform("width"), width);
     glUniform1f(p.uniform("scale"), k.scale);

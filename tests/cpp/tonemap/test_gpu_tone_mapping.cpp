@@ -303,6 +303,39 @@ TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
     EXPECT_LE(worst_colour, 1);
     EXPECT_GT(surfaces, frame.width * frame.height / 8);  // the framed cloister covers a sixth
     EXPECT_LT(worst_depth, 1e-6);  // 24-bit depth
+
+    // Over the host's picture: its blue stays where the frame covers nothing, the frame's
+    // colours where it covers all; an edge pixel lies between.
+    std::vector<float> rgba(std::size_t(frame.width) * std::size_t(frame.height) * 4);
+    glBindTexture(GL_TEXTURE_2D, frame.colour_texture);
+    glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, rgba.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    mapper_->apply(frame.colour_texture, frame.width, frame.height, {}, {framebuffer, X, Y, frame.depth_texture, true});
+    std::vector<std::uint8_t> over(bytes.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, over.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    int empty = 0, full = 0, edges = 0, wrong = 0;
+    for (int fy = 0; fy < frame.height; ++fy)
+        for (int fx = 0; fx < frame.width; ++fx) {
+            const float a = rgba[(std::size_t(fy) * std::size_t(frame.width) + std::size_t(fx)) * 4 + 3];
+            const std::size_t at = (std::size_t(fy + Y) * std::size_t(W) + std::size_t(fx + X)) * 4;
+            if (a == 0.0f) {
+                ++empty;
+                wrong += (over[at] != 0 || over[at + 1] != 0 || over[at + 2] != 255) ? 1 : 0;
+            } else if (a == 1.0f) {
+                ++full;
+                for (int c = 0; c < 3; ++c) wrong += std::abs(int(over[at + c]) - int(bytes[at + c])) > 1 ? 1 : 0;
+            } else {
+                ++edges;
+            }
+        }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(empty, 0);
+    EXPECT_GT(full, 0);
+    EXPECT_GT(edges, 0);  // 4x MSAA
     glDeleteFramebuffers(1, &framebuffer);
     glDeleteRenderbuffers(1, &colour);
     glDeleteRenderbuffers(1, &depth_buffer);
