@@ -29,9 +29,35 @@ if(IBL_BUILD_PYTHON)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 endif()
 
+# plugins/vtk where VTK (with its Python wrapping tools, for the bindings) is found. Found before
+# libibl's own VTK (the VRML importer's components), so that VTK's targets are imported once.
+option(IBL_BUILD_VTK_PLUGIN "Build the VTK render pass (plugins/vtk) where VTK is found" ON)
+if(IBL_BUILD_VTK_PLUGIN)
+  # IOImport: libibl's VRML importer's, so that one find brings every third-party package VTK needs.
+  set(ibl_vtk_components CommonCore CommonDataModel CommonExecutionModel CommonMath FiltersCore FiltersSources
+      IOImage IOImport InteractionStyle RenderingCore RenderingOpenGL2)
+  if(IBL_BUILD_PYTHON)
+    list(APPEND ibl_vtk_components Python WrappingPythonCore)
+  endif()
+  # Debian's VTK::InteractionStyle reaches VTK::mpi through its private dependencies, and that
+  # names MPI::MPI_C: MPI's C toolchain must be found where VTK's targets are (mpi-default-dev
+  # comes with libvtk9-dev). Nothing of libibl uses MPI.
+  enable_language(C)
+  find_package(MPI QUIET COMPONENTS C)
+  find_package(VTK 9.1 QUIET COMPONENTS ${ibl_vtk_components})
+  if(VTK_FOUND)
+    message(STATUS "libibl: the VTK render pass against VTK ${VTK_VERSION}")
+  else()
+    message(STATUS "libibl: VTK 9.1 not found, the VTK render pass left out (scripts/setup.sh installs it)")
+  endif()
+endif()
+
 add_subdirectory(libibl)
 if(IBL_BUILD_PYTHON)
   add_subdirectory(bindings)
+endif()
+if(IBL_BUILD_VTK_PLUGIN AND VTK_FOUND)
+  add_subdirectory(plugins/vtk)
 endif()
 if(IBL_BUILD_TESTS)
   enable_testing()

@@ -51,7 +51,7 @@ if(IBL_BUILD_PYTHON AND NOT IBL_SANITIZE)
     add_test(NAME freecad_workbench_gui
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/freecad/run_gui_test.sh ${PROJECT_SOURCE_DIR}/plugins/freecad
               ${IBL_PYTHON_BUILD_DIR})
-    set_tests_properties(freecad_workbench_gui PROPERTIES TIMEOUT 600)
+    set_tests_properties(freecad_workbench_gui PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)
   else()
     message(WARNING "freecad, freecadcmd or xvfb-run not found: the FreeCAD workbench's tests are left out "
                     "(scripts/setup.sh installs them)")
@@ -65,4 +65,19 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 300)
+endif()
+
+# The VTK pass in VTK's own Python under Xvfb (tests/vtk); not in a sanitizer build, as FreeCAD.
+# One Xvfb at a time: two `xvfb-run -a` starting together can pick the same display.
+if(IBL_BUILD_PYTHON AND NOT IBL_SANITIZE AND TARGET IBL::IBLRendering)
+  if(IBL_XVFB_RUN)
+    add_test(NAME vtk_pass
+      COMMAND ${IBL_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+              ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/vtk)
+    set_tests_properties(vtk_pass PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${IBL_PYTHON_BUILD_DIR};IBL_SOURCE_DIR=${PROJECT_SOURCE_DIR};IBL_VTK_EXAMPLE=$<TARGET_FILE:vtk_ibl_example>"
+      TIMEOUT 600 RESOURCE_LOCK xvfb)
+  else()
+    message(WARNING "xvfb-run not found: the VTK pass's tests are left out (scripts/setup.sh installs it)")
+  endif()
 endif()

@@ -22,6 +22,7 @@ public:
         glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask_);
         glGetBooleanv(GL_COLOR_WRITEMASK, colour_mask_);
         glGetFloatv(GL_COLOR_CLEAR_VALUE, clear_colour_);
+        glGetDoublev(GL_DEPTH_CLEAR_VALUE, &clear_depth_);
         depth_test_ = glIsEnabled(GL_DEPTH_TEST);
         cull_face_ = glIsEnabled(GL_CULL_FACE);
         blend_ = glIsEnabled(GL_BLEND);
@@ -47,6 +48,7 @@ public:
         glDepthMask(depth_mask_);
         glColorMask(colour_mask_[0], colour_mask_[1], colour_mask_[2], colour_mask_[3]);
         glClearColor(clear_colour_[0], clear_colour_[1], clear_colour_[2], clear_colour_[3]);
+        glClearDepth(clear_depth_);
         set(GL_DEPTH_TEST, depth_test_);
         set(GL_CULL_FACE, cull_face_);
         set(GL_BLEND, blend_);
@@ -77,6 +79,7 @@ private:
     GLint active_texture_ = GL_TEXTURE0, pack_buffer_ = 0, unpack_buffer_ = 0, depth_func_ = GL_LESS;
     GLboolean depth_mask_ = GL_TRUE, colour_mask_[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};
     GLfloat clear_colour_[4] = {};
+    GLdouble clear_depth_ = 1.0;
     GLboolean depth_test_ = GL_FALSE, cull_face_ = GL_FALSE, blend_ = GL_FALSE, polygon_offset_ = GL_FALSE;
     GLboolean multisample_ = GL_TRUE, scissor_ = GL_FALSE, stencil_test_ = GL_FALSE;
     GLint stencil_[7] = {GL_ALWAYS, 0, -1, GL_KEEP, GL_KEEP, GL_KEEP, -1};

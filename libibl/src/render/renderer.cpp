@@ -600,6 +600,18 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     if (r.options.reflections && !r.probe) throw Error("Renderer::render: reflections need a probe (call set_probe first)");
     const RenderOptions& o = r.options;
     detail::GLStateGuard guard;
+    // A host's state (a VTK pass's scissor box, its colour or depth masks) must not reach the
+    // shadow maps drawn below either.
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    glClearDepth(1.0);
     const int samples = std::min(o.msaa_samples, gl_integer(GL_MAX_SAMPLES));
     if (!r.target || r.target->width() != o.width || r.target->height() != o.height || r.target->samples() != samples) {
         r.target.reset();
@@ -627,14 +639,6 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     const auto [near_plane, far_plane] = clip_planes(camera, *r.bounds);
     const glm::mat4 world_to_clip(camera.projection_matrix(double(o.width) / double(o.height), near_plane, far_plane) *
                                   camera.view_matrix());
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
-    glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
 
     // Once a pixel: the surface through its centre (depth first, so the G-buffer's material and
     // normal maps are read only where a surface is seen), then the light groups on it. The light
