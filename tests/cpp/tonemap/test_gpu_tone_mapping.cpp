@@ -160,19 +160,22 @@ TEST_F(GpuToneMapping, MatchesTheCpuOnBlenderCourtyardWithItsNegativePixels) {
     expect_agreement(*mapper_, ibl::read_image(path).image, "blender courtyard.exr 1024x512");
 }
 
-TEST_F(GpuToneMapping, MatchesTheCpuOnARender) {
-    // The built-in cloister under its sky, with an empty (black) background the statistics
-    // leave out.
-    const ibl::Scene scene = ibl::make_demo_scene();
-    const ibl::Probe sky = ibl::make_sky_probe();
+/// A renderer of the built-in cloister under its sky, at a small size.
+std::unique_ptr<ibl::Renderer> demo_renderer(const ibl::Scene& scene, int width, int height, int shadow_map_size) {
     ibl::RenderOptions options;
-    options.width = 320;
-    options.height = 200;
-    options.shadow_map_size = 512;
-    ibl::Renderer renderer(options);
-    renderer.set_scene(scene);
-    renderer.set_lights(ibl::place_lights(ibl::extract_lights(sky), scene.bounds()));
-    const ibl::Image render = renderer.render(ibl::Camera::framing(scene.bounds()));
+    options.width = width;
+    options.height = height;
+    options.shadow_map_size = shadow_map_size;
+    auto renderer = std::make_unique<ibl::Renderer>(options);
+    renderer->set_scene(scene);
+    renderer->set_lights(ibl::place_lights(ibl::extract_lights(ibl::make_sky_probe()), scene.bounds()));
+    return renderer;
+}
+
+TEST_F(GpuToneMapping, MatchesTheCpuOnARender) {
+    // With an empty (black) background the statistics leave out.
+    const ibl::Scene scene = ibl::make_demo_scene();
+    const ibl::Image render = demo_renderer(scene, 320, 200, 512)->render(ibl::Camera::framing(scene.bounds()));
     expect_agreement(*mapper_, render, "demo render 320x200");
 }
 
@@ -238,13 +241,8 @@ TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
     // A host (a VTK window) with its own colour and depth: the renderer's frame goes into a
     // viewport at (16, 8) of it, the depths with the colours, and nothing outside is touched.
     const ibl::Scene scene = ibl::make_demo_scene();
-    ibl::RenderOptions options;
-    options.width = 96;
-    options.height = 64;
-    options.shadow_map_size = 256;
-    ibl::Renderer renderer(options);
-    renderer.set_scene(scene);
-    renderer.set_lights(ibl::place_lights(ibl::extract_lights(ibl::make_sky_probe()), scene.bounds()));
+    const std::unique_ptr<ibl::Renderer> owner = demo_renderer(scene, 96, 64, 256);
+    ibl::Renderer& renderer = *owner;
     ibl::Camera camera = ibl::Camera::framing(scene.bounds());
     camera.near_plane = 1.0;
     camera.far_plane = 200.0;
