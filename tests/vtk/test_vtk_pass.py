@@ -307,6 +307,12 @@ def test_the_pass_draws_what_libibls_headless_renderer_draws(tmp_path):
         ours = np.asarray(ibl.tonemap(renderer.render(camera), "exposure", exposure=EXPOSURE), dtype=np.float64)
         context.release()
     ours = np.round(np.clip(ours, 0, 1) * 255) / 255
+    # VTK's window again after libibl's EGL context: the same picture, but for the shadow cache's
+    # frames (the third on reuse the last frame's shadows: docs/renderer.md).
+    win.Render()
+    again = np.abs(capture(win) - theirs) * 255
+    print(f"the pass again after EGL, 8-bit codes: mean {again.mean():.3f}, max {again.max():.0f}")
+    assert again.mean() < 0.1 and again.max() <= 8
     save(theirs, tmp_path / "vtk_pass.png")
     save(ours, tmp_path / "headless.png")
     difference = np.abs(theirs - ours) * 255
@@ -351,12 +357,19 @@ def test_camera_moves_keep_the_scene_and_shadow_maps_and_an_actor_move_converts_
     assert p.GetSceneConversions() == 1
     maps = p.GetShadowMapUpdates()
     assert maps > 0
-    # What a trackball drag does to the camera.
-    for _ in range(3):
-        ren.GetActiveCamera().Azimuth(10)
-        ren.GetActiveCamera().Elevation(-5)
-        ren.ResetCameraClippingRange()
-        win.Render()
+    # A trackball drag, as the interactor gets it from the window system.
+    interactor = vtk.vtkRenderWindowInteractor()
+    interactor.SetRenderWindow(win)
+    interactor.SetInteractorStyle(vtk.vtkInteractorStyleTrackballCamera())
+    interactor.Initialize()
+    before = ren.GetActiveCamera().GetPosition()
+    interactor.SetEventInformation(SIZE // 2, SIZE // 2)
+    interactor.LeftButtonPressEvent()
+    for step in range(1, 4):
+        interactor.SetEventInformation(SIZE // 2 + 12 * step, SIZE // 2 + 4 * step)
+        interactor.MouseMoveEvent()
+    interactor.LeftButtonReleaseEvent()
+    assert ren.GetActiveCamera().GetPosition() != before  # the drag turned the camera
     assert p.GetSceneConversions() == 1
     assert p.GetShadowMapUpdates() == maps
     sphere.SetPosition(1.0, 0, 0)
