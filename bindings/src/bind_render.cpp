@@ -218,6 +218,10 @@ probe_options) are changed in place: job.render.width = 640.)doc")
     m.def("load_render_job", &ibl::load_render_job, "path"_a,
           "Reads a render job file (JSON, docs/render-job.md); relative paths are taken from its folder. Raises "
           "ibl.Error naming the file and the field.");
+    m.def("save_render_job", &ibl::save_render_job, "job"_a, "path"_a,
+          "Writes a render job file that load_render_job reads back as the same job (every field given, file names "
+          "absolute), whole or not at all: for handing a job to another process.");
+    m.def("render_job_to_json", &ibl::render_job_to_json, "job"_a, "The job as its JSON file holds it.");
     m.def(
         "run_render_job",
         [](const ibl::RenderJob& job, const py::object& progress, const std::optional<ibl::Scene>& scene) {

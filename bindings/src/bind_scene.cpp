@@ -288,4 +288,15 @@ centimetres; 0 keeps the file's units); meshes without normals get smooth normal
 crease_angle degrees. Raises ibl.Error naming the file for unreadable or truncated files, models
 with no faces and textures that do not decode; a missing texture warns (ibl.IblWarning) and falls
 back to the material's colour, and dropped degenerate faces are counted in a warning.)doc");
+    m.def(
+        "save_scene",
+        [](const ibl::Scene& scene, const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            ibl::save_scene(scene, path);
+        },
+        "scene"_a, "path"_a, R"doc(
+Saves a scene as Wavefront OBJ (path ends in .obj) with its MTL beside it, for load_scene to read
+back as it was: meshes, normals, texture coordinates, colours, exponents, opacity, texture files.
+Both files are written whole or not at all. Raises ibl.Error naming the file for another
+extension, a scene without faces or a folder that cannot be written.)doc");
 }

@@ -295,6 +295,48 @@ def test_render_job_file_gives_the_flags_picture(run_cli, blender_probe, tmp_pat
                       "job.json: lights: median-cut makes 2^k lights; 49 is not a power of two")
 
 
+def test_a_saved_job_loads_back_as_the_same_job(tmp_path):
+    job = ibl.RenderJob()
+    job.model = tmp_path / "model.obj"
+    job.model_options.up_axis = "z"
+    job.model_options.scale = 0.001
+    job.sky.latitude_degrees, job.sky.month, job.sky.hour_utc = 51.5, 12, 9.25
+    job.probe_options.rotation_degrees, job.probe_options.intensity = 35.0, 2.5
+    job.lights.method = ibl.parse_method("lloyd")
+    job.lights.count = 24
+    job.rig.radius_factor = 3.0
+    job.render.width, job.render.height, job.render.shadowed_lights = 320, 200, 16
+    job.render.reflections = True
+    job.background = False
+    job.view = ibl.Camera(position=(1, 2, 3), target=(0, 1, 0), up=(0, 1, 0), vertical_fov_degrees=35,
+                          near_plane=0.5, far_plane=80)
+    job.tone.op = ibl.parse_tone_operator("reinhard-local")
+    job.tone.exposure = -1.5
+    job.image = tmp_path / "out.png"
+    path = tmp_path / "job.json"
+    ibl.save_render_job(job, path)
+    back = ibl.load_render_job(path)
+    assert ibl.render_job_to_json(back) == ibl.render_job_to_json(job)
+    # And field by field, so that writer and reader cannot be wrong together.
+    assert back.model == job.model and back.model_options.up_axis == "z" and back.model_options.scale == 0.001
+    assert (back.sky.latitude_degrees, back.sky.month, back.sky.hour_utc) == (51.5, 12, 9.25)
+    assert (back.probe_options.rotation_degrees, back.probe_options.intensity) == (35.0, 2.5)
+    assert ibl.method_name(back.lights.method) == "lloyd" and back.lights.count == 24
+    assert back.rig.radius_factor == 3.0
+    assert (back.render.width, back.render.height, back.render.shadowed_lights) == (320, 200, 16)
+    assert back.render.reflections and back.background is False
+    assert back.view.position == pytest.approx((1, 2, 3)) and back.view.vertical_fov_degrees == 35
+    assert (back.view.near_plane, back.view.far_plane) == (0.5, 80)
+    assert ibl.tone_operator_name(back.tone.op) == "reinhard-local" and back.tone.exposure == -1.5
+    assert back.image == job.image and back.hdr is None and back.probe is None
+    # The defaults travel as well: a default job comes back as one.
+    ibl.save_render_job(ibl.RenderJob(), path)
+    assert ibl.render_job_to_json(ibl.load_render_job(path)) == ibl.render_job_to_json(ibl.RenderJob())
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["job.json"]  # no temporary left
+    with pytest.raises(ibl.Error, match="nowhere"):
+        ibl.save_render_job(job, tmp_path / "nowhere" / "job.json")
+
+
 def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
     exr = tmp_path / "render.exr"
     result = run_cli("render", "--method", "brightest", "--size", "64x36", "--shadow-map", "256", "--exr", exr)

@@ -150,6 +150,53 @@ def test_bad_mesh_arrays_are_errors():
         mesh.indices = [0, 1, -2]
 
 
+def test_saved_scene_loads_back_as_it_was(data_file, tmp_path):
+    original = ibl.load_scene(data_file(CORNELL))
+    original.materials[0].specular = (0.25, 0.2, 0.15)
+    original.materials[0].shininess = 77.0
+    original.materials[1].opacity = 0.4
+    path = tmp_path / "cornell.obj"
+    ibl.save_scene(original, path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cornell.mtl", "cornell.obj"]  # no scratch left
+    loaded = ibl.load_scene(path)
+    assert loaded.triangle_count() == original.triangle_count()
+    assert loaded.bounds().min == pytest.approx(original.bounds().min, abs=1e-5)
+    assert loaded.bounds().max == pytest.approx(original.bounds().max, abs=1e-5)
+    by_name = {m.name: m for m in loaded.materials}
+    for m in original.materials:
+        back = by_name[m.name]
+        assert back.diffuse == pytest.approx(m.diffuse, abs=1e-5)
+        assert back.specular == pytest.approx(m.specular, abs=1e-5)
+        assert back.emission == pytest.approx(m.emission, abs=1e-5)
+        assert back.shininess == pytest.approx(m.shininess, rel=1e-5)
+        assert back.opacity == pytest.approx(m.opacity, abs=1e-5)
+    # The triangles themselves: the same set of corner positions, the same normals at them.
+    def corners(scene):
+        rows = [np.concatenate([np.asarray(mesh.positions)[np.asarray(mesh.indices)].reshape(-1, 3),
+                                np.asarray(mesh.normals)[np.asarray(mesh.indices)].reshape(-1, 3)], 1)
+                for mesh in scene.meshes]
+        return np.unique(np.round(np.concatenate(rows), 4), axis=0)
+    np.testing.assert_allclose(corners(loaded), corners(original), atol=2e-4)
+
+
+def test_save_scene_refuses_what_it_cannot_write(tmp_path):
+    scene = ibl.Scene()
+    scene.meshes.append(ibl.Mesh())
+    scene.materials.append(ibl.Material())
+    with pytest.raises(ibl.Error, match=r"model\.gltf.*Wavefront OBJ"):
+        ibl.save_scene(scene, tmp_path / "model.gltf")
+    with pytest.raises(ibl.Error, match="no faces"):
+        ibl.save_scene(scene, tmp_path / "model.obj")
+    mesh = ibl.Mesh()
+    mesh.positions = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    mesh.normals = [[0, 0, 1]] * 3
+    mesh.indices = [0, 1, 2]
+    scene.meshes[0] = mesh
+    with pytest.raises(ibl.Error, match="nowhere.*does not exist"):
+        ibl.save_scene(scene, tmp_path / "nowhere" / "model.obj")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_empty_scene_has_no_bounds():
     with pytest.raises(ibl.Error):
         ibl.Scene().bounds()

@@ -55,6 +55,33 @@ def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, requir
     assert image.max() > 0.1
 
 
+def test_a_job_file_gives_the_flags_view(view, blender_probe, require_file, tmp_path):
+    model = require_file(MODELS / "OBJ" / "spider.obj")
+    flags_out, job_out = tmp_path / "flags.png", tmp_path / "job.png"
+    done = view(model, "--probe", blender_probe("sunset"), "--rotation", "40", "--lights", "32", "--shadows", "8",
+                "--size", "160x120", "--camera", "0,2,4:0,0,0:40", "--no-background", "--exposure", "-1",
+                "--frames", "2", "--screenshot", flags_out)
+    assert done.returncode == 0, done.stderr
+    job = ibl.RenderJob()
+    job.model = model
+    job.probe = blender_probe("sunset")
+    job.probe_options.rotation_degrees = 40
+    job.lights.count = 32
+    job.render.shadowed_lights = 8
+    job.render.width, job.render.height = 160, 120
+    job.camera = "0,2,4:0,0,0:40"
+    job.background = False
+    job.tone.exposure = -1
+    ibl.save_render_job(job, tmp_path / "job.json")
+    done = view("--job", tmp_path / "job.json", "--frames", "2", "--screenshot", job_out)
+    assert done.returncode == 0, done.stderr
+    assert "32 median-cut lights, shadows on" in done.stdout
+    assert np.array_equal(display_image(job_out), display_image(flags_out))
+    done = view("--job", tmp_path / "job.json", "--probe", blender_probe("courtyard"), "--frames", "1")
+    assert done.returncode == 2
+    assert "the job file sets the view; --probe cannot be given beside it" in done.stderr
+
+
 def test_without_a_display_it_says_so(tmp_path):
     package_root = str(pathlib.Path(ibl.__file__).resolve().parents[1])
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}

@@ -119,4 +119,12 @@ IBL_API Camera job_camera(const RenderJob& job, const Scene& scene);
 /// folder. Throws ibl::Error naming the file and the field ("job.json: lights.count: ...").
 IBL_API RenderJob load_render_job(const std::filesystem::path& path);
 
+/// The job as its JSON file holds it (docs/render-job.md), every field given, file names absolute.
+IBL_API std::string render_job_to_json(const RenderJob& job);
+
+/// Writes render_job_to_json(job) to `path`, whole or not at all: load_render_job(path) gives the
+/// job back. For handing a job to another process (a front end's viewer). Throws ibl::Error
+/// naming the path when it cannot be written.
+IBL_API void save_render_job(const RenderJob& job, const std::filesystem::path& path);
+
 }  // namespace ibl

@@ -110,6 +110,14 @@ struct SceneLoadOptions {
 /// dropped and counted in a warning.
 IBL_API Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
+/// Saves a scene as Wavefront OBJ with its MTL beside it (`path` ends in .obj; the MTL takes its
+/// name): world-space meshes with normals and texture coordinates, Blinn-Phong colours, exponent
+/// and opacity, texture files by their absolute paths (a texture made in code is left out with a
+/// warning). load_scene reads it back as it was. Both files are written whole or not at all.
+/// Throws ibl::Error naming the file for another extension, a scene without faces or a folder
+/// that is not there or not writable.
+IBL_API void save_scene(const Scene& scene, const std::filesystem::path& path);
+
 /// The view a scene is shown from when nobody chose one: its first camera (the one a 3DS file's
 /// author saved), else a three-quarter view framing its bounds (Camera::framing).
 IBL_API Camera default_camera(const Scene& scene);

@@ -1,7 +1,12 @@
 #include "json_field.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <system_error>
+
+#include <unistd.h>
 
 namespace ibl::detail {
 
@@ -14,6 +19,29 @@ Json read_json_file(const std::filesystem::path& path, const std::string& what) 
         return Json::parse(text.str());
     } catch (const Json::parse_error& e) {
         throw Error(path.filename().string() + ": not valid JSON: " + e.what());
+    }
+}
+
+void write_json_file(const std::filesystem::path& path, const std::string& text) {
+    std::filesystem::path temporary = path;
+    temporary += ".tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
+        out << text;
+        out.close();
+        if (!out) {
+            std::error_code ignored;
+            std::filesystem::remove(temporary, ignored);
+            throw Error(path.string() + ": writing failed");
+        }
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw Error(path.string() + ": cannot replace: " + error.message());
     }
 }
 

@@ -22,6 +22,11 @@ using Json = nlohmann::json;
 /// "<file name>: not valid JSON: ..." (the parser's words give the line and column).
 Json read_json_file(const std::filesystem::path& path, const std::string& what);
 
+/// Writes `text` (a JSON document) to `path` whole or not at all: beside it under a temporary
+/// name, then renamed over it, so readers see the old file or the new one, never half of one.
+/// Throws ibl::Error naming the path.
+void write_json_file(const std::filesystem::path& path, const std::string& text);
+
 /// One JSON value and the path that led to it, so that any complaint can say where it is.
 class JsonField {
 public:

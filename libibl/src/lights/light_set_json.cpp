@@ -7,7 +7,6 @@
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
 
 #include <glm/vec4.hpp>
 #include <nlohmann/json.hpp>
@@ -214,29 +213,7 @@ void save_light_set(const LightSet& set, const std::filesystem::path& path) {
     } catch (const Error& e) {
         throw Error(path.string() + ": " + e.what());
     }
-
-    // Written beside the target and renamed over it, so readers see the old file or the new one,
-    // never half of one.
-    std::filesystem::path temporary = path;
-    temporary += ".tmp-" + std::to_string(::getpid());
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            throw Error(path.string() + ": writing failed");
-        }
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        throw Error(path.string() + ": cannot replace: " + error.message());
-    }
+    detail::write_json_file(path, text);
 }
 
 LightSet load_light_set(const std::filesystem::path& path) {

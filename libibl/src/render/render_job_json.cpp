@@ -1,8 +1,12 @@
 // The render job file (docs/render-job.md): JSON whose fields are RenderJob's, by the same names.
 // A field left out keeps RenderJob's default; an unknown field is an error, since it is most
-// often a misspelt one whose value would silently not apply.
+// often a misspelt one whose value would silently not apply. The writer gives every field, so a
+// job handed to another process (a front end's viewer) is the job, whatever the defaults become.
 #include <initializer_list>
+#include <string>
 #include <string_view>
+
+#include <glm/vec3.hpp>
 
 #include "core/json_field.hpp"
 #include "ibl/error.hpp"
@@ -135,7 +139,64 @@ void read_tone(const JsonField& f, ToneMapOptions& o) {
     naming(f, [&] { validate(o); });
 }
 
+Json vector_json(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+/// Paths as absolute ones: the reader takes relative paths from the job file's folder.
+std::string path_json(const std::filesystem::path& path) { return std::filesystem::absolute(path).string(); }
+
 }  // namespace
+
+std::string render_job_to_json(const RenderJob& job) {
+    Json j;
+    if (!job.model.empty()) j["model"] = path_json(job.model);
+    const SceneLoadOptions& m = job.model_options;
+    j["model_options"] = {{"scale", m.scale}, {"crease_angle_degrees", m.crease_angle_degrees}};
+    if (m.scale == 0.0) j["model_options"].erase("scale");  // 0: the file's own units, which the reader refuses to be given
+    if (m.up_axis) j["model_options"]["up_axis"] = std::string(1, *m.up_axis);
+    if (!job.probe.empty()) j["probe"] = path_json(job.probe);
+    const ProbeLoadOptions& p = job.probe_options;
+    j["probe_options"] = {{"rotation_degrees", p.rotation_degrees}, {"flip_vertical", p.flip_vertical},
+                          {"intensity", p.intensity}};
+    if (p.layout) j["probe_options"]["layout"] = std::string(layout_name(*p.layout));
+    const SkyOptions& k = job.sky;
+    j["sky"] = {{"latitude_degrees", k.latitude_degrees}, {"longitude_degrees", k.longitude_degrees},
+                {"year", k.year}, {"month", k.month}, {"day", k.day}, {"hour_utc", k.hour_utc},
+                {"turbidity", k.turbidity}, {"ground_albedo", k.ground_albedo}, {"width", k.width}};
+    const ExtractionOptions& l = job.lights;
+    j["lights"] = {{"method", std::string(method_name(l.method))}, {"count", l.count},
+                   {"separation_degrees", l.separation_degrees}, {"iterations", l.iterations},
+                   {"working_width", l.working_width}};
+    j["rig"] = {{"placement", std::string(placement_name(job.rig.placement))}, {"radius_factor", job.rig.radius_factor}};
+    const RenderOptions& r = job.render;
+    j["render"] = {{"width", r.width}, {"height", r.height}, {"light_groups", r.light_groups},
+                   {"shadowed_lights", r.shadowed_lights}, {"shadow_map_size", r.shadow_map_size},
+                   {"msaa_samples", r.msaa_samples}, {"reflections", r.reflections}};
+    if (job.background) j["background"] = *job.background;
+    if (job.view) {
+        const Camera& c = *job.view;
+        j["camera"] = {{"name", c.name}, {"position", vector_json(c.position)}, {"target", vector_json(c.target)},
+                       {"up", vector_json(c.up)}, {"vertical_fov_degrees", c.vertical_fov_degrees}};
+        if (c.near_plane > 0.0 && c.far_plane > 0.0) {
+            j["camera"]["near_plane"] = c.near_plane;
+            j["camera"]["far_plane"] = c.far_plane;
+        }
+    } else if (!job.camera.empty()) {
+        j["camera"] = job.camera;
+    }
+    const ToneMapOptions& t = job.tone;
+    j["tone"] = {{"op", std::string(tone_operator_name(t.op))}, {"exposure", t.exposure},
+                 {"auto_exposure", t.auto_exposure}, {"white", t.white}, {"phi", t.phi}, {"epsilon", t.epsilon},
+                 {"scales", t.scales}, {"bias", t.bias}, {"gamma", t.gamma}, {"saturation", t.saturation}};
+    if (t.auto_key) j["tone"]["key"] = "auto";
+    else j["tone"]["key"] = t.key;
+    if (!job.image.empty()) j["image"] = path_json(job.image);
+    if (!job.hdr.empty()) j["hdr"] = path_json(job.hdr);
+    return j.dump(2) + "\n";
+}
+
+void save_render_job(const RenderJob& job, const std::filesystem::path& path) {
+    detail::write_json_file(path, render_job_to_json(job));
+}
 
 RenderJob load_render_job(const std::filesystem::path& path) {
     const std::string file = path.filename().string();

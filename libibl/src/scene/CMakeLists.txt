@@ -6,6 +6,7 @@ ibl_stage(scene
     camera.cpp
     mesh_tangents.cpp
     scene.cpp
+    scene_export.cpp
     scene_import.cpp
     texture_loading.cpp
     three_ds_cameras.cpp

@@ -108,6 +108,21 @@ class Clock:
         return seconds
 
 
+def load_job_alone(args: argparse.Namespace, overrides: tuple[str, ...], command: str) -> ibl.RenderJob:
+    """args.job's render job, refusing every option given beside it but `overrides` (the job sets
+    the rest; a flag that silently would not apply is a mistake). `args.parser` is the command's
+    parser, whose defaults tell which options were given."""
+    leave = set(overrides) | {"job", "run", "command", "parser"}
+    given = [name for name, value in vars(args).items()
+             if name not in leave and value != args.parser.get_default(name)]
+    if given:
+        flags = ", ".join("--" + name.replace("_", "-") if name != "model" else "MODEL" for name in given)
+        allowed = ", ".join("--" + name.replace("_", "-") for name in overrides)
+        raise ibl.Error(f"--job {args.job}: the job file sets the {command}; {flags} cannot be given beside it "
+                        f"(only {allowed} can)")
+    return ibl.load_render_job(args.job)
+
+
 def print_camera_fit(fit: ibl.CameraFit) -> None:
     print(f"camera against {len(fit.pairs)} points: RMS {fit.rms_px:.2f} px, worst {fit.worst_px:.2f} px "
           f"(points[{fit.worst}])")

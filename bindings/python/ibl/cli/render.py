@@ -6,7 +6,8 @@ import argparse
 
 import ibl
 
-from .common import CAMERA_FORM, LAYOUT_NAMES, METHOD_NAMES, TONE_OPERATORS, key_value, parse_size, positive_int, stage
+from .common import (CAMERA_FORM, LAYOUT_NAMES, METHOD_NAMES, TONE_OPERATORS, key_value, load_job_alone, parse_size,
+                     positive_int, stage)
 
 # The operator the renderer's pictures are tone mapped with unless --tonemap says otherwise (how
 # it is exposed: tone_options).
@@ -91,19 +92,12 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     return job
 
 
-# What a --job file leaves to the command line (where the images go, threads) and argparse's own
-# entries; every other option is the job's.
-JOB_OVERRIDES = ("job", "out", "exr", "threads", "run", "command", "parser")
+# What a --job file leaves to the command line (where the images go, threads).
+JOB_OVERRIDES = ("out", "exr", "threads")
 
 
 def job_from_file(args: argparse.Namespace) -> ibl.RenderJob:
-    given = [name for name, value in vars(args).items()
-             if name not in JOB_OVERRIDES and value != args.parser.get_default(name)]
-    if given:
-        flags = ", ".join("--" + name.replace("_", "-") if name != "model" else "MODEL" for name in given)
-        raise ibl.Error(f"--job {args.job}: the job file sets the render; {flags} cannot be given beside it "
-                        "(only --out, --exr and --threads can)")
-    job = ibl.load_render_job(args.job)
+    job = load_job_alone(args, JOB_OVERRIDES, "render")
     if args.out:
         job.image = args.out
     if args.exr:

@@ -6,16 +6,18 @@ import argparse
 
 import ibl
 
-from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output, parse_size,
-                     positive_int, stage)
+from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output,
+                     load_job_alone, parse_size, positive_int, stage)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
     """The GLFW viewer on a model (default: the demo cloister) lit by one or more probes (default:
     the built-in sky); keys and options in docs/viewer.md."""
-    width, height = parse_size(args.size)
     if args.screenshot:
         check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+    if args.job:
+        return view_job(args)
+    width, height = parse_size(args.size)
     job = ibl.RenderJob()  # the render command's model, probe and camera rules
     job.model = args.model
     job.model_options.up_axis = args.up_axis
@@ -45,6 +47,34 @@ def cmd_view(args: argparse.Namespace) -> int:
                              background=args.background, msaa_samples=args.msaa, exposure=args.exposure,
                              gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
                              keys=args.keys)
+    print(f"{summary.frames} frames; {summary.title}")
+    if args.screenshot:
+        print(f"wrote {args.screenshot}")
+    return 0
+
+
+# What a --job file leaves to the command line: how long the window stays and what it shows.
+VIEW_JOB_OVERRIDES = ("gamma", "frames", "screenshot", "keys")
+
+
+def view_job(args: argparse.Namespace) -> int:
+    """The viewer on a render job file: its model (or the demo), probe (or sky), lights, shadows,
+    size, MSAA, background, camera and exposure (a front end's hand-over: FreeCAD's Live view)."""
+    job = load_job_alone(args, VIEW_JOB_OVERRIDES, "view")
+    clock = Clock("building the demo cloister" if job.model is None else f"loading model {job.model}")
+    scene = ibl.job_scene(job)
+    clock.done(f"{len(scene.meshes)} meshes, {scene.triangle_count()} triangles")
+    camera = ibl.job_camera(job, scene)
+    clock = Clock("making the sky" if job.probe is None else f"loading probe {job.probe}")
+    probe = ibl.job_probe(job)
+    clock.done(f"{probe.width} x {probe.height} {ibl.layout_name(probe.layout)}")
+    shadowed = job.render.shadowed_lights
+    summary = ibl.run_viewer(scene, [probe], width=job.render.width, height=job.render.height,
+                             method=job.lights.method, lights=job.lights.count, placement=job.rig.placement,
+                             shadows=shadowed != 0, shadowed_lights=shadowed if shadowed != 0 else -1,
+                             background=job.background if job.background is not None else job.probe is None,
+                             msaa_samples=job.render.msaa_samples, exposure=job.tone.exposure, gamma=args.gamma,
+                             camera=camera, frames=args.frames, screenshot=args.screenshot, keys=args.keys)
     print(f"{summary.frames} frames; {summary.title}")
     if args.screenshot:
         print(f"wrote {args.screenshot}")
@@ -89,4 +119,8 @@ def register(commands) -> None:
     view.add_argument("--screenshot", metavar="FILE", help="write the last frame as shown (.png, .jpg, .tif)")
     view.add_argument("--keys", default="", metavar="KEYS",
                       help="keys typed one after each frame, e.g. 'm+s' (scripted runs without a person)")
-    view.set_defaults(run=cmd_view)
+    view.add_argument("--job", metavar="JOB",
+                      help="a render job file (.json, docs/render-job.md) for the model, probe or sky, lights, "
+                           "size and camera instead of the options above; --gamma, --frames, --screenshot and "
+                           "--keys may still be given")
+    view.set_defaults(run=cmd_view, parser=view)
