@@ -230,6 +230,44 @@ class BadInput(DocumentTest):
                 render.render_document(self.doc, view, (64, 48), prefs=prefs)
 
 
+class LiveView(DocumentTest):
+    def test_the_hand_over_is_the_scene_setup_and_camera_the_viewer_reads(self):
+        from freecad_ibl import live_view
+
+        add_box(self.doc, "Slab", (10000, 10000, 200), at=(-5000, -5000, -200))
+        add_box(self.doc, "Box", (2000, 2000, 2000), at=(-1000, -1000, 0))
+        self.doc.recompute()
+        setup = light_setup.create(self.doc)
+        setup.Lights, setup.Rotation = 16, 30.0
+        view = camera.camera_from_view((0, 0, 20000), App.Rotation(), 20000, height_angle=math.radians(30))
+        with tempfile.TemporaryDirectory() as folder:
+            prefs = Preferences()
+            prefs.output = folder
+            job_path = live_view.hand_over(self.doc, view, (320, 200), prefs=prefs)
+            job = ibl.load_render_job(job_path)
+            handed = ibl.load_scene(job.model)
+            built = scene.SceneBuilder().build(self.doc, prefs.tolerance_mm)
+            self.assertEqual(handed.triangle_count(), built.triangle_count())
+            np.testing.assert_allclose(handed.bounds().min, built.bounds().min, atol=1e-5)
+            np.testing.assert_allclose(handed.bounds().max, built.bounds().max, atol=1e-5)
+            self.assertEqual((job.lights.count, job.probe_options.rotation_degrees), (16, 30.0))
+            self.assertEqual((job.render.width, job.render.height), (320, 200))
+            np.testing.assert_allclose(job.view.position, view.position, atol=1e-9)
+            self.assertIsNone(job.image)
+            # No display here (freecadcmd, no Xvfb): the viewer says so and ends, and the log
+            # keeps its words for the command's report.
+            env_display = os.environ.pop("DISPLAY", None)
+            try:
+                code = live_view.launch(job_path, ["--frames", "1"]).wait(timeout=120)
+            finally:
+                if env_display is not None:
+                    os.environ["DISPLAY"] = env_display
+            with open(live_view.log_of(job_path)) as log:
+                said = log.read()
+            self.assertEqual(code, 2)
+            self.assertIn("no display", said)
+
+
 class LightSetupInTheDocument(DocumentTest):
     def test_the_setup_fills_the_job_and_is_saved_with_the_document(self):
         setup = light_setup.create(self.doc)

@@ -2,6 +2,7 @@
 workbench is linked into FreeCAD's Mod folder): it is listed and activates, its command is
 active with a document open, Render view on a slab and a coloured box writes the picture and its
 EXR and opens it in an image window, and FreeCAD's own 3D view draws the same pixels afterwards;
+Live view hands the scene and setup to libibl's viewer, which draws the yellow box;
 package.xml parses with App.Metadata and names the workbench's class. Exits through os._exit
 with the status (FreeCAD exits 0 whatever a script does)."""
 
@@ -127,6 +128,25 @@ try:
     a, b = QtGui.QImage(before), QtGui.QImage(after)
     differing = sum(a.pixel(x, y) != b.pixel(x, y) for x in range(a.width()) for y in range(a.height()))
     check(a.size() == b.size() and differing == 0, f"FreeCAD's own view is unchanged ({differing} pixels differ)")
+
+    # Live view: the command is there, and the viewer it starts runs on the handed-over scene
+    # and setup (two frames and a screenshot here instead of a person orbiting).
+    from freecad_ibl import camera, live_view
+
+    check(Gui.Command.get("IBL_LiveView").isActive(), "Live view is active with a document open")
+    job_path = live_view.hand_over(doc, camera.active_view_camera(view), (320, 240), render_view.BUILDER)
+    shot = os.path.join(folder, "live.png")
+    viewer = live_view.launch(job_path, ["--frames", "2", "--screenshot", shot])
+    code = viewer.wait(timeout=300)
+    with open(live_view.log_of(job_path)) as log:
+        said = log.read()
+    check(code == 0 and os.path.exists(shot), f"the live viewer ran on the hand-over (status {code}: {said[-300:]})")
+    check("16 median-cut lights" in said, "the live viewer took the document's light setup (16 lights)")
+    if os.path.exists(shot):
+        image = QtGui.QImage(shot)
+        colours = [QtGui.QColor(image.pixel(x, y)) for x in range(0, image.width(), 2) for y in range(0, image.height(), 2)]
+        yellow = sum(c.red() > c.blue() + 40 and c.green() > c.blue() + 20 for c in colours) / len(colours)
+        check(yellow > 0.005, f"the live view shows the yellow box ({yellow:.1%})")
 except BaseException:
     traceback.print_exc(file=sys.stdout)
     failures.append("an exception")

@@ -3,9 +3,11 @@
 import FreeCADGui as Gui
 
 from .light_setup_panel import LightSetupCommand
+from .live_view import LiveViewCommand
 from .render_view import RenderViewCommand
 
-COMMANDS = ["IBL_LightSetup", "IBL_RenderView"]
+COMMANDS = ["IBL_LightSetup", "IBL_RenderView", "IBL_LiveView"]
 
 Gui.addCommand("IBL_LightSetup", LightSetupCommand())
 Gui.addCommand("IBL_RenderView", RenderViewCommand())
+Gui.addCommand("IBL_LiveView", LiveViewCommand())
