@@ -268,6 +268,56 @@ class LiveView(DocumentTest):
             self.assertIn("no display", said)
 
 
+class CompositeIntoPhotograph(DocumentTest):
+    def test_a_box_put_into_a_photograph_shades_the_floor_beside_it(self):
+        import json
+
+        from freecad_ibl import composite
+
+        add_box(self.doc, "Box", (400, 400, 400), at=(-200, -200, 0))
+        self.doc.recompute()
+        view = ibl.Camera(position=(0, 1.6, 2.2), target=(0, 0.15, 0), vertical_fov_degrees=45)
+        with tempfile.TemporaryDirectory() as folder:
+            prefs = Preferences()
+            prefs.output = folder
+            # The "photograph": the empty floor as the compositor's own solve sees it under the
+            # built-in sky, albedo 0.5, white where there is no floor.
+            white = os.path.join(folder, "white.exr")
+            ibl.write_image(np.ones((120, 160, 3), np.float32), white, ibl.ImageEncoding.Linear)
+            with open(composite.make_job(self.doc, white, view, prefs=prefs)) as f:
+                empty = json.load(f)
+            empty["objects"] = []
+            empty["floor"]["albedo"] = [0.5, 0.5, 0.5]
+            empty_path = os.path.join(folder, "empty.json")
+            with open(empty_path, "w") as f:
+                json.dump(empty, f)
+            floor = np.asarray(ibl.composite_job(empty_path)["layers"]["e2_without"])
+            photo = os.path.join(folder, "photo.exr")
+            ibl.write_image(np.where(floor > 0, floor / math.pi, 1.0).astype(np.float32), photo, ibl.ImageEncoding.Linear)
+            photo_pixels = np.asarray(ibl.read_image(photo).image)
+
+            job_path = composite.make_job(self.doc, photo, view, prefs=prefs)
+            png, exr = composite.outputs(job_path)
+            facts = ibl.composite_job(job_path, png=png, exr=exr)
+            self.assertTrue(os.path.exists(png) and os.path.exists(exr))
+        self.assertAlmostEqual(facts["floor_albedo"][1], 0.5, delta=0.05)  # estimated from the photograph
+        mask = np.asarray(facts["layers"]["mask"])[..., 0]
+        result = np.asarray(facts["layers"]["composite"])
+        self.assertGreater((mask > 0.5).sum(), 200)  # the box covers its pixels
+        # The floor around the box holds its shadow (the built-in sky's sun: the darkest tenth of
+        # it at most 70% of the photograph); the floor far from it is as photographed.
+        ratio = result[..., 1] / np.maximum(photo_pixels[..., 1], 1e-6)
+        floor_only = (mask == 0) & (floor[..., 1] > 0)
+        ys, xs = np.nonzero(mask > 0.5)
+        around = np.zeros_like(floor_only)
+        around[max(ys.min() - 25, 0):ys.max() + 25, max(xs.min() - 25, 0):xs.max() + 25] = True
+        near, far = around & floor_only, ~around & floor_only
+        self.assertGreater(near.sum(), 200)
+        self.assertGreater(far.sum(), 200)
+        self.assertLess(np.percentile(ratio[near], 10), 0.7)
+        self.assertAlmostEqual(np.median(ratio[far]), 1.0, delta=0.03)
+
+
 class LightSetupInTheDocument(DocumentTest):
     def test_the_setup_fills_the_job_and_is_saved_with_the_document(self):
         setup = light_setup.create(self.doc)

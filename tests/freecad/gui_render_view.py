@@ -2,7 +2,8 @@
 workbench is linked into FreeCAD's Mod folder): it is listed and activates, its command is
 active with a document open, Render view on a slab and a coloured box writes the picture and its
 EXR and opens it in an image window, and FreeCAD's own 3D view draws the same pixels afterwards;
-Live view hands the scene and setup to libibl's viewer, which draws the yellow box;
+Live view hands the scene and setup to libibl's viewer, which draws the yellow box; Composite into
+photograph puts the selected box into a photograph;
 package.xml parses with App.Metadata and names the workbench's class. Exits through os._exit
 with the status (FreeCAD exits 0 whatever a script does)."""
 
@@ -28,10 +29,26 @@ def slot_exception(kind, value, trace):
 
 sys.excepthook = slot_exception
 
+
+def close_dialogs():
+    """A modal dialog (a command's error) would wait for a person: close it and fail."""
+    from PySide import QtGui
+
+    dialog = QtGui.QApplication.activeModalWidget()
+    if dialog is not None:
+        text = dialog.text() if hasattr(dialog, "text") else dialog.windowTitle()
+        failures.append(f"a dialog: {text}")
+        print(f"FAIL a dialog: {text}")
+        dialog.close()
+
 try:
     import FreeCAD as App
     import FreeCADGui as Gui
-    from PySide import QtGui
+    from PySide import QtCore, QtGui
+
+    watchdog = QtCore.QTimer()
+    watchdog.timeout.connect(close_dialogs)
+    watchdog.start(2000)
 
     metadata = App.Metadata(os.path.join(os.environ["IBL_FREECAD_PLUGIN"], "package.xml"))
     check([w.Classname for w in metadata.Content["workbench"]] == ["IBLWorkbench"], "package.xml names IBLWorkbench")
@@ -147,6 +164,39 @@ try:
         colours = [QtGui.QColor(image.pixel(x, y)) for x in range(0, image.width(), 2) for y in range(0, image.height(), 2)]
         yellow = sum(c.red() > c.blue() + 40 and c.green() > c.blue() + 20 for c in colours) / len(colours)
         check(yellow > 0.005, f"the live view shows the yellow box ({yellow:.1%})")
+
+    # Composite into photograph: the panel asks for the photograph; the box put into a grey one
+    # from this view writes the picture and opens it.
+    from freecad_ibl import composite_panel
+
+    check(Gui.Command.get("IBL_Composite").isActive(), "Composite into photograph is active with a document open")
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(box)
+    panel = composite_panel.CompositePanel(doc, view)
+    check(panel.objects == [box], "the composite panel takes the selection")
+    import numpy as np
+
+    import ibl
+
+    width, height = view.getSize()
+    photograph = os.path.join(folder, "grey.exr")
+    ibl.write_image(np.full((height, width, 3), 0.4, np.float32), photograph, ibl.ImageEncoding.Linear)
+    panel.photograph.setText(photograph)
+    check("orthographic" in (panel.problem() or ""), "an orthographic view is refused with a word on what to do")
+    view.setCameraType("Perspective")
+    Gui.updateGui()
+    check(panel.problem() is None, "a perspective view with a photograph is accepted")
+    windows = len(mdi.subWindowList())
+    panel.accept()
+    Gui.updateGui()
+    composed = [f for f in os.listdir(os.path.join(folder, "composite")) if f.endswith("-composite.png")]
+    check(len(composed) == 1, f"the composite was written ({composed})")
+    check(len(mdi.subWindowList()) == windows + 1, "the composite opened in a window of its own")
+    if composed:
+        image = QtGui.QImage(os.path.join(folder, "composite", composed[0]))
+        colours = [QtGui.QColor(image.pixel(x, y)) for x in range(0, image.width(), 2) for y in range(0, image.height(), 2)]
+        yellow = sum(c.red() > c.blue() + 40 and c.green() > c.blue() + 20 for c in colours) / len(colours)
+        check(yellow > 0.002, f"the yellow box is in the composite ({yellow:.1%})")
 except BaseException:
     traceback.print_exc(file=sys.stdout)
     failures.append("an exception")

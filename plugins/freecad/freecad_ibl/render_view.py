@@ -53,29 +53,37 @@ class Progress:
         bar.showMessage(message, 10000) if message else bar.clearMessage()
 
 
-def run_in_background(job, the_scene, progress):
-    """Runs the job on its own thread while the GUI goes on, showing its stages; returns its
-    result or raises what it raised."""
+def in_background(work, progress):
+    """Runs `work(report)` on a thread of its own while the GUI goes on, showing what it reports
+    (`report(fraction, message)`) through `progress`; returns its result or raises what it raised."""
     steps, outcome = queue.Queue(), {}
 
-    def work():
+    def run():
         try:
-            outcome["result"] = ibl.run_render_job(job, steps.put, scene=the_scene)
+            outcome["result"] = work(lambda fraction, message: steps.put((fraction, message)))
         except BaseException as e:  # handed to the main thread, which reports it
             outcome["error"] = e
 
-    worker = threading.Thread(target=work, name="libibl render job", daemon=True)
+    worker = threading.Thread(target=run, name="libibl", daemon=True)
     worker.start()
     while worker.is_alive() or not steps.empty():
         try:
-            step = steps.get(timeout=0.03)
-            if not step.done:
-                progress(0.3 + 0.7 * step.fraction, step.stage)
+            progress(*steps.get(timeout=0.03))
         except queue.Empty:
             Gui.updateGui()
     if "error" in outcome:
         raise outcome["error"]
     return outcome["result"]
+
+
+def run_in_background(job, the_scene, progress):
+    """The render job in_background, its stages from 30% to 100% of the progress bar."""
+
+    def work(report):
+        return ibl.run_render_job(job, lambda step: None if step.done else report(0.3 + 0.7 * step.fraction, step.stage),
+                                  scene=the_scene)
+
+    return in_background(work, progress)
 
 
 class RenderViewCommand:
