@@ -13,6 +13,7 @@ from IBLPaths import ICONS
 from . import camera, composite
 from .preferences import Preferences
 from .render_view import BUILDER, Progress, in_background, report_error
+from .widgets import HDR_IMAGES, browse_row
 
 
 def compose(doc, view, photograph, objects):
@@ -53,12 +54,8 @@ class CompositePanel:
         layout = QtGui.QFormLayout(self.form)
         self.photograph = QtGui.QLineEdit()
         self.photograph.setPlaceholderText("an HDR photograph (.exr, .hdr) taken from this view")
-        browse = QtGui.QPushButton("...")
-        browse.clicked.connect(self.choose_photograph)
-        row = QtGui.QHBoxLayout()
-        row.addWidget(self.photograph)
-        row.addWidget(browse)
-        layout.addRow("Photograph", row)
+        layout.addRow("Photograph", browse_row(self.photograph, lambda: QtGui.QFileDialog.getOpenFileName(
+            self.form, "HDR photograph", "", HDR_IMAGES)[0]))
         which = f"the {len(self.objects)} selected" if self.objects else "every visible object"
         layout.addRow("Objects", QtGui.QLabel(which))
         notes = QtGui.QLabel("The camera is this 3D view's: align it with the photograph first. The light is the "
@@ -66,12 +63,6 @@ class CompositePanel:
                              "albedo is estimated from the photograph.")
         notes.setWordWrap(True)
         layout.addRow(notes)
-
-    def choose_photograph(self):
-        path, _ = QtGui.QFileDialog.getOpenFileName(self.form, "HDR photograph", "",
-                                                    "HDR images (*.exr *.hdr *.pfm);;All files (*)")
-        if path:
-            self.photograph.setText(path)
 
     def problem(self):
         """What keeps the composite from starting, in words for the user; None when nothing."""

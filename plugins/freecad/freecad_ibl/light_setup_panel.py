@@ -10,6 +10,7 @@ import ibl
 from IBLPaths import ICONS
 
 from . import light_setup
+from .widgets import HDR_IMAGES, browse_row
 
 
 def qimage(rgb):
@@ -41,12 +42,7 @@ class LightSetupPanel:
         layout.addRow(self.thumbnail)
         self.probe = QtGui.QLineEdit()
         self.probe.setPlaceholderText("empty: the built-in sky")
-        browse = QtGui.QPushButton("...")
-        browse.clicked.connect(self.choose_probe)
-        row = QtGui.QHBoxLayout()
-        row.addWidget(self.probe)
-        row.addWidget(browse)
-        layout.addRow("Light probe", row)
+        layout.addRow("Light probe", browse_row(self.probe, self.choose_probe))
         self.flip = QtGui.QCheckBox("stored upside down")
         layout.addRow("", self.flip)
         self.boxes = {}
@@ -105,11 +101,11 @@ class LightSetupPanel:
         return light_setup.apply(values, ibl.RenderJob())
 
     def choose_probe(self):
-        path = QtGui.QFileDialog.getOpenFileName(self.form, "Light probe", "",
-                                                 "HDR images (*.exr *.hdr *.pfm *.tif *.tiff);;All files (*)")[0]
+        """A probe file from a dialog (browse_row puts it in the field); the thumbnail follows."""
+        path = QtGui.QFileDialog.getOpenFileName(self.form, "Light probe", "", HDR_IMAGES)[0]
         if path:
-            self.probe.setText(path)
-            self.update_thumbnail()
+            self.timer.start()
+        return path
 
     def update_thumbnail(self):
         try:

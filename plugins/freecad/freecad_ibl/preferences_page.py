@@ -7,24 +7,7 @@ import ibl
 
 from .light_setup import METHODS, TONE_OPERATORS
 from .preferences import Preferences
-
-
-def browse_row(edit, choose):
-    """A line edit with a "..." button beside it that fills it from `choose()` (or leaves it)."""
-    row = QtGui.QWidget()
-    layout = QtGui.QHBoxLayout(row)
-    layout.setContentsMargins(0, 0, 0, 0)
-    button = QtGui.QPushButton("...")
-
-    def pick():
-        chosen = choose()
-        if chosen:
-            edit.setText(chosen)
-
-    button.clicked.connect(pick)
-    layout.addWidget(edit)
-    layout.addWidget(button)
-    return row
+from .widgets import HDR_IMAGES, browse_row
 
 
 class PreferencesPage:
@@ -37,7 +20,7 @@ class PreferencesPage:
         self.probe = QtGui.QLineEdit()
         self.probe.setPlaceholderText("empty: the built-in sky")
         form.addRow("Light probe", browse_row(self.probe, lambda: QtGui.QFileDialog.getOpenFileName(
-            self.form, "Light probe", "", "HDR images (*.exr *.hdr *.pfm *.tif *.tiff);;All files (*)")[0]))
+            self.form, "Light probe", "", HDR_IMAGES)[0]))
         self.width, self.height = QtGui.QSpinBox(), QtGui.QSpinBox()
         for box in (self.width, self.height):
             box.setRange(0, ibl.max_render_size)
