@@ -140,6 +140,13 @@ to change one.)doc")
             },
             "Tangents (xyz, w the handedness), an (n, 4) float32 array, or (0, 4) (a copy).")
         .def_property(
+            "colors", [](const ibl::Mesh& mesh) { return vectors_array(mesh.colors); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.colors = array_vectors<glm::vec3>(a, "colors");
+            },
+            "Vertex colours, linear RGB multiplying the material's diffuse colour, an (n, 3) float32 array, or (0, 3) "
+            "when the mesh has none (a copy).")
+        .def_property(
             "indices", [](const ibl::Mesh& mesh) { return triangles_array(mesh.indices); },
             [](ibl::Mesh& mesh, const IndexArray& a) { mesh.indices = array_triangles(a); },
             "Vertex indices, three a triangle, as a (triangles, 3) uint32 array (a copy).")

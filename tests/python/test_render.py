@@ -75,6 +75,31 @@ def test_uniform_probe_renders_radiance_times_albedo(current):
     assert relative.max() < 0.02, relative.max()
 
 
+def test_vertex_colours_multiply_the_albedo_across_the_triangles(current):
+    # Under a uniform probe of radiance 1 a white Lambertian plane shows its albedo: with vertex
+    # colours, each corner's colour, and their blend between.
+    scene = plane_scene((1.0, 1.0, 1.0))
+    mesh = scene.meshes[0]
+    mesh.colors = [[0.8, 0.1, 0.1], [0.1, 0.8, 0.1], [0.1, 0.1, 0.8], [0.8, 0.8, 0.1]]
+    scene.meshes[0] = mesh
+    renderer = ibl.Renderer(ibl.RenderOptions(width=64, height=64))
+    renderer.set_scene(scene)
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    # The plane spans +-2 m; a 90-degree view from 2 m shows exactly it.
+    image = renderer.render(ibl.Camera(position=(0, 0, 2), vertical_fov_degrees=90)).array
+    corners = {(63, 0): 0, (63, 63): 1, (0, 63): 2, (0, 0): 3}  # (row, column): vertex
+    for (row, column), vertex in corners.items():
+        np.testing.assert_allclose(image[row, column], mesh.colors[vertex], rtol=0.06, atol=0.01)
+    middle = np.asarray(mesh.colors)[[0, 2]].mean(axis=0)  # on the diagonal the two triangles share
+    np.testing.assert_allclose(image[32, 32], middle, rtol=0.06, atol=0.01)
+    with pytest.raises(ibl.Error, match="3 colours for 4 vertices"):
+        bad = plane_scene((1.0, 1.0, 1.0))
+        m = bad.meshes[0]
+        m.colors = [[1, 0, 0]] * 3
+        bad.meshes[0] = m
+        renderer.set_scene(bad)
+
+
 def test_one_directional_light_follows_the_cosine_law(current):
     albedo, irradiance, theta = 0.6, 3.0, math.radians(60)
     rig = ibl.LightRig()

@@ -2,6 +2,7 @@
 the scene's lists as references, mesh arrays, camera matrices and framing, the sky's sun."""
 
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -195,6 +196,20 @@ def test_save_scene_refuses_what_it_cannot_write(tmp_path):
     with pytest.raises(ibl.Error, match="nowhere.*does not exist"):
         ibl.save_scene(scene, tmp_path / "nowhere" / "model.obj")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_plys_vertex_colours_come_in_linear(require_file, tmp_path):
+    scene = ibl.load_scene(require_file(pathlib.Path("/usr/share/assimp/models/PLY/float-color.ply")))
+    np.testing.assert_allclose(scene.meshes[0].colors, [[0, 0, 1]] * 3, atol=1e-6)
+    # 8-bit colours are display values: 128 is sRGB's 0.2158 in linear light.
+    ply = tmp_path / "grey.ply"
+    ply.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
+                   "property list uchar int vertex_indices\nend_header\n"
+                   "0 0 0 128 128 128\n1 0 0 255 0 0\n0 1 0 0 0 255\n3 0 1 2\n")
+    colours = np.asarray(ibl.load_scene(ply).meshes[0].colors)
+    np.testing.assert_allclose(sorted(colours.tolist()), sorted([[0.2158, 0.2158, 0.2158], [1, 0, 0], [0, 0, 1]]),
+                               atol=2e-3)
 
 
 def test_empty_scene_has_no_bounds():

@@ -407,6 +407,42 @@ def test_vtks_frame_without_the_pass_is_unchanged_after_frames_with_it():
     assert np.abs(with_pass[corner] - without_text[corner]).max() > 0.2
 
 
+def test_colours_mapped_from_scalars_are_the_surfaces_colours(tmp_path):
+    # A sphere coloured by its height through VTK's default lookup table (red at the bottom, blue
+    # at the top), under a uniform probe: the pass shows the mapped colours, as VTK does.
+    win, ren = window()
+    sphere = sphere_source()  # held: a connection does not keep its source alive in Python
+    elevation = vtk.vtkElevationFilter()
+    elevation.SetInputConnection(sphere.GetOutputPort())
+    elevation.SetLowPoint(0, 0, 0)
+    elevation.SetHighPoint(0, 2, 0)
+    mapper = vtk.vtkPolyDataMapper()
+    mapper.SetInputConnection(elevation.GetOutputPort())
+    mapper.SetScalarRange(0, 1)
+    actor = vtk.vtkActor()
+    actor.SetMapper(mapper)
+    grey(actor, 1.0)
+    ren.AddActor(actor)
+    camera = ren.GetActiveCamera()
+    camera.SetPosition(0, 1, 6)
+    camera.SetFocalPoint(0, 1, 0)
+    camera.SetViewAngle(30)
+    ren.ResetCameraClippingRange()
+    p = linear_pass(probe_image(np.ones((64, 128, 3), np.float32)))
+    messages = Messages(p)
+    ren.SetPass(p)
+    win.Render()
+    picture = capture(win)
+    save(picture, tmp_path / "vtk_pass_scalars.png")
+    assert not any("scalars" in w or "colours" in w for w in messages.warnings), messages.warnings
+    top, bottom = display_of(ren, (0, 1.8, 1)), display_of(ren, (0, 0.2, 1))
+    row = lambda d: SIZE - 1 - int(d[1])  # display y runs up, rows down
+    upper, lower = picture[row(top), int(top[0])], picture[row(bottom), int(bottom[0])]
+    print(f"upper {upper}, lower {lower}")
+    assert upper[2] > upper[0] + 0.1  # blue above
+    assert lower[0] > lower[2] + 0.1  # red below
+
+
 def test_a_thousand_lights_at_a_small_size_complete():
     win, ren, _, _ = sphere_scene()
     win.SetSize(96, 96)

@@ -389,6 +389,7 @@ class Mesh:
     normals: FloatArray
     uvs: FloatArray
     tangents: FloatArray
+    colors: FloatArray
     indices: npt.NDArray[np.uint32]
     material: int
     node: int

@@ -65,6 +65,9 @@ struct IBL_API Mesh {
     /// import to match.
     std::vector<glm::vec2> uvs;
     std::vector<glm::vec4> tangents;  ///< Empty, or one a vertex (xyz tangent, w handedness).
+    /// Empty, or one a vertex: linear RGB that multiplies the material's diffuse colour (and its
+    /// map) across the triangles — a file's vertex colours, VTK's colours mapped from scalars.
+    std::vector<glm::vec3> colors;
     std::vector<std::uint32_t> indices;  ///< Three a triangle.
     int material = 0;
     int node = -1;                    ///< Index into Scene::nodes, -1 for none.
@@ -112,8 +115,8 @@ IBL_API Scene load_scene(const std::filesystem::path& path, const SceneLoadOptio
 
 /// Saves a scene as Wavefront OBJ with its MTL beside it (`path` ends in .obj; the MTL takes its
 /// name): world-space meshes with normals and texture coordinates, Blinn-Phong colours, exponent
-/// and opacity, texture files by their absolute paths (a texture made in code is left out with a
-/// warning). load_scene reads it back as it was. Both files are written whole or not at all.
+/// and opacity, texture files by their absolute paths (a texture made in code, and vertex colours,
+/// are left out with a warning). load_scene reads it back as it was. Both files are written whole or not at all.
 /// Throws ibl::Error naming the file for another extension, a scene without faces or a folder
 /// that is not there or not writable.
 IBL_API void save_scene(const Scene& scene, const std::filesystem::path& path);

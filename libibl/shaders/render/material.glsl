@@ -8,6 +8,7 @@ in VertexData {
     vec3 normal;
     vec2 uv;
     vec4 tangent;
+    vec3 colour;  // the mesh's vertex colour (white without)
 } vertex;
 
 uniform vec3 diffuse_colour;
@@ -55,9 +56,11 @@ vec3 shading_normal(vec3 n, bool front) {
     return front ? perturbed : -perturbed;
 }
 
-// The diffuse albedo and the specular colour at the fragment: the material's, times its maps.
+// The diffuse albedo and the specular colour at the fragment: the material's, times its maps (and
+// the albedo times the vertex colour).
 vec3 surface_albedo() {
-    return has_diffuse_map ? diffuse_colour * texture(diffuse_map, vertex.uv).rgb : diffuse_colour;
+    vec3 albedo = diffuse_colour * vertex.colour;
+    return has_diffuse_map ? albedo * texture(diffuse_map, vertex.uv).rgb : albedo;
 }
 vec3 surface_specular() {
     return has_specular_map ? specular_colour * texture(specular_map, vertex.uv).rgb : specular_colour;

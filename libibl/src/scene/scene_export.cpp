@@ -60,6 +60,12 @@ std::unique_ptr<aiScene> to_assimp(const Scene& scene, const std::string& label)
     }
     if (dropped_textures) warn(label + ": textures made in code have no file and are not saved");
 
+    // OBJ has no standard vertex colours (Assimp reads its readers' extension as display values).
+    for (const Mesh& mesh : scene.meshes)
+        if (!mesh.colors.empty()) {
+            warn(label + ": vertex colours are not saved (OBJ has none); the materials' colours stand");
+            break;
+        }
     out->mNumMeshes = unsigned(scene.meshes.size());
     out->mMeshes = new aiMesh*[out->mNumMeshes];
     out->mRootNode = new aiNode("scene");

@@ -19,6 +19,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "ibl/scene.hpp"
@@ -285,6 +286,16 @@ private:
         if (in.mTextureCoords[0]) {
             out.uvs.reserve(n);
             for (unsigned i = 0; i < n; ++i) out.uvs.emplace_back(in.mTextureCoords[0][i].x, in.mTextureCoords[0][i].y);
+        }
+        if (in.mColors[0]) {
+            // glTF's COLOR_0 is linear; the other formats' vertex colours are display values.
+            const bool linear = extension_ == ".gltf" || extension_ == ".glb";
+            out.colors.reserve(n);
+            for (unsigned i = 0; i < n; ++i) {
+                const aiColor4D& c = in.mColors[0][i];
+                const auto channel = [&](float v) { return linear ? v : float(srgb_to_linear(std::clamp(v, 0.0f, 1.0f))); };
+                out.colors.emplace_back(channel(c.r), channel(c.g), channel(c.b));
+            }
         }
         if (in.mTangents && in.mBitangents && in.mNormals) {
             out.tangents.reserve(n);

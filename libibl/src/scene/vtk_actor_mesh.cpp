@@ -15,6 +15,9 @@
 #include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 #include <vtkTriangleFilter.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "ibl/color.hpp"
 
 namespace ibl::detail {
 
@@ -39,13 +42,25 @@ Material material_of(vtkProperty* p, const std::string& name) {
     return m;
 }
 
+// The name the colours travel under through the filters, which carry point data along.
+constexpr const char* colours_name = "libibl vertex colours";
+
 Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double crease_angle_degrees,
-                      DroppedCells* dropped) {
+                      DroppedCells* dropped, vtkUnsignedCharArray* colours) {
     Mesh mesh;
     if (dropped) dropped->lines_and_vertices = surface->GetNumberOfLines() + surface->GetNumberOfVerts();
     if (surface->GetNumberOfPolys() + surface->GetNumberOfStrips() == 0) return mesh;
+    // The caller's data stays as it is: the colours join a shallow copy.
+    vtkNew<vtkPolyData> input;
+    input->ShallowCopy(surface);
+    if (colours) {
+        vtkNew<vtkUnsignedCharArray> named;
+        named->DeepCopy(colours);
+        named->SetName(colours_name);
+        input->GetPointData()->AddArray(named);
+    }
     vtkNew<vtkTriangleFilter> triangles;
-    triangles->SetInputData(surface);
+    triangles->SetInputData(input);
     triangles->PassVertsOff();
     triangles->PassLinesOff();
     vtkNew<vtkPolyDataNormals> normals;
@@ -68,6 +83,7 @@ Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double c
     const glm::dmat3 normal_to_world = glm::transpose(glm::inverse(glm::dmat3(to_world)));
     vtkDataArray* point_normals = triangulated->GetPointData()->GetNormals();
     vtkDataArray* tcoords = triangulated->GetPointData()->GetTCoords();
+    vtkDataArray* point_colours = colours ? triangulated->GetPointData()->GetArray(colours_name) : nullptr;
     const vtkIdType points = triangulated->GetNumberOfPoints();
     mesh.positions.reserve(std::size_t(points));
     mesh.normals.reserve(std::size_t(points));
@@ -87,6 +103,11 @@ Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double c
             double t[3] = {0, 0, 0};
             tcoords->GetTuple(i, t);
             mesh.uvs.emplace_back(float(t[0]), float(t[1]));
+        }
+        if (point_colours) {
+            glm::vec3 c;
+            for (int k = 0; k < 3; ++k) c[k] = float(srgb_to_linear(point_colours->GetComponent(i, k) / 255.0));
+            mesh.colors.push_back(c);
         }
     }
     vtkCellArray* polys = triangulated->GetPolys();

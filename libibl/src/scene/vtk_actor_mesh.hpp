@@ -11,6 +11,7 @@
 class vtkMatrix4x4;
 class vtkPolyData;
 class vtkProperty;
+class vtkUnsignedCharArray;
 
 namespace ibl::detail {
 
@@ -28,8 +29,10 @@ struct DroppedCells {
 /// The triangles of `surface` (polygons and strips triangulated; lines and vertices dropped and
 /// counted) with its point normals, or smooth ones split at `crease_angle_degrees` where it has
 /// none, and its texture coordinates, every point through `to_world` (normals through its inverse
-/// transpose). Empty (no indices) when it has no faces.
+/// transpose). `colours`, one RGB(A) 8-bit display colour a point of `surface` (a mapper's colours
+/// mapped from scalars), become the mesh's linear vertex colours. Empty (no indices) when it has
+/// no faces.
 Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double crease_angle_degrees,
-                      DroppedCells* dropped = nullptr);
+                      DroppedCells* dropped = nullptr, vtkUnsignedCharArray* colours = nullptr);
 
 }  // namespace ibl::detail

@@ -33,6 +33,7 @@
 #include "vtkRenderer.h"
 #include "vtkTexture.h"
 #include "vtkTranslucentPass.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkVolumetricPass.h"
 #include "vtkWeakPointer.h"
 #include "vtk_glew.h"
@@ -476,18 +477,30 @@ std::vector<vtkActor*> vtkIBLPass::vtkInternals::UpdateScene(vtkIBLPass* self, v
     const std::string name = std::string(actor->GetClassName()) + " " + std::to_string(i + 1);
     vtkNew<vtkMatrix4x4> matrix;
     actor->GetMatrix(matrix);
+    // Colours the mapper maps from scalars, one a point: the mesh's vertex colours.
+    vtkUnsignedCharArray* colours = nullptr;
+    if (actor->GetMapper()->GetScalarVisibility())
+    {
+      colours = actor->GetMapper()->MapScalars(surfaces[i], actor->GetProperty()->GetOpacity());
+      if (!colours && actor->GetMapper()->GetInterpolateScalarsBeforeMapping())
+      {
+        this->WarnOnce(self, name + ": colours interpolated through a texture map (InterpolateScalarsBeforeMapping) "
+          "are not carried; it is shaded in its vtkProperty's colour");
+      }
+      if (colours && colours->GetNumberOfTuples() != surfaces[i]->GetNumberOfPoints())
+      {
+        this->WarnOnce(self, name + ": colours by cell are not carried (libibl's colours are a vertex's); it is "
+          "shaded in its vtkProperty's colour");
+        colours = nullptr;
+      }
+    }
     ibl::detail::DroppedCells dropped;
     ibl::Mesh mesh =
-      ibl::detail::mesh_of_polydata(surfaces[i], ibl::detail::to_glm(matrix), crease, &dropped);
+      ibl::detail::mesh_of_polydata(surfaces[i], ibl::detail::to_glm(matrix), crease, &dropped, colours);
     if (dropped.lines_and_vertices > 0)
     {
       this->WarnOnce(self, name + ": " + std::to_string(dropped.lines_and_vertices) +
           " lines and vertices among its faces are not drawn");
-    }
-    if (actor->GetMapper()->GetScalarVisibility() && surfaces[i]->GetPointData()->GetScalars())
-    {
-      this->WarnOnce(self, name + ": colours from scalars are not carried (libibl's meshes have no vertex "
-        "colours); it is shaded in its vtkProperty's colour");
     }
     ibl::Material material = ibl::detail::material_of(actor->GetProperty(), name);
     if (vtkTexture* texture = actor->GetTexture(); texture && !mesh.uvs.empty())
