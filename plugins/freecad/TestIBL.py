@@ -318,6 +318,21 @@ class CompositeIntoPhotograph(DocumentTest):
         self.assertAlmostEqual(np.median(ratio[far]), 1.0, delta=0.03)
 
 
+class ShapesThatGiveNothing(DocumentTest):
+    def test_an_infinite_face_is_left_out_by_name_and_the_rest_renders(self):
+        add_box(self.doc, "Box", (1000, 1000, 1000))
+        plane = self.doc.addObject("Part::Feature", "Plane")
+        plane.Shape = Part.Plane().toShape()  # unbounded: OpenCASCADE meshes it to nothing
+        self.doc.recompute()
+        builder = scene.SceneBuilder()
+        built = builder.build(self.doc)
+        self.assertEqual(built.triangle_count(), 12)
+        self.assertEqual(builder.left_out, ["Plane"])
+        self.doc.removeObject("Box")
+        with self.assertRaisesRegex(ibl.Error, "IBLTest: the visible objects tessellate to no triangles"):
+            builder.build(self.doc)
+
+
 class LightSetupInTheDocument(DocumentTest):
     def test_the_setup_fills_the_job_and_is_saved_with_the_document(self):
         setup = light_setup.create(self.doc)

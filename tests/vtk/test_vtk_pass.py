@@ -4,6 +4,7 @@ the same scene, VTK's own image-based lighting on it, picking, reuse while the c
 VTK's frame untouched, many lights, releasing everything, and bad input. Pictures are written
 under pytest's tmp_path; a person can look at them there."""
 
+import ctypes
 import gc
 import math
 import resource
@@ -462,6 +463,8 @@ def resident_megabytes():
 
 
 def test_deleting_the_pass_and_the_window_releases_everything():
+    gl = ctypes.CDLL("libGL.so.1")
+
     def one_window():
         win, ren, _, _ = sphere_scene()
         p = vtkIBLPass()
@@ -469,6 +472,8 @@ def test_deleting_the_pass_and_the_window_releases_everything():
         ren.SetPass(p)
         win.Render()
         assert not messages.errors
+        win.MakeCurrent()
+        assert gl.glGetError() == 0  # libibl left no GL error in VTK's context
         win.Finalize()
         del p, ren, win
         gc.collect()
@@ -533,9 +538,20 @@ def test_lines_wireframes_and_empty_renderers_are_left_to_vtk_with_a_word():
     wire = actor_of(ground_source())
     wire.GetProperty().SetRepresentationToWireframe()
     ren.AddActor(wire)
+    # Triangle strips and polygons of many sides are triangulated.
+    strips = vtk.vtkStripper()
+    strip_source = sphere_source()
+    strips.SetInputConnection(strip_source.GetOutputPort())
+    strips.Update()
+    assert strips.GetOutput().GetNumberOfStrips() > 0
+    ren.AddActor(actor_of(strips))
+    polygon = vtk.vtkRegularPolygonSource()
+    polygon.SetNumberOfSides(12)
+    polygon.SetCenter(3, 0.5, 0)
+    ren.AddActor(actor_of(polygon))
     ren.ResetCamera()
     win.Render()
-    assert p.GetNumberOfLitActors() == 1
+    assert p.GetNumberOfLitActors() == 3
     assert any("lines and vertices" in w for w in messages.warnings), messages.warnings
     assert any("wireframe" in w for w in messages.warnings), messages.warnings
     assert capture(win).std() > 0.02

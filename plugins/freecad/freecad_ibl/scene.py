@@ -171,8 +171,11 @@ class SceneBuilder:
         """The visible objects of `doc` (or `objects`) as an ibl.Scene. `look(obj)` gives each
         object's ObjectLook; `progress(done, total, name)` is called before each object. Raises
         ibl.Error naming the document when nothing visible has faces, and naming the object when
-        its shape cannot be tessellated."""
+        its shape cannot be tessellated. A visible object whose shape gives no triangles (an
+        infinite or degenerate face) is left out and named in `left_out`, with a warning in the
+        report view."""
         self.tessellated = 0
+        self.left_out = []
         chosen = [o for o in (objects if objects is not None else doc.Objects) if is_visible(o)]
         if not chosen:
             raise ibl.Error(f"{doc.Label}: nothing visible to render (no visible solid, shell or mesh with faces)")
@@ -187,6 +190,11 @@ class SceneBuilder:
                 t = self.tessellation(obj, the_look, tolerance_mm)
             except Exception as e:
                 raise ibl.Error(f"{doc.Label}: {obj.Label} ({obj.TypeId}) cannot be tessellated: {e}") from e
+            if not any(triangles for _, _, triangles in t.groups.values()):
+                self.left_out.append(obj.Label)
+                App.Console.PrintWarning(f"libibl: {doc.Label}: {obj.Label} ({obj.TypeId}) gives no triangles "
+                                         "(an infinite or degenerate face?); left out of the picture\n")
+                continue
             opacity = 1.0 - min(max(the_look.transparency, 0), 100) / 100.0
             for colour, (positions, normals, triangles) in t.groups.items():
                 if not triangles:
