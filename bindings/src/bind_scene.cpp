@@ -183,24 +183,29 @@ to change one.)doc")
 A pinhole camera in world space (right-handed, +Y up, metres). near_plane and far_plane 0 let the
 renderer fit the clip planes to the scene's bounds.)doc")
         .def(py::init([](const glm::dvec3& position, const glm::dvec3& target, const glm::dvec3& up,
-                         double vertical_fov_degrees, double near_plane, double far_plane, std::string name) {
+                         double vertical_fov_degrees, double near_plane, double far_plane, std::string name,
+                         double orthographic_height) {
                  ibl::Camera c;
                  c.position = position;
                  c.target = target;
                  c.up = up;
                  c.vertical_fov_degrees = vertical_fov_degrees;
+                 c.orthographic_height = orthographic_height;
                  c.near_plane = near_plane;
                  c.far_plane = far_plane;
                  c.name = std::move(name);
                  return c;
              }),
              "position"_a = glm::dvec3(0.0, 0.0, 5.0), "target"_a = glm::dvec3(0.0), "up"_a = glm::dvec3(0.0, 1.0, 0.0),
-             "vertical_fov_degrees"_a = 45.0, "near_plane"_a = 0.0, "far_plane"_a = 0.0, "name"_a = "")
+             "vertical_fov_degrees"_a = 45.0, "near_plane"_a = 0.0, "far_plane"_a = 0.0, "name"_a = "",
+             "orthographic_height"_a = 0.0)
         .def_readwrite("name", &ibl::Camera::name)
         .def_readwrite("position", &ibl::Camera::position, "Eye position.")
         .def_readwrite("target", &ibl::Camera::target, "The point looked at.")
         .def_readwrite("up", &ibl::Camera::up, "Up direction.")
         .def_readwrite("vertical_fov_degrees", &ibl::Camera::vertical_fov_degrees, "Vertical field of view.")
+        .def_readwrite("orthographic_height", &ibl::Camera::orthographic_height,
+                       "Above 0, an orthographic view this many metres tall (the field of view unused); 0: perspective.")
         .def_readwrite("near_plane", &ibl::Camera::near_plane, "Near clip distance; 0 fits it to the scene.")
         .def_readwrite("far_plane", &ibl::Camera::far_plane, "Far clip distance; 0 fits it to the scene.")
         .def("view_matrix", [](const ibl::Camera& c) { return matrix4_array(c.view_matrix()); },

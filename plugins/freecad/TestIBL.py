@@ -176,12 +176,14 @@ class CameraFromView(unittest.TestCase):
         np.testing.assert_allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
         np.testing.assert_allclose(c.up, (0.0, 1.0, 0.0), atol=1e-9)
 
-    def test_an_orthographic_view_frames_the_same_height_from_far(self):
+    def test_an_orthographic_view_is_orthographic_and_as_tall(self):
         c = camera.camera_from_view((0, 0, 10000), App.Rotation(), 10000, orthographic_height=4000)
         np.testing.assert_allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
-        distance = np.linalg.norm(np.subtract(c.position, c.target))
-        height = 2 * distance * math.tan(math.radians(c.vertical_fov_degrees) / 2)
-        self.assertAlmostEqual(height, 4.0, places=6)
+        self.assertAlmostEqual(c.orthographic_height, 4.0, places=9)
+        # Looking down FreeCAD's -Z is looking down libibl's -Y, from far enough for any clip planes.
+        direction = np.subtract(c.target, c.position)
+        np.testing.assert_allclose(direction / np.linalg.norm(direction), (0, -1, 0), atol=1e-9)
+        self.assertGreater(np.linalg.norm(direction), 100.0)
 
 
 class RenderADocument(DocumentTest):

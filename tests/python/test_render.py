@@ -100,6 +100,19 @@ def test_vertex_colours_multiply_the_albedo_across_the_triangles(current):
         renderer.set_scene(bad)
 
 
+def test_an_orthographic_view_is_as_tall_as_it_says_from_any_distance(current):
+    # The 4 m plane in an 8 m tall orthographic view fills the middle half of the picture, the
+    # same from 3 m as from 30 m; in perspective the nearer view would show it larger.
+    renderer = ibl.Renderer(ibl.RenderOptions(width=64, height=64))
+    renderer.set_scene(plane_scene((0.5, 0.5, 0.5)))
+    renderer.set_lights(uniform_rig((1, 1, 1)))
+    pictures = [renderer.render(ibl.Camera(position=(0, 0, d), orthographic_height=8.0)).array for d in (3.0, 30.0)]
+    np.testing.assert_allclose(pictures[0], pictures[1], atol=1e-3)
+    covered = luminance(pictures[0]) > 0.25
+    assert covered[16:48, 16:48].all() and not covered[:15].any() and not covered[:, 49:].any()
+    np.testing.assert_allclose(pictures[0][20:44, 20:44], 0.5, rtol=0.02)
+
+
 def test_one_directional_light_follows_the_cosine_law(current):
     albedo, irradiance, theta = 0.6, 3.0, math.radians(60)
     rig = ibl.LightRig()
@@ -334,7 +347,7 @@ def test_a_saved_job_loads_back_as_the_same_job(tmp_path):
     job.render.reflections = True
     job.background = False
     job.view = ibl.Camera(position=(1, 2, 3), target=(0, 1, 0), up=(0, 1, 0), vertical_fov_degrees=35,
-                          near_plane=0.5, far_plane=80)
+                          near_plane=0.5, far_plane=80, orthographic_height=6.5)
     job.tone.op = ibl.parse_tone_operator("reinhard-local")
     job.tone.exposure = -1.5
     job.image = tmp_path / "out.png"
@@ -351,7 +364,7 @@ def test_a_saved_job_loads_back_as_the_same_job(tmp_path):
     assert (back.render.width, back.render.height, back.render.shadowed_lights) == (320, 200, 16)
     assert back.render.reflections and back.background is False
     assert back.view.position == pytest.approx((1, 2, 3)) and back.view.vertical_fov_degrees == 35
-    assert (back.view.near_plane, back.view.far_plane) == (0.5, 80)
+    assert (back.view.near_plane, back.view.far_plane, back.view.orthographic_height) == (0.5, 80, 6.5)
     assert ibl.tone_operator_name(back.tone.op) == "reinhard-local" and back.tone.exposure == -1.5
     assert back.image == job.image and back.hdr is None and back.probe is None
     # The defaults travel as well: a default job comes back as one.

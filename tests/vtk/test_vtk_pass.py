@@ -329,6 +329,29 @@ def display_of(ren, point):
     return coordinate.GetComputedDisplayValue(ren)
 
 
+def test_a_parallel_projection_draws_where_vtk_draws():
+    # VTK's own frame and the pass's, both in parallel projection: the actors cover the same
+    # pixels (the renderer's background shows around them in both).
+    def covered(with_pass):
+        win, ren, _, _ = sphere_scene()
+        camera = ren.GetActiveCamera()
+        camera.SetPosition(4, 5, 7)
+        camera.ParallelProjectionOn()
+        camera.SetParallelScale(4.0)
+        ren.ResetCameraClippingRange()
+        if with_pass:
+            ren.SetPass(linear_pass(probe_image(np.ones((64, 128, 3), np.float32))))
+        win.Render()
+        picture = capture(win)
+        return np.abs(picture - np.array([0.1, 0.2, 0.3])).max(axis=2) > 0.02
+
+    theirs, ours = covered(False), covered(True)
+    differ = (theirs != ours).mean()
+    print(f"parallel projection: {differ:.2%} of the pixels covered differently")
+    assert theirs.mean() > 0.3
+    assert differ < 0.01
+
+
 def test_pickers_hit_the_right_actor_with_the_pass():
     win, ren, sphere, ground = sphere_scene()
     ren.SetPass(vtkIBLPass())

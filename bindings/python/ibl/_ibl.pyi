@@ -413,11 +413,12 @@ class Camera:
     target: Vec3
     up: Vec3
     vertical_fov_degrees: float
+    orthographic_height: float
     near_plane: float
     far_plane: float
     def __init__(self, position: Vec3Like = (0.0, 0.0, 5.0), target: Vec3Like = (0.0, 0.0, 0.0),
                  up: Vec3Like = (0.0, 1.0, 0.0), vertical_fov_degrees: float = 45.0, near_plane: float = 0.0,
-                 far_plane: float = 0.0, name: str = "") -> None: ...
+                 far_plane: float = 0.0, name: str = "", orthographic_height: float = 0.0) -> None: ...
     def view_matrix(self) -> npt.NDArray[np.float64]: ...
     def projection_matrix(self, aspect: float, near_plane: float, far_plane: float) -> npt.NDArray[np.float64]: ...
     @staticmethod

@@ -16,12 +16,17 @@ struct IBL_API Camera {
     glm::dvec3 target{0.0};
     glm::dvec3 up{0.0, 1.0, 0.0};
     double vertical_fov_degrees = 45.0;
+    /// Above 0, an orthographic (parallel) view this many metres tall, centred on the line from
+    /// position to target, and vertical_fov_degrees is not used: a CAD program's orthographic
+    /// views, VTK's parallel projection. 0: a perspective view.
+    double orthographic_height = 0.0;
     /// Clip planes; 0 lets the renderer fit them to the scene's bounds.
     double near_plane = 0.0;
     double far_plane = 0.0;
 
     glm::dmat4 view_matrix() const;
-    /// OpenGL projection (clip z in [-1,1]) for the given aspect ratio (width / height).
+    /// OpenGL projection (clip z in [-1,1]) for the given aspect ratio (width / height),
+    /// perspective or orthographic (orthographic_height).
     glm::dmat4 projection_matrix(double aspect, double near_plane, double far_plane) const;
 
     /// A three-quarter view that frames the bounds: from the front-right, above, looking at the

@@ -31,7 +31,7 @@ uniform usampler2D kept_high;
 #endif
 
 uniform mat4 clip_to_world;
-uniform vec3 camera_position;
+uniform vec4 viewer;  // the camera's position (w 1), or its direction from the scene (w 0: orthographic)
 uniform sampler2D scene_depth;       // the G-buffer's, window-space
 uniform sampler2D normal_shininess;  // gbuffer.frag's outputs
 uniform sampler2D geometric_normal;
@@ -52,7 +52,7 @@ void main() {
     vec3 p = world.xyz / world.w;
     vec4 ns = texelFetch(normal_shininess, pixel, 0);
     vec3 n = normalize(ns.xyz), ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
-    vec3 v = normalize(camera_position - p);
+    vec3 v = normalize(viewer.xyz - p * viewer.w);
     vec3 diffuse, specular, open_diffuse;
 #ifdef IBL_KEEP_VISIBILITY
     visibility_words[0] = visibility_words[1] = uvec4(0u);

@@ -15,8 +15,8 @@ layout(location = 3) out vec4 lit_normal;   // the geometric normal there, as n 
 
 uniform mat4 clip_to_world;            // this frame
 uniform mat4 previous_world_to_clip;   // the last one
-uniform vec3 camera_position;
-uniform float pixel_angle;             // a pixel's size at unit distance: 2 tan(fov / 2) / height
+uniform vec4 viewer;  // the camera's position (w 1), or its direction from the scene (w 0: orthographic)
+uniform float pixel_angle;             // a pixel's size at unit distance, 2 tan(fov / 2) / height; orthographic: its size
 uniform float reach;                   // in pixels
 uniform sampler2D scene_depth;         // the G-buffer's
 uniform sampler2D emitted;             // the G-buffer's: mesh id in alpha
@@ -42,9 +42,11 @@ void main() {
     vec3 ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
     vec4 kept_normal = texelFetch(previous_normal, there, 0);
     if (dot(kept_normal.xyz * 2.0 - 1.0, ng) < 0.95) discard;
-    vec3 to_camera = camera_position - p;
+    vec3 to_camera = viewer.xyz - p * viewer.w;
     float slant = max(abs(dot(ng, normalize(to_camera))), 0.25);
-    if (distance(kept.xyz, p) > reach * pixel_angle * length(to_camera) / slant) discard;
+    // A pixel's width at p: its angle times the distance, or in an orthographic view its size.
+    float footprint = viewer.w > 0.5 ? pixel_angle * length(to_camera) : pixel_angle;
+    if (distance(kept.xyz, p) > reach * footprint / slant) discard;
     visibility_low = texelFetch(previous_low, there, 0);
     visibility_high = texelFetch(previous_high, there, 0);
     lit_surface = kept;

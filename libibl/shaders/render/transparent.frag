@@ -9,7 +9,7 @@
 
 out vec4 colour;
 
-uniform vec3 camera_position;
+uniform vec4 viewer;  // the camera's position (w 1), or its direction from the scene (w 0: orthographic)
 
 void main() {
     vec3 albedo = surface_albedo(), ks = surface_specular();
@@ -17,6 +17,6 @@ void main() {
     surface_normals(n, ng);
     vec3 p = vertex.position;
     vec3 diffuse, specular, open_diffuse;
-    blinn_phong_lights(p, n, ng, normalize(camera_position - p), shininess, true, diffuse, specular, open_diffuse);
+    blinn_phong_lights(p, n, ng, normalize(viewer.xyz - p * viewer.w), shininess, true, diffuse, specular, open_diffuse);
     colour = vec4(emission + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, opacity);
 }

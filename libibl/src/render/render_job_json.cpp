@@ -93,7 +93,8 @@ void read_render(const JsonField& f, RenderOptions& o) {
 }
 
 Camera read_view(const JsonField& f) {
-    only(f, {"name", "position", "target", "up", "vertical_fov_degrees", "near_plane", "far_plane"});
+    only(f, {"name", "position", "target", "up", "vertical_fov_degrees", "orthographic_height", "near_plane",
+             "far_plane"});
     Camera camera;
     camera.name = f.has("name") ? f["name"].string() : "job";
     camera.position = f["position"].vec<3>();
@@ -104,6 +105,7 @@ Camera read_view(const JsonField& f) {
         if (!(camera.vertical_fov_degrees > 0.0 && camera.vertical_fov_degrees < 180.0))
             f["vertical_fov_degrees"].fail("must be between 0 and 180 degrees");
     }
+    if (f.has("orthographic_height")) camera.orthographic_height = f["orthographic_height"].positive();
     // Both or neither: one plane alone would be fitted to the scene against the other's intent.
     if (f.has("near_plane") != f.has("far_plane")) f.fail("give near_plane and far_plane together, or neither");
     if (f.has("near_plane")) {
@@ -176,6 +178,7 @@ std::string render_job_to_json(const RenderJob& job) {
         const Camera& c = *job.view;
         j["camera"] = {{"name", c.name}, {"position", vector_json(c.position)}, {"target", vector_json(c.target)},
                        {"up", vector_json(c.up)}, {"vertical_fov_degrees", c.vertical_fov_degrees}};
+        if (c.orthographic_height > 0.0) j["camera"]["orthographic_height"] = c.orthographic_height;
         if (c.near_plane > 0.0 && c.far_plane > 0.0) {
             j["camera"]["near_plane"] = c.near_plane;
             j["camera"]["far_plane"] = c.far_plane;

@@ -119,6 +119,13 @@ std::pair<double, double> clip_planes(const Camera& camera, const Bounds& bounds
     return {std::max(d - r, far_plane * 1e-4), far_plane};
 }
 
+/// Where shading looks from: the camera's position (w 1), or for an orthographic view the
+/// direction towards the camera (w 0), the same for every point (the shaders' `viewer`).
+glm::vec4 viewer_of(const Camera& camera) {
+    if (camera.orthographic_height > 0.0) return glm::vec4(glm::normalize(glm::vec3(camera.position - camera.target)), 0.0f);
+    return glm::vec4(glm::vec3(camera.position), 1.0f);
+}
+
 void bind_texture(GLint unit, GLenum target, GLuint texture) {
     glActiveTexture(GLenum(GL_TEXTURE0 + unit));
     glBindTexture(target, texture);
@@ -384,13 +391,14 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     // Back to front by their centres, blended over what is behind; they test the opaque depth but
     // write none, so one glass pane never hides another.
     std::vector<std::size_t> order = transparent;
-    const glm::vec3 eye(camera.position);
+    // Farthest first along the view, which serves perspective and orthographic views alike.
+    const glm::vec3 eye(camera.position), forward = glm::normalize(glm::vec3(camera.target - camera.position));
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return glm::distance(centres[a], eye) > glm::distance(centres[b], eye);
+        return glm::dot(centres[a] - eye, forward) > glm::dot(centres[b] - eye, forward);
     });
     const detail::GLProgram& p = transparent_shading;
     glUseProgram(p.id());
-    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(eye));
+    glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
     set_ambient(p);
     bind_lights(p);
     glEnable(GL_BLEND);
@@ -406,7 +414,7 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
 void Renderer::Impl::draw_lighting(const detail::GLProgram& p, const Camera& camera, const glm::mat4& world_to_clip) const {
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
-    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
+    glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
     bind_lights(p);
     bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
     bind_sampler(p, "normal_shininess", unit_normal_shininess, buffers->normal_shininess());
@@ -455,9 +463,10 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
         glUseProgram(p.id());
         glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
         glUniformMatrix4fv(p.uniform("previous_world_to_clip"), 1, GL_FALSE, glm::value_ptr(cache.previous_world_to_clip()));
-        glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
-        glUniform1f(p.uniform("pixel_angle"),
-                    float(2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0) / double(options.height)));
+        glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
+        const double pixel = camera.orthographic_height > 0.0 ? camera.orthographic_height
+                                                              : 2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0);
+        glUniform1f(p.uniform("pixel_angle"), float(pixel / double(options.height)));
         // Shadows from a point within three quarters of a pixel: an edge moves by less than the
         // filters' own reach.
         glUniform1f(p.uniform("reach"), 0.75f);
@@ -502,7 +511,6 @@ void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& worl
     const detail::GLProgram& p = background;
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
-    glUniform3fv(p.uniform("camera_position"), 1, glm::value_ptr(glm::vec3(camera.position)));
     glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
     bind_sampler(p, "environment", unit_environment, environment.id());
     // On the far plane, behind whatever the scene pass left in the depth buffer.

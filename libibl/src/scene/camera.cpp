@@ -17,6 +17,11 @@ glm::dmat4 Camera::view_matrix() const {
 }
 
 glm::dmat4 Camera::projection_matrix(double aspect, double near_z, double far_z) const {
+    if (orthographic_height > 0.0) {
+        if (!(aspect > 0.0) || !(far_z > near_z)) throw Error("camera '" + name + "': needs aspect > 0 and near < far");
+        const double half_height = orthographic_height / 2.0, half_width = half_height * aspect;
+        return glm::ortho(-half_width, half_width, -half_height, half_height, near_z, far_z);
+    }
     if (!(vertical_fov_degrees > 0.0 && vertical_fov_degrees < 180.0))
         throw Error("camera '" + name + "': vertical field of view must be between 0 and 180 degrees");
     if (!(aspect > 0.0) || !(near_z > 0.0) || !(far_z > near_z))

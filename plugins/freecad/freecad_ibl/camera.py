@@ -9,10 +9,9 @@ import ibl
 
 from . import units
 
-#: An orthographic view is rendered as a perspective one from this many view heights away, with
-#: the field of view that frames the same height at the focal point: libibl's camera is
-#: perspective only, and from that far the picture differs from an orthographic one by under 1%
-#: across a model as deep as the view is high.
+#: An orthographic camera is put this many view heights back along its view, so that the clip
+#: planes libibl fits to the scene hold all of it (Coin's orthographic camera may sit inside the
+#: model); the picture does not depend on the distance.
 ORTHOGRAPHIC_DISTANCE = 100.0
 
 
@@ -25,16 +24,14 @@ def camera_from_view(position, rotation, focal_distance, height_angle=None, orth
     up = rotation.multVec(App.Vector(0, 1, 0))
     eye = App.Vector(*position)
     target = eye + forward * focal_distance
-    if height_angle is not None:
-        fov = math.degrees(height_angle)
-    elif orthographic_height is not None:
-        distance = ORTHOGRAPHIC_DISTANCE * orthographic_height
-        eye = target - forward * distance
-        fov = math.degrees(2.0 * math.atan(orthographic_height / 2.0 / distance))
-    else:
+    if height_angle is None and orthographic_height is None:
         raise ValueError("camera_from_view: give a perspective height_angle or an orthographic_height")
-    camera = ibl.Camera(position=units.point(eye), target=units.point(target), up=units.direction(up),
-                        vertical_fov_degrees=fov)
+    camera = ibl.Camera(position=units.point(eye), target=units.point(target), up=units.direction(up))
+    if height_angle is not None:
+        camera.vertical_fov_degrees = math.degrees(height_angle)
+    else:
+        camera.position = units.point(target - forward * ORTHOGRAPHIC_DISTANCE * orthographic_height)
+        camera.orthographic_height = orthographic_height * units.METRES_PER_MM
     camera.name = "FreeCAD view"
     return camera
 

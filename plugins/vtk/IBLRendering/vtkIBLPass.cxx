@@ -595,11 +595,6 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
   this->Renderer->set_options(options);
 
   vtkCamera* view = renderer->GetActiveCamera();
-  if (view->GetParallelProjection())
-  {
-    this->WarnOnce(self, "libibl renders in perspective only: a parallel projection is drawn with the "
-                         "camera's view angle");
-  }
   ibl::Camera camera;
   const double* p = view->GetPosition();
   const double* f = view->GetFocalPoint();
@@ -615,6 +610,10 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
   const double* range = view->GetClippingRange();
   camera.near_plane = range[0];
   camera.far_plane = range[1];
+  if (view->GetParallelProjection())
+  {
+    camera.orthographic_height = 2.0 * view->GetParallelScale(); // VTK's scale is half the height
+  }
 
   GLint framebuffer = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
