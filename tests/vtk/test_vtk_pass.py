@@ -378,9 +378,11 @@ def test_camera_moves_keep_the_scene_and_shadow_maps_and_an_actor_move_converts_
     p = vtkIBLPass()
     ren.SetPass(p)
     win.Render()
-    assert p.GetSceneConversions() == 1
+    assert p.GetSceneConversions() == 1 and p.GetFramesRendered() == 1
     maps = p.GetShadowMapUpdates()
     assert maps > 0
+    win.Render()  # nothing changed (an expose): VTK draws the last frame again
+    assert p.GetFramesRendered() == 1
     # A trackball drag, as the interactor gets it from the window system.
     interactor = vtk.vtkRenderWindowInteractor()
     interactor.SetRenderWindow(win)
@@ -394,7 +396,7 @@ def test_camera_moves_keep_the_scene_and_shadow_maps_and_an_actor_move_converts_
         interactor.MouseMoveEvent()
     interactor.LeftButtonReleaseEvent()
     assert ren.GetActiveCamera().GetPosition() != before  # the drag turned the camera
-    assert p.GetSceneConversions() == 1
+    assert p.GetSceneConversions() == 1 and p.GetFramesRendered() > 1
     assert p.GetShadowMapUpdates() == maps
     sphere.SetPosition(1.0, 0, 0)
     win.Render()

@@ -176,6 +176,11 @@ public:
   ibl::LightSet Lights;
   bool RigPlaced = false, ProbeUploaded = false;
 
+  // The last frame and what it was rendered from, for a redraw of an unchanged view.
+  std::string FrameKey;
+  ibl::GpuFrame LastFrame;
+  bool Changed = true;  // the scene, lights or probe went up since the last frame
+
   // The scene, what it was made from and the actors it holds.
   std::vector<ActorStamp> Stamps;
   std::optional<ibl::Bounds> Bounds;
@@ -411,6 +416,7 @@ void vtkIBLPass::vtkInternals::ReleaseGL()
   this->Stamps.clear();
   this->RigPlaced = false;
   this->ProbeUploaded = false;
+  this->LastFrame = {};
 }
 
 std::vector<vtkActor*> vtkIBLPass::vtkInternals::UpdateScene(vtkIBLPass* self, vtkRenderer* renderer)
@@ -518,6 +524,7 @@ std::vector<vtkActor*> vtkIBLPass::vtkInternals::UpdateScene(vtkIBLPass* self, v
     scene.meshes.push_back(std::move(mesh));
   }
   this->Renderer->set_scene(scene);
+  this->Changed = true;
   this->Bounds = scene.bounds();
   this->RigPlaced = false;
   this->Stamps = std::move(stamps);
@@ -560,11 +567,13 @@ bool vtkIBLPass::vtkInternals::UpdateLights(vtkIBLPass* self, const ibl::RenderJ
   {
     this->Renderer->set_lights(ibl::place_lights(this->Lights, *this->Bounds, job.rig));
     this->RigPlaced = true;
+    this->Changed = true;
   }
   if (!this->ProbeUploaded)
   {
     this->Renderer->set_probe(*this->Probe);
     this->ProbeUploaded = true;
+    this->Changed = true;
   }
   return true;
 }
@@ -617,7 +626,22 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
 
   GLint framebuffer = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
-  const ibl::GpuFrame frame = this->Renderer->render_on_gpu(camera);
+  // The same view of the same scene again (an expose, an overlay's change): the last frame.
+  std::ostringstream key;
+  key.precision(17);
+  key << camera.position.x << ' ' << camera.position.y << ' ' << camera.position.z << ' ' << camera.target.x << ' '
+      << camera.target.y << ' ' << camera.target.z << ' ' << camera.up.x << ' ' << camera.up.y << ' ' << camera.up.z
+      << ' ' << camera.vertical_fov_degrees << ' ' << camera.orthographic_height << ' ' << camera.near_plane << ' '
+      << camera.far_plane << ' ' << width << 'x' << height << ' ' << ibl::render_job_to_json(job);
+  ibl::GpuFrame frame = this->LastFrame;
+  if (this->Changed || key.str() != this->FrameKey || !frame.colour_texture)
+  {
+    frame = this->Renderer->render_on_gpu(camera);
+    this->LastFrame = frame;
+    this->FrameKey = key.str();
+    this->Changed = false;
+    ++self->FramesRendered;
+  }
   ibl::ToneMapTarget target;
   target.framebuffer = unsigned(framebuffer);
   target.x = x;

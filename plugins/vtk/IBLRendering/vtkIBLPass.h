@@ -167,6 +167,11 @@ public:
 
   /** How often the actors have been converted into a libibl scene (on a change only). */
   vtkGetMacro(SceneConversions, int);
+  /**
+   * How often libibl rendered a frame: not when VTK draws again a view in which nothing changed
+   * (an expose, an overlay's change), which takes the last frame.
+   */
+  vtkGetMacro(FramesRendered, int);
   /** How often the shadow maps have been drawn (not while only the camera moves). */
   int GetShadowMapUpdates();
   /** Actors lit by libibl in the last frame. */
@@ -194,6 +199,7 @@ protected:
   double Exposure;
   bool AutoExposure;
   int SceneConversions = 0;
+  int FramesRendered = 0;
   int NumberOfLitActors = 0;
 
 private:
