@@ -1,7 +1,8 @@
 """Frame time of an interactive orbit at 1280x720 in a VTK window: vtkIBLPass with 64 lights and 16
 shadowed (issue 12's setting) and with its defaults, against the same scene with VTK's own
 image-based lighting (PBR, no shadows from the probe) and with VTK's vtkShadowMapPass and one
-light, measured in the same run. Under Xvfb (Debian's VTK draws through X11):
+light, measured in the same run; also the pass's quick frames while an interactor moves the
+camera (InteractiveResolution, half the width and height). Under Xvfb (Debian's VTK draws through X11):
 
     PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1920x1080x24" /usr/bin/python3 bench/bench_vtk_pass.py \
         [MODEL.wrl|.stl|.ply|.obj] [--probe PROBE] [--frames 10]
@@ -86,8 +87,10 @@ def main() -> None:
 
     rows, gl = [], []
 
-    def ibl_pass(lights, shadowed):
+    def ibl_pass(lights, shadowed, interactive=False):
         window, renderer = scene(args.model, args.up, size)
+        if interactive:
+            window.SetDesiredUpdateRate(15.0)  # as an interactor sets it while the camera moves
         p = vtkIBLPass()
         p.SetProbeFileName(args.probe)
         if lights:
@@ -135,11 +138,12 @@ def main() -> None:
 
     for name, run in [("vtkIBLPass, 64 lights, 16 shadowed", lambda: ibl_pass(64, 16)),
                       ("vtkIBLPass, defaults (all shadowed)", lambda: ibl_pass(0, -1)),
+                      ("vtkIBLPass, defaults, interacting", lambda: ibl_pass(0, -1, True)),
                       ("VTK's own IBL (PBR)", vtk_ibl),
                       ("vtkShadowMapPass + 1 light", shadow_map_pass)]:
         first, later, note = run()
         rows.append((name, first, later, note))
-    baseline = rows[2][2]
+    baseline = rows[3][2]
     print(f"{args.model.name}, {args.size}, {args.frames} orbit frames; {gl[0]}")
     print(f"{'':40s} {'first s':>8s} {'frame ms':>9s} {'x VTK IBL':>9s}")
     for name, first, later, note in rows:

@@ -469,6 +469,35 @@ def test_colours_mapped_from_scalars_are_the_surfaces_colours(tmp_path):
     assert lower[0] > lower[2] + 0.1  # red below
 
 
+def test_frames_while_the_camera_moves_are_quick_and_the_last_is_whole():
+    win, ren, _, _ = sphere_scene()
+    p = linear_pass(probe_image(np.ones((64, 128, 3), np.float32)))
+    ren.SetPass(p)
+
+    def blocky(picture):
+        """The share of 2x2 blocks whose four pixels are one: a frame of half the size, stretched."""
+        a = picture[0::2, 0::2]
+        same = (a == picture[1::2, 0::2]) & (a == picture[0::2, 1::2]) & (a == picture[1::2, 1::2])
+        return same.all(axis=2).mean()
+
+    win.SetDesiredUpdateRate(15.0)  # what an interactor sets while it moves the camera
+    ren.GetActiveCamera().Azimuth(20)
+    win.Render()
+    moving = capture(win)
+    win.SetDesiredUpdateRate(0.0001)  # and at the end of the interaction
+    win.Render()
+    still = capture(win)
+    print(f"2x2 blocks of one colour: moving {blocky(moving):.0%}, still {blocky(still):.0%}")
+    assert blocky(moving) > 0.99
+    assert blocky(still) < 0.9
+    assert np.abs(moving - still).mean() < 0.02  # the same picture, coarser
+    p.SetInteractiveResolution(1.0)
+    win.SetDesiredUpdateRate(15.0)
+    ren.GetActiveCamera().Azimuth(20)
+    win.Render()
+    assert blocky(capture(win)) < 0.9
+
+
 def test_a_thousand_lights_at_a_small_size_complete():
     win, ren, _, _ = sphere_scene()
     win.SetSize(96, 96)

@@ -17,6 +17,9 @@ struct ToneMapTarget {
     unsigned framebuffer = 0;  ///< Its colour buffer 0 receives the picture; 0: the default framebuffer.
     /// The lower-left corner of the picture in the framebuffer (a host's viewport origin).
     int x = 0, y = 0;
+    /// The size it fills there; 0: the picture's own. A smaller picture is stretched over it,
+    /// nearest texel, depths too (a host's quick frames while its camera moves).
+    int width = 0, height = 0;
     /// A depth texture the size of the picture (GpuFrame::depth_texture): when set, its depths go
     /// into the framebuffer's depth buffer with the colours, so that what the host draws after
     /// (translucent objects, overlays) is hidden behind the rendered surfaces as behind its own.
@@ -48,8 +51,8 @@ public:
     Image apply(const Image& hdr, const ToneMapOptions& options = {});
 
     /// Tone maps the corner (0, 0)-(width, height) of a 2D texture already on the GPU (a
-    /// renderer's float HDR colour, RGBA32F or RGB(A)16F; alpha is ignored) into the rectangle of
-    /// the same size at (target.x, target.y) of target.framebuffer, without a read-back. Writes
+    /// renderer's float HDR colour, RGBA32F or RGB(A)16F; alpha is ignored) into the rectangle at
+    /// (target.x, target.y) of target.framebuffer, of the same size or target's, without a read-back. Writes
     /// display-encoded values with alpha 1; into an 8-bit (RGBA8) target they round as the CPU
     /// result written to PNG does. GL_FRAMEBUFFER_SRGB is off while it draws, so an sRGB target
     /// is not encoded twice. Error positions count rows as the texture stores them (GL: the

@@ -10,6 +10,7 @@ uniform sampler2D hdr;
 uniform sampler2D depth;  // the picture's depth, written when write_depth (ToneMapTarget)
 uniform bool write_depth;
 uniform ivec2 origin;  // of the picture in the target framebuffer
+uniform vec2 stretch;  // the picture's size over the rectangle's it fills (1: the same)
 uniform bool over;  // alpha is coverage: un-premultiply, write it for blending (ToneMapTarget::over)
 uniform int op;  // ToneOperator's declaration order
 uniform float scale;
@@ -35,7 +36,7 @@ float map_luminance(float Y, ivec2 p) {
 }
 
 void main() {
-    ivec2 p = ivec2(gl_FragCoord.xy) - origin;
+    ivec2 p = ivec2((gl_FragCoord.xy - vec2(origin)) * stretch);
     // Negatives read as zero (the statistics pass has counted them for the warning).
     vec4 texel = texelFetch(hdr, p, 0);
     vec3 c = max(texel.rgb, vec3(0.0));

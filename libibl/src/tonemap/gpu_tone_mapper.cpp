@@ -280,7 +280,8 @@ void GpuToneMapper::Impl::local_adaptation(int width, int height, const ToneMapO
 void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, ToneOperator op, const ToneMapOptions& options,
                                const detail::ToneConstants& k, const ToneMapTarget& target) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
-    glViewport(target.x, target.y, width, height);
+    const int to_width = target.width > 0 ? target.width : width, to_height = target.height > 0 ? target.height : height;
+    glViewport(target.x, target.y, to_width, to_height);
     for (GLenum cap : {GL_CULL_FACE, GL_BLEND, GL_SCISSOR_TEST, GL_FRAMEBUFFER_SRGB}) glDisable(cap);
     if (target.over) {
         glEnable(GL_BLEND);
@@ -307,6 +308,7 @@ void GpuToneMapper::Impl::draw(GLuint texture, int width, int height, ToneOperat
     glUniform1i(p.uniform("depth"), 1);
     glUniform1i(p.uniform("write_depth"), with_depth ? 1 : 0);
     glUniform2i(p.uniform("origin"), target.x, target.y);
+    glUniform2f(p.uniform("stretch"), float(width) / float(to_width), float(height) / float(to_height));
     glUniform1i(p.uniform("over"), target.over ? 1 : 0);
     glUniform1i(p.uniform("op"), int(op));
     glUniform1i(p.uniform("width"), width);

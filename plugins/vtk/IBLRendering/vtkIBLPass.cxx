@@ -1,5 +1,6 @@
 #include "vtkIBLPass.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -273,6 +274,7 @@ void vtkIBLPass::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfShadowedLights: " << this->NumberOfShadowedLights << "\n";
   os << indent << "ShadowMapSize: " << this->ShadowMapSize << "\n";
   os << indent << "MultiSamples: " << this->MultiSamples << "\n";
+  os << indent << "InteractiveResolution: " << this->InteractiveResolution << "\n";
   os << indent << "Background: " << this->Background << "\n";
   os << indent << "Reflections: " << this->Reflections << "\n";
   os << indent << "ToneOperator: " << ibl::tone_operator_name(ibl::ToneOperator(this->ToneOperator)) << "\n";
@@ -598,9 +600,12 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
   {
     return;
   }
+  // Quick frames while an interactor moves the camera (it raises the window's desired rate).
+  const bool interactive = renderer->GetRenderWindow()->GetDesiredUpdateRate() >= 1.0;
+  const double share = interactive ? self->InteractiveResolution : 1.0;
   ibl::RenderOptions options = job.render;
-  options.width = width;
-  options.height = height;
+  options.width = std::max(1, int(std::lround(width * share)));
+  options.height = std::max(1, int(std::lround(height * share)));
   this->Renderer->set_options(options);
 
   vtkCamera* view = renderer->GetActiveCamera();
@@ -632,7 +637,7 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
   key << camera.position.x << ' ' << camera.position.y << ' ' << camera.position.z << ' ' << camera.target.x << ' '
       << camera.target.y << ' ' << camera.target.z << ' ' << camera.up.x << ' ' << camera.up.y << ' ' << camera.up.z
       << ' ' << camera.vertical_fov_degrees << ' ' << camera.orthographic_height << ' ' << camera.near_plane << ' '
-      << camera.far_plane << ' ' << width << 'x' << height << ' ' << ibl::render_job_to_json(job);
+      << camera.far_plane << ' ' << options.width << 'x' << options.height << ' ' << ibl::render_job_to_json(job);
   ibl::GpuFrame frame = this->LastFrame;
   if (this->Changed || key.str() != this->FrameKey || !frame.colour_texture)
   {
@@ -646,6 +651,8 @@ void vtkIBLPass::vtkInternals::Draw(vtkIBLPass* self, const vtkRenderState* s, c
   target.framebuffer = unsigned(framebuffer);
   target.x = x;
   target.y = y;
+  target.width = width;
+  target.height = height;
   target.depth_texture = frame.depth_texture;
   target.over = true;
   this->ToneMapper->apply(frame.colour_texture, frame.width, frame.height, job.tone, target);

@@ -153,6 +153,17 @@ public:
   ///@}
 
   ///@{
+  /**
+   * While an interactor moves the camera (the window's desired update rate at 1 frame a second
+   * or more, as VTK's interactors set it), frames are rendered at this share of the viewport's
+   * width and height and stretched over it; the frame after the interaction is whole. 1: always
+   * whole. Default 0.5 (a quarter of the pixels).
+   */
+  vtkSetClampMacro(InteractiveResolution, double, 0.1, 1.0);
+  vtkGetMacro(InteractiveResolution, double);
+  ///@}
+
+  ///@{
   /** Exposure in stops, on top of the automatic one where AutoExposure is on. */
   vtkSetMacro(Exposure, double);
   vtkGetMacro(Exposure, double);
@@ -186,6 +197,7 @@ protected:
   char* ProbeFileName = nullptr;
   vtkImageData* ProbeImage = nullptr;
   int Background = -1;
+  double InteractiveResolution = 0.5;
   // The rest start as libibl's render job starts (the constructor copies its defaults).
   double ProbeRotation;
   double ProbeIntensity;

@@ -271,7 +271,8 @@ TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
-    mapper_->apply(frame.colour_texture, frame.width, frame.height, {}, {framebuffer, X, Y, frame.depth_texture});
+    mapper_->apply(frame.colour_texture, frame.width, frame.height, {},
+                   {.framebuffer = framebuffer, .x = X, .y = Y, .depth_texture = frame.depth_texture});
 
     std::vector<std::uint8_t> bytes(std::size_t(W) * std::size_t(H) * 4);
     std::vector<float> host_depth(std::size_t(W) * std::size_t(H));
@@ -310,7 +311,8 @@ TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glClear(GL_COLOR_BUFFER_BIT);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    mapper_->apply(frame.colour_texture, frame.width, frame.height, {}, {framebuffer, X, Y, frame.depth_texture, true});
+    mapper_->apply(frame.colour_texture, frame.width, frame.height, {},
+                   {.framebuffer = framebuffer, .x = X, .y = Y, .depth_texture = frame.depth_texture, .over = true});
     std::vector<std::uint8_t> over(bytes.size());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
     glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, over.data());
@@ -334,6 +336,32 @@ TEST_F(GpuToneMapping, DrawsARenderersFrameWithItsDepthIntoAHostsViewport) {
     EXPECT_GT(empty, 0);
     EXPECT_GT(full, 0);
     EXPECT_GT(edges, 0);  // 4x MSAA
+
+    // Stretched: a frame half the size fills the same rectangle, each texel over 2x2 pixels.
+    const int half_w = frame.width / 2, half_h = frame.height / 2;
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    mapper_->apply(frame.colour_texture, half_w, half_h, {},
+                   {.framebuffer = framebuffer, .x = X, .y = Y, .width = 2 * half_w, .height = 2 * half_h});
+    std::vector<std::uint8_t> stretched(bytes.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, stretched.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    // The corner (0, 0)-(w/2, h/2) of the frame, tone mapped on its own (its statistics are its own).
+    mapper_->apply(frame.colour_texture, half_w, half_h, {}, {.framebuffer = framebuffer, .x = X, .y = Y});
+    std::vector<std::uint8_t> corner(bytes.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, corner.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    int stretch_wrong = 0;
+    for (int fy = 0; fy < 2 * half_h; ++fy)
+        for (int fx = 0; fx < 2 * half_w; ++fx) {
+            const std::size_t at = (std::size_t(fy + Y) * std::size_t(W) + std::size_t(fx + X)) * 4;
+            const std::size_t from = (std::size_t(fy / 2 + Y) * std::size_t(W) + std::size_t(fx / 2 + X)) * 4;
+            for (int c = 0; c < 3; ++c) stretch_wrong += stretched[at + c] != corner[from + c] ? 1 : 0;
+        }
+    EXPECT_EQ(stretch_wrong, 0);
     glDeleteFramebuffers(1, &framebuffer);
     glDeleteRenderbuffers(1, &colour);
     glDeleteRenderbuffers(1, &depth_buffer);
