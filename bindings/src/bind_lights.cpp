@@ -227,7 +227,9 @@ two); a count above the pixels that can hold a light is clamped with a warning.)
             [](ibl::RigOptions& o, const EnumOrName<ibl::LightPlacement>& p) { o.placement = to_placement(p); },
             "Where the lights go (a LightPlacement, or its name when set).")
         .def_readwrite("radius_factor", &ibl::RigOptions::radius_factor,
-                       "Distance of the lights from the bounds' centre, as a multiple of the half-diagonal.");
+                       "Distance of the lights from the bounds' centre, as a multiple of the half-diagonal.")
+        .def_readwrite("ambient", &ibl::RigOptions::ambient,
+                       "The residual ambient goes with the lights (default); off, the lights alone.");
 
     m.def("place_lights", &ibl::place_lights, "lights"_a, "bounds"_a, "options"_a,
           "Places a light set around bounds, returning a LightRig.");
@@ -235,7 +237,10 @@ two); a count above the pixels that can hold a light is clamped with a warning.)
         "place_lights",
         [](const ibl::LightSet& set, const ibl::Bounds& bounds, const EnumOrName<ibl::LightPlacement>& placement,
            double radius_factor) {
-            return ibl::place_lights(set, bounds, ibl::RigOptions{to_placement(placement), radius_factor});
+            ibl::RigOptions options;
+            options.placement = to_placement(placement);
+            options.radius_factor = radius_factor;
+            return ibl::place_lights(set, bounds, options);
         },
         "lights"_a, "bounds"_a, "placement"_a = "directional", "radius_factor"_a = 2.0,
         "Places a light set around bounds (placement a LightPlacement or its name), returning a LightRig. Raises "

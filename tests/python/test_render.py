@@ -343,6 +343,7 @@ def test_a_saved_job_loads_back_as_the_same_job(tmp_path):
     job.lights.method = ibl.parse_method("lloyd")
     job.lights.count = 24
     job.rig.radius_factor = 3.0
+    job.rig.ambient = False
     job.render.width, job.render.height, job.render.shadowed_lights = 320, 200, 16
     job.render.reflections = True
     job.background = False
@@ -360,7 +361,7 @@ def test_a_saved_job_loads_back_as_the_same_job(tmp_path):
     assert (back.sky.latitude_degrees, back.sky.month, back.sky.hour_utc) == (51.5, 12, 9.25)
     assert (back.probe_options.rotation_degrees, back.probe_options.intensity) == (35.0, 2.5)
     assert ibl.method_name(back.lights.method) == "lloyd" and back.lights.count == 24
-    assert back.rig.radius_factor == 3.0
+    assert back.rig.radius_factor == 3.0 and back.rig.ambient is False
     assert (back.render.width, back.render.height, back.render.shadowed_lights) == (320, 200, 16)
     assert back.render.reflections and back.background is False
     assert back.view.position == pytest.approx((1, 2, 3)) and back.view.vertical_fov_degrees == 35
@@ -384,6 +385,29 @@ def test_render_hdr_only_with_the_papers_brightest_lights(run_cli, tmp_path):
     assert "32 light groups, 49 lights shadowed (32 shadow maps of 256^2), 4x MSAA" in result.stderr
     assert f"wrote {exr} (linear HDR RGB, 64 x 36, the demo scene, camera 'overview', 49 brightest lights;" in result.stdout
     assert read(exr).shape == (36, 64, 3)
+
+
+def test_without_the_ambient_only_the_lights_light_the_scene(gl, run_cli, tmp_path):
+    # The paper's 49 brightest pixels leave most of the sky's light to the residual ambient: the
+    # rig without it has none, the picture is darker, and what remains is the lights' alone.
+    probe = ibl.make_sky_probe()
+    lights = ibl.extract_lights(probe, method="brightest")
+    bounds = ibl.Bounds((-1, 0, -1), (1, 2, 1))
+    with_ambient = ibl.place_lights(lights, bounds)
+    options = ibl.RigOptions()
+    options.ambient = False
+    alone = ibl.place_lights(lights, bounds, options)
+    assert np.abs(np.asarray(with_ambient.ambient.coefficients)).max() > 0
+    assert np.abs(np.asarray(alone.ambient.coefficients)).max() == 0
+    assert len(alone.lights) == len(with_ambient.lights)
+    images = {}
+    for flag in ("--ambient", "--no-ambient"):
+        exr = tmp_path / f"{flag}.exr"
+        result = run_cli("render", "--method", "brightest", "--size", "64x36", "--shadow-map", "256", flag, "--exr", exr)
+        assert result.returncode == 0, result.stderr
+        images[flag] = read(exr)
+    assert images["--no-ambient"].mean() < 0.9 * images["--ambient"].mean()
+    assert (images["--no-ambient"] <= images["--ambient"] + 1e-3).mean() > 0.99  # light only taken away
 
 
 def test_probe_intensity_scales_the_linear_render(run_cli, tmp_path):

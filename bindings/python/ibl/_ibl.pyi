@@ -296,6 +296,7 @@ class LightRig:
 class RigOptions:
     placement: LightPlacement
     radius_factor: float
+    ambient: bool
     def __init__(self) -> None: ...
 
 @overload

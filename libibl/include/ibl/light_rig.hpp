@@ -45,6 +45,10 @@ struct RigOptions {
     LightPlacement placement = LightPlacement::Directional;
     /// Distance of the lights from the bounds' centre, as a multiple of the bounds' half-diagonal.
     double radius_factor = 2.0;
+    /// The residual ambient (the probe's light the lights leave, spherical harmonics) goes with the
+    /// lights; off, the rig is the lights alone, to see what they give (the hemisphere placement's
+    /// lights below the horizon, which it folds into the ambient, are then dropped).
+    bool ambient = true;
 };
 
 /// Places a light set around bounds. Throws ibl::Error for a radius factor that does not put the

@@ -80,7 +80,7 @@ LightRig place_lights(const LightSet& set, const Bounds& bounds, const RigOption
     rig.placement = options.placement;
     rig.center = bounds.center();
     rig.radius = options.radius_factor * 0.5 * glm::length(bounds.max - bounds.min);
-    rig.ambient = set.residual;
+    if (options.ambient) rig.ambient = set.residual;
     const glm::dvec3 box_half_extent = options.radius_factor * 0.5 * (bounds.max - bounds.min);
 
     rig.lights.reserve(set.lights.size());
@@ -97,7 +97,7 @@ LightRig place_lights(const LightSet& set, const Bounds& bounds, const RigOption
                 if (d.y < 0.0) {
                     // A light below the horizon would shine up through the floor; its light is
                     // kept as ambient, projected exactly as the residual treats every light.
-                    rig.ambient.add(d, irradiance);
+                    if (options.ambient) rig.ambient.add(d, irradiance);
                     continue;
                 }
                 [[fallthrough]];

@@ -76,9 +76,10 @@ void read_lights(const JsonField& f, ExtractionOptions& o) {
 }
 
 void read_rig(const JsonField& f, RigOptions& o) {
-    only(f, {"placement", "radius_factor"});
+    only(f, {"placement", "radius_factor", "ambient"});
     if (f.has("placement")) o.placement = naming(f["placement"], [&] { return parse_placement(f["placement"].string()); });
     if (f.has("radius_factor")) o.radius_factor = f["radius_factor"].positive();
+    if (f.has("ambient")) o.ambient = f["ambient"].boolean();
 }
 
 void read_render(const JsonField& f, RenderOptions& o) {
@@ -168,7 +169,8 @@ std::string render_job_to_json(const RenderJob& job) {
     j["lights"] = {{"method", std::string(method_name(l.method))}, {"count", l.count},
                    {"separation_degrees", l.separation_degrees}, {"iterations", l.iterations},
                    {"working_width", l.working_width}};
-    j["rig"] = {{"placement", std::string(placement_name(job.rig.placement))}, {"radius_factor", job.rig.radius_factor}};
+    j["rig"] = {{"placement", std::string(placement_name(job.rig.placement))}, {"radius_factor", job.rig.radius_factor},
+                {"ambient", job.rig.ambient}};
     const RenderOptions& r = job.render;
     j["render"] = {{"width", r.width}, {"height", r.height}, {"light_groups", r.light_groups},
                    {"shadowed_lights", r.shadowed_lights}, {"shadow_map_size", r.shadow_map_size},

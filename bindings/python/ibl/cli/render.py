@@ -85,6 +85,7 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     job.lights.count = args.lights
     job.lights.separation_degrees = args.separation
     job.rig.placement = ibl.parse_placement(args.placement)
+    job.rig.ambient = args.ambient
     job.camera = args.camera or ""
     job.tone = tone_options(args)
     job.image = args.out
@@ -171,6 +172,9 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
                        help="brightest: minimum angle between two lights")
     probe.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
                        default="directional", help="where the lights go around the model (default directional)")
+    probe.add_argument("--ambient", action=argparse.BooleanOptionalAction, default=True,
+                       help="add the residual ambient, the probe's light the lights leave (default on; --no-ambient: "
+                            "the lights alone)")
     sky = parser.add_argument_group("built-in sky (without --probe)")
     sky.add_argument("--sky-date", default="2026-06-21", metavar="YYYY-MM-DD", help="date (default 2026-06-21)")
     sky.add_argument("--sky-time", default="15:00", metavar="HH:MM",
