@@ -12,7 +12,7 @@ from IBLPaths import ICONS
 
 from . import camera, composite
 from .preferences import Preferences
-from .render_view import BUILDER, Progress, in_background, report_error
+from .render_view import BUILDER, Progress, has_3d_view, in_background, report_error
 from .widgets import HDR_IMAGES, browse_row
 
 
@@ -96,7 +96,7 @@ class CompositeCommand:
         }
 
     def IsActive(self):
-        return Gui.ActiveDocument is not None and hasattr(Gui.ActiveDocument.ActiveView, "getCameraNode")
+        return has_3d_view()
 
     def Activated(self):
         Gui.Control.showDialog(CompositePanel(App.ActiveDocument, Gui.ActiveDocument.ActiveView))

@@ -65,9 +65,9 @@ class LiveViewCommand:
         }
 
     def IsActive(self):
-        import FreeCADGui as Gui
+        from .render_view import has_3d_view
 
-        return Gui.ActiveDocument is not None and hasattr(Gui.ActiveDocument.ActiveView, "getCameraNode")
+        return has_3d_view()
 
     def Activated(self):
         import FreeCAD as App
@@ -75,15 +75,13 @@ class LiveViewCommand:
 
         from . import camera
         from .preferences import Preferences
-        from .render_view import BUILDER, Progress, report_error
+        from .render_view import BUILDER, Progress, picture_size, report_error
 
         prefs = Preferences()
         doc, view = App.ActiveDocument, Gui.ActiveDocument.ActiveView
-        width, height = view.getSize()
         progress = Progress("libibl: preparing the live view")
         try:
-            job_path = hand_over(doc, camera.active_view_camera(view), (prefs.width or width, prefs.height or height),
-                                 BUILDER, prefs)
+            job_path = hand_over(doc, camera.active_view_camera(view), picture_size(prefs, view), BUILDER, prefs)
             process = launch(job_path)
         except Exception as e:  # ibl.Error names the file or the object; anything else is ours
             progress.stop()

@@ -86,6 +86,17 @@ def run_in_background(job, the_scene, progress):
     return in_background(work, progress)
 
 
+def has_3d_view():
+    """The workbench's commands need an open document shown in a 3D view."""
+    return Gui.ActiveDocument is not None and hasattr(Gui.ActiveDocument.ActiveView, "getCameraNode")
+
+
+def picture_size(prefs, view):
+    """The preferences' width and height, or the view's where they say 0."""
+    width, height = view.getSize()
+    return prefs.width or width, prefs.height or height
+
+
 class RenderViewCommand:
     def GetResources(self):
         return {
@@ -95,13 +106,12 @@ class RenderViewCommand:
         }
 
     def IsActive(self):
-        return Gui.ActiveDocument is not None and hasattr(Gui.ActiveDocument.ActiveView, "getCameraNode")
+        return has_3d_view()
 
     def Activated(self):
         prefs = Preferences()
         doc, view = App.ActiveDocument, Gui.ActiveDocument.ActiveView
-        width, height = view.getSize()
-        size = (prefs.width or width, prefs.height or height)
+        size = picture_size(prefs, view)
         progress = Progress("libibl: rendering")
         try:
             job, the_scene = render.prepare(

@@ -1,6 +1,7 @@
 #include "vtkIBLPass.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -188,6 +189,12 @@ public:
   bool EmptyReported = false;
   std::set<std::string> Warned;
 
+  /// VTK's own passes for what libibl does not draw, in the order they draw.
+  std::array<vtkRenderPass*, 5> VtkPasses()
+  {
+    return { this->LightsPass, this->OpaquePass, this->TranslucentPass, this->VolumetricPass, this->OverlayPass };
+  }
+
   void WarnOnce(vtkIBLPass* self, const std::string& message)
   {
     if (this->Warned.insert(message).second)
@@ -203,6 +210,8 @@ public:
   bool UpdateLights(vtkIBLPass* self, const ibl::RenderJob& job);
   void Draw(vtkIBLPass* self, const vtkRenderState* s, const ibl::RenderJob& job);
   void UseWindow(vtkRenderWindow* window);
+  /// Frees libibl's GL objects in their window's context (or lets them go with a window that
+  /// is gone) and forgets what they held, so that the next frame uploads it again.
   void ReleaseGL();
 };
 
@@ -230,20 +239,7 @@ vtkIBLPass::vtkIBLPass()
 
 vtkIBLPass::~vtkIBLPass()
 {
-  if (this->Internals->Renderer)
-  {
-    if (vtkRenderWindow* window = this->Internals->Window)
-    {
-      window->MakeCurrent();
-      this->Internals->ReleaseGL();
-    }
-    else
-    {
-      // The window and its context are gone, and the GL objects with them.
-      (void)this->Internals->Renderer.release();
-      (void)this->Internals->ToneMapper.release();
-    }
-  }
+  this->Internals->ReleaseGL();
   this->SetProbeFileName(nullptr);
   this->SetProbeImage(nullptr);
   delete this->Internals;
@@ -293,11 +289,7 @@ void vtkIBLPass::Render(const vtkRenderState* s)
 
 void vtkIBLPass::ReleaseGraphicsResources(vtkWindow* w)
 {
-  for (vtkRenderPass* pass : { static_cast<vtkRenderPass*>(this->Internals->LightsPass),
-         static_cast<vtkRenderPass*>(this->Internals->OpaquePass),
-         static_cast<vtkRenderPass*>(this->Internals->TranslucentPass),
-         static_cast<vtkRenderPass*>(this->Internals->VolumetricPass),
-         static_cast<vtkRenderPass*>(this->Internals->OverlayPass) })
+  for (vtkRenderPass* pass : this->Internals->VtkPasses())
   {
     pass->ReleaseGraphicsResources(w);
   }
@@ -371,9 +363,7 @@ int vtkIBLPass::vtkInternals::RenderSteps(vtkIBLPass* self, const vtkRenderState
   others.SetFrameBuffer(s->GetFrameBuffer());
   others.SetRequiredKeys(s->GetRequiredKeys());
   int rendered = self->NumberOfLitActors;
-  for (vtkRenderPass* pass : { static_cast<vtkRenderPass*>(this->LightsPass),
-         static_cast<vtkRenderPass*>(this->OpaquePass), static_cast<vtkRenderPass*>(this->TranslucentPass),
-         static_cast<vtkRenderPass*>(this->VolumetricPass), static_cast<vtkRenderPass*>(this->OverlayPass) })
+  for (vtkRenderPass* pass : this->VtkPasses())
   {
     pass->Render(&others);
     rendered += pass->GetNumberOfRenderedProps();
@@ -386,18 +376,8 @@ void vtkIBLPass::vtkInternals::UseWindow(vtkRenderWindow* window)
   if (this->Renderer && this->Window != window)
   {
     // Moved to another window: the old one's GL objects go with their context.
-    if (vtkRenderWindow* old = this->Window)
-    {
-      old->MakeCurrent();
-      this->ReleaseGL();
-      window->MakeCurrent();
-    }
-    else
-    {
-      (void)this->Renderer.release();
-      (void)this->ToneMapper.release();
-      this->ReleaseGL();
-    }
+    this->ReleaseGL();
+    window->MakeCurrent();
   }
   if (!this->Renderer)
   {
@@ -411,8 +391,18 @@ void vtkIBLPass::vtkInternals::UseWindow(vtkRenderWindow* window)
 
 void vtkIBLPass::vtkInternals::ReleaseGL()
 {
-  this->Renderer.reset();
-  this->ToneMapper.reset();
+  if (vtkRenderWindow* window = this->Window)
+  {
+    window->MakeCurrent(); // the objects are deleted in the context they live in
+    this->Renderer.reset();
+    this->ToneMapper.reset();
+  }
+  else
+  {
+    // The window and its context are gone, and the GL objects with them.
+    (void)this->Renderer.release();
+    (void)this->ToneMapper.release();
+  }
   this->Window = nullptr;
   // A new renderer starts empty: the scene, the rig and the probe go up again.
   this->Stamps.clear();
