@@ -17,13 +17,11 @@ uniform float shininess;
 uniform float opacity;  // 1 opaque; below, the mesh is drawn blended (transparent.frag)
 uniform vec3 emission;
 uniform float bump_scale;
-uniform bool has_diffuse_map;
-uniform bool has_specular_map;
-uniform bool has_bump_map;
-uniform bool has_normal_map;
+// The maps a material has come as defines, one program variant each (src/render/
+// material_programs.hpp): IBL_DIFFUSE_MAP, IBL_SPECULAR_MAP, IBL_BUMP_MAP, IBL_NORMAL_MAP.
 uniform sampler2D diffuse_map;
 uniform sampler2D specular_map;
-uniform sampler2D bump_map;
+uniform sampler2D bump_map;  // the bump map's height gradient (∂h/∂u, ∂h/∂v): upload_height_gradient
 uniform sampler2D normal_map;
 // Which mesh is drawn (its index + 1): the G-buffer keeps it, so that an MSAA sample takes the
 // lighting of a pixel that saw its own surface, also where two meshes meet at equal depth.
@@ -35,35 +33,40 @@ uniform int mesh_id;
 // bump map combine by adding their surface gradients (Mikkelsen, "Surface Gradient-Based Bump
 // Mapping Framework", JCGT 2020).
 vec3 shading_normal(vec3 n, bool front) {
-    if (!has_bump_map && !has_normal_map) return front ? n : -n;
+#if !defined(IBL_BUMP_MAP) && !defined(IBL_NORMAL_MAP)
+    return front ? n : -n;
+#else
     vec3 t = normalize(vertex.tangent.xyz - n * dot(n, vertex.tangent.xyz));
     vec3 b = cross(n, t) * vertex.tangent.w;
     vec3 nt = vec3(0.0, 0.0, 1.0);
-    if (has_normal_map) {
-        nt = texture(normal_map, vertex.uv).xyz * 2.0 - 1.0;
-        nt.z = max(nt.z, 1e-3);
-        nt = vec3(nt.xy / nt.z, 1.0);
-    }
-    if (has_bump_map) {
-        // Central differences one texel apart, in height per unit of texture coordinate.
-        vec2 size = vec2(textureSize(bump_map, 0));
-        vec2 du = vec2(1.0 / size.x, 0.0), dv = vec2(0.0, 1.0 / size.y);
-        float dh_du = (texture(bump_map, vertex.uv + du).r - texture(bump_map, vertex.uv - du).r) * 0.5 * size.x;
-        float dh_dv = (texture(bump_map, vertex.uv + dv).r - texture(bump_map, vertex.uv - dv).r) * 0.5 * size.y;
-        nt.xy -= bump_scale * vec2(dh_du, dh_dv);
-    }
+#ifdef IBL_NORMAL_MAP
+    nt = texture(normal_map, vertex.uv).xyz * 2.0 - 1.0;
+    nt.z = max(nt.z, 1e-3);
+    nt = vec3(nt.xy / nt.z, 1.0);
+#endif
+#ifdef IBL_BUMP_MAP
+    nt.xy -= bump_scale * texture(bump_map, vertex.uv).rg;
+#endif
     vec3 perturbed = normalize(t * nt.x + b * nt.y + n * nt.z);
     return front ? perturbed : -perturbed;
+#endif
 }
 
 // The diffuse albedo and the specular colour at the fragment: the material's, times its maps (and
 // the albedo times the vertex colour).
 vec3 surface_albedo() {
     vec3 albedo = diffuse_colour * vertex.colour;
-    return has_diffuse_map ? albedo * texture(diffuse_map, vertex.uv).rgb : albedo;
+#ifdef IBL_DIFFUSE_MAP
+    albedo *= texture(diffuse_map, vertex.uv).rgb;
+#endif
+    return albedo;
 }
 vec3 surface_specular() {
-    return has_specular_map ? specular_colour * texture(specular_map, vertex.uv).rgb : specular_colour;
+#ifdef IBL_SPECULAR_MAP
+    return specular_colour * texture(specular_map, vertex.uv).rgb;
+#else
+    return specular_colour;
+#endif
 }
 
 // The shading normal on the side the fragment is seen from (meshes are lit on both faces: CAD

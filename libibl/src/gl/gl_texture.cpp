@@ -28,29 +28,19 @@ GLenum pixel_format(int channels) {
     return formats[channels - 1];
 }
 
-}  // namespace
-
-GLName upload_texture(const Texture& texture) {
-    const Image& image = texture.image;
-    check_size(image, "texture '" + texture.path.string() + "'");
-    const int w = image.width(), h = image.height(), c = image.channels();
-    // Bottom row first: GL's first row is t = 0.
-    std::vector<float> flipped(image.pixel_count() * std::size_t(c));
-    const std::size_t row = std::size_t(w) * std::size_t(c);
-    for (int y = 0; y < h; ++y)
-        std::memcpy(flipped.data() + std::size_t(h - 1 - y) * row, image.pixel(0, y), row * sizeof(float));
-
-    constexpr GLenum internal_formats[] = {GL_R16F, GL_RG16F, GL_RGB16F, GL_RGBA16F};
+/// Uploads rows given bottom row first as a mipmapped, repeating texture of `internal_format`,
+/// filtered trilinearly and anisotropically; `as_grey`: one or two channels read as grey (and alpha).
+GLName upload_mipmapped(GLenum internal_format, int width, int height, int channels, const float* rows, bool as_grey) {
     GLName name = make_texture();
     glBindTexture(GL_TEXTURE_2D, name.id());
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_formats[c - 1]), w, h, 0, pixel_format(c), GL_FLOAT,
-                 flipped.data());
-    if (c == 1) {
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, pixel_format(channels), GL_FLOAT,
+                 rows);
+    if (as_grey && channels == 1) {
         const GLint grey[] = {GL_RED, GL_RED, GL_RED, GL_ONE};
         glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, grey);
-    } else if (c == 2) {
+    } else if (as_grey && channels == 2) {
         const GLint grey_alpha[] = {GL_RED, GL_RED, GL_RED, GL_GREEN};
         glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, grey_alpha);
     }
@@ -65,6 +55,38 @@ GLName upload_texture(const Texture& texture) {
         glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY, 8.0f);
     glBindTexture(GL_TEXTURE_2D, 0);
     return name;
+}
+
+}  // namespace
+
+GLName upload_texture(const Texture& texture) {
+    const Image& image = texture.image;
+    check_size(image, "texture '" + texture.path.string() + "'");
+    const int w = image.width(), h = image.height(), c = image.channels();
+    // Bottom row first: GL's first row is t = 0.
+    std::vector<float> flipped(image.pixel_count() * std::size_t(c));
+    const std::size_t row = std::size_t(w) * std::size_t(c);
+    for (int y = 0; y < h; ++y)
+        std::memcpy(flipped.data() + std::size_t(h - 1 - y) * row, image.pixel(0, y), row * sizeof(float));
+    constexpr GLenum internal_formats[] = {GL_R16F, GL_RG16F, GL_RGB16F, GL_RGBA16F};
+    return upload_mipmapped(internal_formats[c - 1], w, h, c, flipped.data(), true);
+}
+
+GLName upload_height_gradient(const Texture& texture) {
+    const Image& image = texture.image;
+    check_size(image, "bump map '" + texture.path.string() + "'");
+    const int w = image.width(), h = image.height();
+    // Central differences, wrapping as the map repeats; GL's row t (bottom first) is the image's
+    // row h - 1 - t, so the height grows with t where it grows up the image.
+    const auto height = [&](int x, int t) { return image.pixel((x + w) % w, h - 1 - (t + h) % h)[0]; };
+    std::vector<float> gradient(std::size_t(w) * std::size_t(h) * 2);
+    for (int t = 0; t < h; ++t)
+        for (int x = 0; x < w; ++x) {
+            float* g = gradient.data() + (std::size_t(t) * std::size_t(w) + std::size_t(x)) * 2;
+            g[0] = (height(x + 1, t) - height(x - 1, t)) * 0.5f * float(w);
+            g[1] = (height(x, t + 1) - height(x, t - 1)) * 0.5f * float(h);
+        }
+    return upload_mipmapped(GL_RG16F, w, h, 2, gradient.data(), false);
 }
 
 GLName upload_environment(const Image& latlong) {

@@ -16,6 +16,13 @@ namespace ibl::detail {
 /// larger than GL_MAX_TEXTURE_SIZE.
 GLName upload_texture(const Texture& texture);
 
+/// A bump map (TextureKind::Height) as the gradient of its height per unit of texture coordinate,
+/// (∂h/∂u, ∂h/∂v) in RG16F, by central differences one texel apart, mipmapped and repeating like
+/// upload_texture's: material.glsl reads one filtered gradient where four height taps cost four
+/// anisotropic lookups. Mipmaps average the gradient, which is the gradient of the averaged height.
+/// Throws ibl::Error as upload_texture does.
+GLName upload_height_gradient(const Texture& texture);
+
 /// A lat-long environment for the background as RGB32F (the sun may exceed the half-float
 /// range), row 0 at t = 0 so the shader's v = acos(d.y)/π addresses rows
 /// directly, wrapping in s, bilinear without mipmaps.

@@ -8,6 +8,8 @@ ibl_stage(render
     renderer.cpp
     light_groups.cpp
     light_groups.hpp
+    material_programs.cpp
+    material_programs.hpp
     glossy_environment.cpp
     glossy_environment.hpp
     shading_buffers.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "glossy_environment.hpp"
+#include "material_programs.hpp"
 #include "shading_buffers.hpp"
 #include "visibility_cache.hpp"
 #include "shadow_plan.hpp"
@@ -158,7 +160,7 @@ struct Renderer::Impl {
     // G-buffer and lighting once a pixel, then every sample: the lit pixels' radiance, the
     // background, and transparent meshes last.
     detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
-    detail::GLProgram gbuffer{"render/blinn_phong.vert", "render/gbuffer.frag"};
+    detail::MaterialPrograms gbuffer{"render/gbuffer.frag", true};
     detail::GLProgram lighting{"render/fullscreen.vert", "render/lighting.frag"};
     // With the shadow cache (visibility_cache.hpp): the pixels the last frame's shadows cannot be
     // reused for look them up and keep them; the rest read them.
@@ -166,9 +168,9 @@ struct Renderer::Impl {
     detail::GLProgram reproject_visibility{"render/fullscreen.vert", "render/reproject_visibility.frag"};
     detail::GLProgram lighting_keeping{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_KEEP_VISIBILITY\n"};
     detail::GLProgram lighting_from_kept{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_CACHED_VISIBILITY\n"};
-    detail::GLProgram lit_samples{"render/blinn_phong.vert", "render/lit_samples.frag"};
+    detail::MaterialPrograms lit_samples{"render/lit_samples.frag", false};
     detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
-    detail::GLProgram transparent_shading{"render/blinn_phong.vert", "render/transparent.frag"};
+    detail::MaterialPrograms transparent_shading{"render/transparent.frag", true};
     GLName empty_vertex_array = detail::make_vertex_array();  // the full-screen triangle has no attributes
 
     // The scene. Meshes whose material has an opacity below 1 are drawn last, blended over the
@@ -178,6 +180,8 @@ struct Renderer::Impl {
     std::vector<glm::vec3> centres;  // of each mesh's bounds, to sort the transparent ones
     std::vector<Material> materials;
     std::vector<GLName> textures;
+    // For each texture a material uses as its bump map, its height's gradient (empty for others).
+    std::vector<GLName> bump_gradients;
     std::optional<Bounds> bounds;
 
     // The lights.
@@ -210,10 +214,12 @@ struct Renderer::Impl {
 
     /// Groups and uploads the lights and draws the shadow maps of the strongest groups.
     void update_lights();
-    /// Draws the meshes `which` (indices into `meshes`) with `program` (blinn_phong.vert and a
-    /// fragment shader that includes material.glsl), their material's uniforms and textures set per
-    /// mesh.
-    void draw_meshes(const detail::GLProgram& program, const glm::mat4& world_to_clip, const std::vector<std::size_t>& which) const;
+    /// Draws the meshes `which` (indices into `meshes`), in that order, with the variant of
+    /// `programs` each material needs, their material's uniforms and textures set per mesh;
+    /// `prepare` sets the pass's own uniforms on each variant as it comes into use.
+    void draw_meshes(const detail::MaterialPrograms& programs, const glm::mat4& world_to_clip,
+                     const std::vector<std::size_t>& which,
+                     const std::function<void(const detail::GLProgram&)>& prepare = {}) const;
     /// Binds what blinn_phong_lights.glsl reads: light groups, shadow views and maps (the depth
     /// sampler on its unit stays bound until render() ends).
     void bind_lights(const detail::GLProgram& program) const;
@@ -226,7 +232,7 @@ struct Renderer::Impl {
     void draw_lighting(const detail::GLProgram& program, const Camera& camera, const glm::mat4& world_to_clip) const;
     /// The lighting pass, with the shadow cache where it is kept; sets report.shadow_lookup_pixels.
     void light_pixels(const Camera& camera, const glm::mat4& world_to_clip);
-    void draw_background(const Camera& camera, const glm::mat4& world_to_clip) const;
+    void draw_background(const glm::mat4& world_to_clip) const;
 };
 
 void Renderer::Impl::update_lights() {
@@ -327,38 +333,44 @@ void Renderer::Impl::update_lights() {
     ++report.shadow_map_updates;
 }
 
-void Renderer::Impl::draw_meshes(const detail::GLProgram& p, const glm::mat4& world_to_clip,
-                                 const std::vector<std::size_t>& which) const {
-    glUseProgram(p.id());
-    glUniformMatrix4fv(p.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
-    glUniform1i(p.uniform("diffuse_map"), unit_diffuse);
-    glUniform1i(p.uniform("specular_map"), unit_specular);
-    glUniform1i(p.uniform("bump_map"), unit_bump);
-    glUniform1i(p.uniform("normal_map"), unit_normal);
-    const GLint u_uv = p.uniform("uv_transform"), u_diffuse = p.uniform("diffuse_colour"),
-                u_specular = p.uniform("specular_colour"), u_shininess = p.uniform("shininess"),
-                u_emission = p.uniform("emission"), u_bump_scale = p.uniform("bump_scale"),
-                u_has_diffuse = p.uniform("has_diffuse_map"), u_has_specular = p.uniform("has_specular_map"),
-                u_has_bump = p.uniform("has_bump_map"), u_has_normal = p.uniform("has_normal_map"),
-                u_opacity = p.uniform("opacity"), u_mesh_id = p.uniform("mesh_id");
-    const auto texture = [&](GLint unit, GLint flag, int index) {
-        const bool present = index >= 0 && std::size_t(index) < textures.size();
-        glUniform1i(flag, present ? 1 : 0);
-        bind_texture(unit, GL_TEXTURE_2D, present ? textures[std::size_t(index)].id() : 0);
+void Renderer::Impl::draw_meshes(const detail::MaterialPrograms& programs, const glm::mat4& world_to_clip,
+                                 const std::vector<std::size_t>& which,
+                                 const std::function<void(const detail::GLProgram&)>& prepare) const {
+    const detail::GLProgram* p = nullptr;
+    GLint u_uv = -1, u_diffuse = -1, u_specular = -1, u_shininess = -1, u_emission = -1, u_bump_scale = -1, u_opacity = -1,
+          u_mesh_id = -1;
+    const auto use = [&](const detail::GLProgram& program) {
+        p = &program;
+        glUseProgram(p->id());
+        if (prepare) prepare(*p);
+        glUniformMatrix4fv(p->uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
+        glUniform1i(p->uniform("diffuse_map"), unit_diffuse);
+        glUniform1i(p->uniform("specular_map"), unit_specular);
+        glUniform1i(p->uniform("bump_map"), unit_bump);
+        glUniform1i(p->uniform("normal_map"), unit_normal);
+        u_uv = p->uniform("uv_transform"), u_diffuse = p->uniform("diffuse_colour"), u_specular = p->uniform("specular_colour"),
+        u_shininess = p->uniform("shininess"), u_emission = p->uniform("emission"), u_bump_scale = p->uniform("bump_scale"),
+        u_opacity = p->uniform("opacity"), u_mesh_id = p->uniform("mesh_id");
+    };
+    const auto texture = [&](GLint unit, int index, const std::vector<GLName>& from) {
+        const bool present = index >= 0 && std::size_t(index) < from.size();
+        bind_texture(unit, GL_TEXTURE_2D, present ? from[std::size_t(index)].id() : 0);
     };
     for (std::size_t i : which) {
         const detail::GLMesh& mesh = meshes[i];
         const Material& m = materials[std::size_t(mesh.material)];
+        const detail::GLProgram& program = programs.program(programs.variant(m, textures.size()));
+        if (&program != p) use(program);
         glUniformMatrix3fv(u_uv, 1, GL_FALSE, glm::value_ptr(m.uv_transform));
         glUniform3fv(u_diffuse, 1, glm::value_ptr(m.diffuse));
         glUniform3fv(u_specular, 1, glm::value_ptr(m.specular));
         glUniform1f(u_shininess, m.shininess);
         glUniform3fv(u_emission, 1, glm::value_ptr(m.emission));
         glUniform1f(u_bump_scale, m.bump_scale);
-        texture(unit_diffuse, u_has_diffuse, m.diffuse_texture);
-        texture(unit_specular, u_has_specular, m.specular_texture);
-        texture(unit_bump, u_has_bump, m.bump_texture);
-        texture(unit_normal, u_has_normal, m.normal_texture);
+        texture(unit_diffuse, m.diffuse_texture, textures);
+        texture(unit_specular, m.specular_texture, textures);
+        texture(unit_bump, m.bump_texture, bump_gradients);
+        texture(unit_normal, m.normal_texture, textures);
         glUniform1f(u_opacity, m.opacity);
         glUniform1i(u_mesh_id, int(i) + 1);
         mesh.draw();
@@ -396,17 +408,16 @@ void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& wor
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         return glm::dot(centres[a] - eye, forward) > glm::dot(centres[b] - eye, forward);
     });
-    const detail::GLProgram& p = transparent_shading;
-    glUseProgram(p.id());
-    glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
-    set_ambient(p);
-    bind_lights(p);
     glEnable(GL_BLEND);
     // Alpha composites "over" too: glass in front of nothing covers its opacity's share.
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_FALSE);
-    draw_meshes(p, world_to_clip, order);
+    draw_meshes(transparent_shading, world_to_clip, order, [&](const detail::GLProgram& p) {
+        glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
+        set_ambient(p);
+        bind_lights(p);
+    });
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
 }
@@ -507,7 +518,7 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     cache.end_frame(world_to_clip);
 }
 
-void Renderer::Impl::draw_background(const Camera& camera, const glm::mat4& world_to_clip) const {
+void Renderer::Impl::draw_background(const glm::mat4& world_to_clip) const {
     const detail::GLProgram& p = background;
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
@@ -556,10 +567,15 @@ void Renderer::set_scene(const Scene& scene) {
     std::vector<GLName> textures;
     textures.reserve(scene.textures.size());
     for (const Texture& t : scene.textures) textures.push_back(detail::upload_texture(t));
+    std::vector<GLName> bump_gradients(scene.textures.size());
+    for (const Material& m : scene.materials)
+        if (m.bump_texture >= 0 && std::size_t(m.bump_texture) < scene.textures.size() && !bump_gradients[std::size_t(m.bump_texture)])
+            bump_gradients[std::size_t(m.bump_texture)] = detail::upload_height_gradient(scene.textures[std::size_t(m.bump_texture)]);
     std::vector<detail::GLMesh> meshes;
     meshes.reserve(scene.meshes.size());
     for (const Mesh& mesh : scene.meshes) meshes.push_back(detail::upload_mesh(mesh, scene.materials[std::size_t(mesh.material)]));
     impl_->textures = std::move(textures);
+    impl_->bump_gradients = std::move(bump_gradients);
     impl_->meshes = std::move(meshes);
     impl_->opaque.clear();
     impl_->transparent.clear();
@@ -671,16 +687,15 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     glEnable(GL_MULTISAMPLE);
     // Alpha 0 where nothing is drawn: resolved, alpha is the coverage a host composites by.
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    const detail::GLProgram& p = r.lit_samples;
-    glUseProgram(p.id());
-    r.set_ambient(p);
-    bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
-    bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
-    bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
-    bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
-    bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
-    r.draw_meshes(p, world_to_clip, r.opaque);
-    if (o.background) r.draw_background(camera, world_to_clip);
+    r.draw_meshes(r.lit_samples, world_to_clip, r.opaque, [&](const detail::GLProgram& p) {
+        r.set_ambient(p);
+        bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
+        bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
+        bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
+        bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
+        bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
+    });
+    if (o.background) r.draw_background(world_to_clip);
     r.draw_transparent(camera, world_to_clip);
     glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling
     r.target->resolve();
