@@ -38,6 +38,9 @@ struct ShadowView {
 layout(std140, binding = 1) uniform ShadowViews { ShadowView shadow_views[256]; };
 
 uniform int light_count;
+// Groups 0 to shadowed_count - 1 have shadow maps, the others none: two loops, so that the
+// unshadowed groups do not run the shadow lookup masked off (a CPU driver would).
+uniform int shadowed_count;
 uniform sampler2DArrayShadow shadow_maps;
 uniform sampler2DArray shadow_depths;  // the same maps read as depths, for the blocker search
 
@@ -137,7 +140,7 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     return lit / float(max(taps, 1));
 }
 
-// The visibility of every group at the pixel, 8 bits a group, for at most 32 groups: words[0]
+// The visibility of every shadowed group at the pixel, 8 bits a group, for at most 32 groups: words[0]
 // holds groups 0 to 15, words[1] 16 to 31, four to a component, lowest byte first. The lighting
 // pass keeps them (IBL_KEEP_VISIBILITY) so that a later frame from another camera takes them
 // back where it sees the same surface point (IBL_CACHED_VISIBILITY): shadows depend on the
@@ -151,7 +154,7 @@ float group_visibility(Light light, int i, vec3 p, vec3 ng, vec3 l) {
     uint word = visibility_words[i >> 4][(i >> 2) & 3];
     return float((word >> (8u * uint(i & 3))) & 255u) / 255.0;
 #else
-    float lit = light.shadow.x >= 0 ? visibility(light, i, p, ng, l) : 1.0;
+    float lit = visibility(light, i, p, ng, l);
 #ifdef IBL_KEEP_VISIBILITY
     visibility_words[i >> 4][(i >> 2) & 3] |= uint(lit * 255.0 + 0.5) << (8u * uint(i & 3));
 #endif
@@ -159,46 +162,52 @@ float group_visibility(Light light, int i, vec3 p, vec3 ng, vec3 l) {
 #endif
 }
 
-// The light groups' contribution at surface point p with shading normal n, geometric normal ng
-// (on the side of n), view direction v and Blinn-Phong exponent s, as two sums the caller
-// multiplies by the material: diffuse irradiance Σ E cos θ (times albedo / π) and specular
-// Σ E f(h) cos θ with the normalised lobe f (times the specular colour ks; left at zero unless
-// `highlights`), and the diffuse irradiance the groups would give without shadows (what share of
-// the sky p sees).
+// Group i's contribution at surface point p with shading normal n, geometric normal ng (on the
+// side of n), view direction v and Blinn-Phong exponent s, added to the sums blinn_phong_lights
+// returns; `shadowed`, a constant where it is called, says whether the group has a shadow map.
+void add_group(int i, bool shadowed, vec3 p, vec3 n, vec3 ng, vec3 v, float s, bool highlights, inout vec3 diffuse,
+               inout vec3 specular, inout vec3 open_diffuse) {
+    Light light = lights[i];
+    vec3 l = light.position.xyz;
+    float falloff = 1.0;
+    if (light.position.w != 0.0) {
+        vec3 to_light = light.position.xyz - p;
+        float d2 = dot(to_light, to_light);
+        l = to_light * inversesqrt(d2);
+        falloff = 1.0 / d2;
+    }
+    // A cluster's diffuse term is n·l times its intensity while the whole cone (radius α) is
+    // above the horizon; from there down to the cone's last member leaving it, the smallest
+    // C¹ curve that joins the cosine to zero, (n·l + sin α)² / (4 sin α).
+    float n_dot_l = dot(n, l);
+    float sin_alpha = light.shape.x;
+    if (n_dot_l <= -sin_alpha || (sin_alpha == 0.0 && n_dot_l <= 0.0)) return;
+    float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
+    open_diffuse += light.diffuse.rgb * (falloff * cosine);
+    float lit = shadowed ? group_visibility(light, i, p, ng, l) : 1.0;
+    if (lit <= 0.0) return;
+    diffuse += light.diffuse.rgb * (falloff * cosine * lit);
+    if (!highlights || n_dot_l <= 0.0) return;
+    // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
+    // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not
+    // brighter. The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp;
+    // a test holds the two equal). A cluster spreads its light over angles of variance σ²
+    // about l, which moves the half vector by half as much: the lobe, a Gaussian of variance
+    // 1/s in the half vector's angle, widens to variance 1/s + σ²/8 per axis.
+    float widened = s / (1.0 + s * light.shape.z);
+    vec3 h = normalize(l + v);
+    float lobe = (widened + 8.0) / (8.0 * pi) * pow(max(dot(n, h), 0.0), widened);
+    specular += light.specular.rgb * (lobe * falloff * n_dot_l * lit);
+}
+
+// The light groups' contribution at p, as two sums the caller multiplies by the material:
+// diffuse irradiance Σ E cos θ (times albedo / π) and specular Σ E f(h) cos θ with the
+// normalised lobe f (times the specular colour ks; left at zero unless `highlights`), and the
+// diffuse irradiance the groups would give without shadows (what share of the sky p sees).
 void blinn_phong_lights(vec3 p, vec3 n, vec3 ng, vec3 v, float s, bool highlights, out vec3 diffuse,
                         out vec3 specular, out vec3 open_diffuse) {
     diffuse = specular = open_diffuse = vec3(0.0);
-    for (int i = 0; i < light_count; ++i) {
-        Light light = lights[i];
-        vec3 l = light.position.xyz;
-        float falloff = 1.0;
-        if (light.position.w != 0.0) {
-            vec3 to_light = light.position.xyz - p;
-            float d2 = dot(to_light, to_light);
-            l = to_light * inversesqrt(d2);
-            falloff = 1.0 / d2;
-        }
-        // A cluster's diffuse term is n·l times its intensity while the whole cone (radius α) is
-        // above the horizon; from there down to the cone's last member leaving it, the smallest
-        // C¹ curve that joins the cosine to zero, (n·l + sin α)² / (4 sin α).
-        float n_dot_l = dot(n, l);
-        float sin_alpha = light.shape.x;
-        if (n_dot_l <= -sin_alpha || (sin_alpha == 0.0 && n_dot_l <= 0.0)) continue;
-        float cosine = n_dot_l >= sin_alpha ? n_dot_l : (n_dot_l + sin_alpha) * (n_dot_l + sin_alpha) / (4.0 * sin_alpha);
-        open_diffuse += light.diffuse.rgb * (falloff * cosine);
-        float lit = group_visibility(light, i, p, ng, l);
-        if (lit <= 0.0) continue;
-        diffuse += light.diffuse.rgb * (falloff * cosine * lit);
-        if (!highlights || n_dot_l <= 0.0) continue;
-        // Energy-normalised Blinn-Phong lobe, (s + 8) / (8π) (Akenine-Möller, Haines & Hoffman,
-        // "Real-Time Rendering", 3rd ed., eq. 7.49), so a shinier highlight is smaller, not
-        // brighter. The compositor's highlights use the same lobe (src/composite/blinn_phong.hpp;
-        // a test holds the two equal). A cluster spreads its light over angles of variance σ²
-        // about l, which moves the half vector by half as much: the lobe, a Gaussian of variance
-        // 1/s in the half vector's angle, widens to variance 1/s + σ²/8 per axis.
-        float widened = s / (1.0 + s * light.shape.z);
-        vec3 h = normalize(l + v);
-        float lobe = (widened + 8.0) / (8.0 * pi) * pow(max(dot(n, h), 0.0), widened);
-        specular += light.specular.rgb * (lobe * falloff * n_dot_l * lit);
-    }
+    for (int i = 0; i < shadowed_count; ++i) add_group(i, true, p, n, ng, v, s, highlights, diffuse, specular, open_diffuse);
+    for (int i = shadowed_count; i < light_count; ++i)
+        add_group(i, false, p, n, ng, v, s, highlights, diffuse, specular, open_diffuse);
 }

@@ -1,9 +1,9 @@
-// Glossy reflections (RenderOptions::reflections) for the lighting pass (lighting.frag): the
+// Glossy reflections (RenderOptions::reflections: the lighting pass's variant IBL_REFLECTIONS,
+// src/render/renderer.cpp) for the lighting pass (lighting.frag): the
 // highlight is the probe seen along the reflected ray, prefiltered by the lobe
 // (src/render/glossy_environment.hpp), instead of the lights' highlights, which sample the same
 // probe: one or the other, never both. Include render/latlong.glsl before it.
 
-uniform bool reflections;
 uniform mat3 world_to_probe;  // Probe::from_world()
 uniform sampler2D glossy_environment;
 

@@ -6,7 +6,8 @@
 // share of the groups' light that is not shadowed (it darkens reflections of the probe where the
 // scene hides it). Pixels the scene does not cover (depth 1) get none.
 //
-// Variants (src/render/visibility_cache.hpp): IBL_KEEP_VISIBILITY also writes each group's
+// Variants: IBL_REFLECTIONS takes the highlight from the prefiltered probe (glossy.glsl); with the
+// shadow cache (src/render/visibility_cache.hpp), IBL_KEEP_VISIBILITY also writes each group's
 // visibility and the point it was computed at, for the next frame; IBL_CACHED_VISIBILITY reads
 // them, kept from the last frame at this pixel, instead of the shadow maps.
 
@@ -62,12 +63,19 @@ void main() {
     visibility_words[1] = texelFetch(kept_high, pixel, 0);
 #endif
     // With reflections the highlight comes from the probe instead of the groups.
-    blinn_phong_lights(p, n, ng, v, ns.w, !reflections, diffuse, specular, open_diffuse);
+#ifdef IBL_REFLECTIONS
+    const bool highlights = false;
+#else
+    const bool highlights = true;
+#endif
+    blinn_phong_lights(p, n, ng, v, ns.w, highlights, diffuse, specular, open_diffuse);
     const vec3 y = vec3(0.2126, 0.7152, 0.0722);
     float open = dot(open_diffuse, y);
     diffuse_light = vec4(diffuse, open > 0.0 ? dot(diffuse, y) / open : 1.0);
     specular_light = vec4(specular, 1.0);
-    if (reflections) specular = probe_highlight(n, v, ns.w, diffuse_light.a);
+#ifdef IBL_REFLECTIONS
+    specular = probe_highlight(n, v, ns.w, diffuse_light.a);
+#endif
     vec3 albedo = texelFetch(albedo_colour, pixel, 0).rgb, ks = texelFetch(specular_colour, pixel, 0).rgb;
     vec4 emission_id = texelFetch(emitted, pixel, 0);
     radiance = vec4(emission_id.rgb + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, 1.0);

@@ -8,8 +8,8 @@ ibl_stage(render
     renderer.cpp
     light_groups.cpp
     light_groups.hpp
-    material_programs.cpp
-    material_programs.hpp
+    shader_variants.cpp
+    shader_variants.hpp
     glossy_environment.cpp
     glossy_environment.hpp
     shading_buffers.cpp

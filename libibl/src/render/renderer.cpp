@@ -23,7 +23,7 @@
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "glossy_environment.hpp"
-#include "material_programs.hpp"
+#include "shader_variants.hpp"
 #include "shading_buffers.hpp"
 #include "visibility_cache.hpp"
 #include "shadow_plan.hpp"
@@ -152,6 +152,18 @@ GLName make_depth_sampler() {
     return sampler;
 }
 
+// The scene passes' variants by the maps a material has (material.glsl), bit k for flag k.
+const std::vector<std::string> material_flags = {"IBL_DIFFUSE_MAP", "IBL_SPECULAR_MAP", "IBL_BUMP_MAP", "IBL_NORMAL_MAP"};
+
+unsigned material_variant(const Material& m, std::size_t texture_count) {
+    const auto present = [&](int index) { return index >= 0 && std::size_t(index) < texture_count; };
+    return (present(m.diffuse_texture) ? 1u : 0u) | (present(m.specular_texture) ? 2u : 0u) |
+           (present(m.bump_texture) ? 4u : 0u) | (present(m.normal_texture) ? 8u : 0u);
+}
+
+// The lighting pass's variants (lighting.frag).
+constexpr unsigned lighting_keeping = 1, lighting_from_kept = 2, lighting_reflections = 4;
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -160,17 +172,17 @@ struct Renderer::Impl {
     // G-buffer and lighting once a pixel, then every sample: the lit pixels' radiance, the
     // background, and transparent meshes last.
     detail::GLProgram depth{"render/shadow_depth.vert", "render/shadow_depth.frag"};
-    detail::MaterialPrograms gbuffer{"render/gbuffer.frag", true};
-    detail::GLProgram lighting{"render/fullscreen.vert", "render/lighting.frag"};
+    detail::ShaderVariants gbuffer{"render/blinn_phong.vert", "render/gbuffer.frag", material_flags};
+    // Bits: lighting_keeping, lighting_from_kept (the shadow cache) and lighting_reflections.
+    detail::ShaderVariants lighting{"render/fullscreen.vert", "render/lighting.frag",
+                                    {"IBL_KEEP_VISIBILITY", "IBL_CACHED_VISIBILITY", "IBL_REFLECTIONS"}};
     // With the shadow cache (visibility_cache.hpp): the pixels the last frame's shadows cannot be
     // reused for look them up and keep them; the rest read them.
     detail::GLProgram uncovered_pixels{"render/fullscreen.vert", "render/uncovered_pixels.frag"};
     detail::GLProgram reproject_visibility{"render/fullscreen.vert", "render/reproject_visibility.frag"};
-    detail::GLProgram lighting_keeping{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_KEEP_VISIBILITY\n"};
-    detail::GLProgram lighting_from_kept{"render/fullscreen.vert", "render/lighting.frag", "#define IBL_CACHED_VISIBILITY\n"};
-    detail::MaterialPrograms lit_samples{"render/lit_samples.frag", false};
+    detail::ShaderVariants lit_samples{"render/blinn_phong.vert", "render/lit_samples.frag"};
     detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
-    detail::MaterialPrograms transparent_shading{"render/transparent.frag", true};
+    detail::ShaderVariants transparent_shading{"render/blinn_phong.vert", "render/transparent.frag", material_flags};
     GLName empty_vertex_array = detail::make_vertex_array();  // the full-screen triangle has no attributes
 
     // The scene. Meshes whose material has an opacity below 1 are drawn last, blended over the
@@ -186,7 +198,8 @@ struct Renderer::Impl {
 
     // The lights.
     LightRig rig;
-    int light_count = 0;  // light groups in light_buffer
+    int light_count = 0;     // light groups in light_buffer
+    int shadowed_count = 0;  // of them, those with shadow maps, which come first
     GLName light_buffer = detail::make_buffer();
     GLName shadow_view_buffer = detail::make_buffer();
 
@@ -217,7 +230,7 @@ struct Renderer::Impl {
     /// Draws the meshes `which` (indices into `meshes`), in that order, with the variant of
     /// `programs` each material needs, their material's uniforms and textures set per mesh;
     /// `prepare` sets the pass's own uniforms on each variant as it comes into use.
-    void draw_meshes(const detail::MaterialPrograms& programs, const glm::mat4& world_to_clip,
+    void draw_meshes(const detail::ShaderVariants& programs, const glm::mat4& world_to_clip,
                      const std::vector<std::size_t>& which,
                      const std::function<void(const detail::GLProgram&)>& prepare = {}) const;
     /// Binds what blinn_phong_lights.glsl reads: light groups, shadow views and maps (the depth
@@ -225,10 +238,18 @@ struct Renderer::Impl {
     void bind_lights(const detail::GLProgram& program) const;
     /// Sets what ambient.glsl reads: the rig's residual ambient.
     void set_ambient(const detail::GLProgram& program) const;
-    /// Sets what glossy.glsl reads: whether reflections replace the lights' highlights, and the
-    /// prefiltered probe.
+    /// Sets what glossy.glsl reads with reflections on: the prefiltered probe.
     void bind_glossy(const detail::GLProgram& program) const;
+    /// The opaque meshes' depth alone, then `shade` with the depth test GL_EQUAL: a fragment is
+    /// shaded only where its surface is the one seen, and a CPU driver skips the hidden ones only
+    /// where the depth is already there.
+    void draw_depth_then(const glm::mat4& world_to_clip, const std::function<void()>& shade) const;
     void draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const;
+    /// The lighting pass's variant for `cache` (0, lighting_keeping or lighting_from_kept) and the
+    /// options' reflections.
+    const detail::GLProgram& lighting_program(unsigned cache) const {
+        return lighting.program(cache | (options.reflections ? lighting_reflections : 0u));
+    }
     void draw_lighting(const detail::GLProgram& program, const Camera& camera, const glm::mat4& world_to_clip) const;
     /// The lighting pass, with the shadow cache where it is kept; sets report.shadow_lookup_pixels.
     void light_pixels(const Camera& camera, const glm::mat4& world_to_clip);
@@ -265,11 +286,17 @@ void Renderer::Impl::update_lights() {
     if (groups.size() > std::size_t(max_light_groups))  // group_lights keeps to group_limit; the shader's array is this big
         throw Error("Renderer: " + std::to_string(groups.size()) + " light groups, more than the " +
                     std::to_string(max_light_groups) + " the shader holds");
-    std::vector<GpuLight> gpu_lights(max_light_groups);
-    for (std::size_t i = 0; i < groups.size(); ++i) {
-        gpu_lights[i] = gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]);
-    }
+    // Shadowed groups first: the shader loops over them, then over the others
+    // (blinn_phong_lights.glsl's shadowed_count).
+    std::vector<GpuLight> gpu_lights;
+    gpu_lights.reserve(max_light_groups);
+    for (int shadowed : {1, 0})
+        for (std::size_t i = 0; i < groups.size(); ++i)
+            if ((plan.first_layer[i] >= 0) == bool(shadowed))
+                gpu_lights.push_back(gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]));
     light_count = int(groups.size());
+    shadowed_count = int(std::count_if(plan.first_layer.begin(), plan.first_layer.end(), [](int layer) { return layer >= 0; }));
+    gpu_lights.resize(max_light_groups);
     glBindBuffer(GL_UNIFORM_BUFFER, light_buffer.id());
     glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(gpu_lights.size() * sizeof(GpuLight)), gpu_lights.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_UNIFORM_BUFFER, 0);
@@ -333,7 +360,7 @@ void Renderer::Impl::update_lights() {
     ++report.shadow_map_updates;
 }
 
-void Renderer::Impl::draw_meshes(const detail::MaterialPrograms& programs, const glm::mat4& world_to_clip,
+void Renderer::Impl::draw_meshes(const detail::ShaderVariants& programs, const glm::mat4& world_to_clip,
                                  const std::vector<std::size_t>& which,
                                  const std::function<void(const detail::GLProgram&)>& prepare) const {
     const detail::GLProgram* p = nullptr;
@@ -359,7 +386,7 @@ void Renderer::Impl::draw_meshes(const detail::MaterialPrograms& programs, const
     for (std::size_t i : which) {
         const detail::GLMesh& mesh = meshes[i];
         const Material& m = materials[std::size_t(mesh.material)];
-        const detail::GLProgram& program = programs.program(programs.variant(m, textures.size()));
+        const detail::GLProgram& program = programs.program(material_variant(m, textures.size()));
         if (&program != p) use(program);
         glUniformMatrix3fv(u_uv, 1, GL_FALSE, glm::value_ptr(m.uv_transform));
         glUniform3fv(u_diffuse, 1, glm::value_ptr(m.diffuse));
@@ -379,6 +406,7 @@ void Renderer::Impl::draw_meshes(const detail::MaterialPrograms& programs, const
 
 void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
     glUniform1i(p.uniform("light_count"), light_count);
+    glUniform1i(p.uniform("shadowed_count"), shadowed_count);
     glBindBufferBase(GL_UNIFORM_BUFFER, binding_lights, light_buffer.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, binding_shadow_views, shadow_view_buffer.id());
     bind_sampler(p, "shadow_maps", unit_shadows, shadow_maps.id(), GL_TEXTURE_2D_ARRAY);
@@ -387,7 +415,7 @@ void Renderer::Impl::bind_lights(const detail::GLProgram& p) const {
 }
 
 void Renderer::Impl::bind_glossy(const detail::GLProgram& p) const {
-    glUniform1i(p.uniform("reflections"), options.reflections ? 1 : 0);
+    if (!options.reflections) return;
     glUniformMatrix3fv(p.uniform("world_to_probe"), 1, GL_FALSE, glm::value_ptr(world_to_probe));
     bind_sampler(p, "glossy_environment", unit_glossy, glossy.id());
 }
@@ -396,6 +424,19 @@ void Renderer::Impl::set_ambient(const detail::GLProgram& p) const {
     std::array<glm::vec3, 9> sh;
     for (int k = 0; k < 9; ++k) sh[k] = glm::vec3(rig.ambient.coefficients[k]);
     glUniform3fv(p.uniform("ambient_sh"), 9, glm::value_ptr(sh[0]));
+}
+
+void Renderer::Impl::draw_depth_then(const glm::mat4& world_to_clip, const std::function<void()>& shade) const {
+    glUseProgram(depth.id());
+    glUniformMatrix4fv(depth.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (std::size_t i : opaque) meshes[i].draw();
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthFunc(GL_EQUAL);
+    glDepthMask(GL_FALSE);
+    shade();
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
 }
 
 void Renderer::Impl::draw_transparent(const Camera& camera, const glm::mat4& world_to_clip) const {
@@ -447,8 +488,8 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     // The first frame of new lights keeps nothing: keeping costs a little, and a render job
     // draws one frame only. A second frame means an orbiting camera (a viewer, a host's window).
     const bool first = frames_with_these_lights++ == 0;
-    if (first || !visibility || light_count > detail::VisibilityCache::max_groups) {
-        draw_lighting(lighting, camera, world_to_clip);
+    if (first || !visibility || shadowed_count > detail::VisibilityCache::max_groups) {
+        draw_lighting(lighting_program(0), camera, world_to_clip);
         report.shadow_lookup_pixels = options.width * options.height;
         return;
     }
@@ -500,12 +541,12 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     glStencilFunc(GL_EQUAL, 0, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     glBeginQuery(GL_SAMPLES_PASSED, samples_query.id());
-    draw_lighting(lighting_keeping, camera, world_to_clip);
+    draw_lighting(lighting_program(lighting_keeping), camera, world_to_clip);
     glEndQuery(GL_SAMPLES_PASSED);
     if (cache.has_previous()) {
         cache.bind_reading();
         glStencilFunc(GL_EQUAL, 1, 0xFF);
-        const detail::GLProgram& p = lighting_from_kept;
+        const detail::GLProgram& p = lighting_program(lighting_from_kept);
         glUseProgram(p.id());
         bind_sampler(p, "kept_low", unit_kept_low, cache.current_low());
         bind_sampler(p, "kept_high", unit_kept_high, cache.current_high());
@@ -664,21 +705,11 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     const glm::mat4 world_to_clip(camera.projection_matrix(double(o.width) / double(o.height), near_plane, far_plane) *
                                   camera.view_matrix());
 
-    // Once a pixel: the surface through its centre (depth first, so the G-buffer's material and
-    // normal maps are read only where a surface is seen), then the light groups on it. The light
-    // loop is the cost of a frame; here it runs once a pixel whatever the MSAA samples.
+    // Once a pixel: the surface through its centre, then the light groups on it. The light loop
+    // is the cost of a frame; here it runs once a pixel whatever the MSAA samples.
     r.buffers->bind_gbuffer();
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glUseProgram(r.depth.id());
-    glUniformMatrix4fv(r.depth.uniform("world_to_clip"), 1, GL_FALSE, glm::value_ptr(world_to_clip));
-    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    for (std::size_t i : r.opaque) r.meshes[i].draw();
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glDepthFunc(GL_EQUAL);
-    glDepthMask(GL_FALSE);
-    r.draw_meshes(r.gbuffer, world_to_clip, r.opaque);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
+    r.draw_depth_then(world_to_clip, [&] { r.draw_meshes(r.gbuffer, world_to_clip, r.opaque); });
     r.light_pixels(camera, world_to_clip);
 
     // Every sample: the radiance of the pixel that saw its surface, or for a surface no pixel
@@ -687,13 +718,15 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     glEnable(GL_MULTISAMPLE);
     // Alpha 0 where nothing is drawn: resolved, alpha is the coverage a host composites by.
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    r.draw_meshes(r.lit_samples, world_to_clip, r.opaque, [&](const detail::GLProgram& p) {
-        r.set_ambient(p);
-        bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
-        bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
-        bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
-        bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
-        bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
+    r.draw_depth_then(world_to_clip, [&] {
+        r.draw_meshes(r.lit_samples, world_to_clip, r.opaque, [&](const detail::GLProgram& p) {
+            r.set_ambient(p);
+            bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
+            bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
+            bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
+            bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
+            bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
+        });
     });
     if (o.background) r.draw_background(world_to_clip);
     r.draw_transparent(camera, world_to_clip);
