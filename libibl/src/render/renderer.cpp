@@ -519,9 +519,12 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
         const double pixel = camera.orthographic_height > 0.0 ? camera.orthographic_height
                                                               : 2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0);
         glUniform1f(p.uniform("pixel_angle"), float(pixel / double(options.height)));
-        // Shadows from a point within three quarters of a pixel: an edge moves by less than the
-        // filters' own reach.
-        glUniform1f(p.uniform("reach"), 0.75f);
+        // Shadows from a point within a pixel and a half: an edge moves by less than the sun's
+        // 3x3 filter spans on the screen at the demo's scale. With 0.75, points drifted out of
+        // reach one by one, and the few scattered pixels left to look up (12 % of a 5° orbit's
+        // frame) made most of llvmpipe's pixel blocks run the whole lookup: frames cost twice
+        // as much, for a picture 0.45 % instead of 0.59 % (mean) from a fresh frame's.
+        glUniform1f(p.uniform("reach"), 1.5f);
         bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
         bind_sampler(p, "emitted", unit_emission, buffers->emission());
         bind_sampler(p, "geometric_normal", unit_geometric_normal, buffers->geometric_normal());
