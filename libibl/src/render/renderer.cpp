@@ -290,12 +290,13 @@ void Renderer::Impl::update_lights() {
     // (blinn_phong_lights.glsl's shadowed_count).
     std::vector<GpuLight> gpu_lights;
     gpu_lights.reserve(max_light_groups);
-    for (int shadowed : {1, 0})
+    for (bool shadowed : {true, false}) {
         for (std::size_t i = 0; i < groups.size(); ++i)
-            if ((plan.first_layer[i] >= 0) == bool(shadowed))
+            if ((plan.first_layer[i] >= 0) == shadowed)
                 gpu_lights.push_back(gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]));
+        if (shadowed) shadowed_count = int(gpu_lights.size());
+    }
     light_count = int(groups.size());
-    shadowed_count = int(std::count_if(plan.first_layer.begin(), plan.first_layer.end(), [](int layer) { return layer >= 0; }));
     gpu_lights.resize(max_light_groups);
     glBindBuffer(GL_UNIFORM_BUFFER, light_buffer.id());
     glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(gpu_lights.size() * sizeof(GpuLight)), gpu_lights.data(), GL_STATIC_DRAW);
