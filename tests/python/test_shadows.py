@@ -186,9 +186,7 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     orbiting = ibl.Renderer(options)
     orbiting.set_scene(scene)
     orbiting.set_lights(rig)
-    orbiting.render(camera(0))  # a first frame keeps nothing (a render job draws one)
-    assert orbiting.report.shadow_lookup_pixels == SIZE * SIZE
-    first = np.asarray(orbiting.render(camera(0)))  # the second keeps its shadows
+    first = np.asarray(orbiting.render(camera(0)))  # looks every shadow up and keeps them
     # Pixels the scene covers (some of the edge pixels by samples only, not at their centres).
     covered = int((first.max(axis=-1) > 0).sum())
     assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered
@@ -204,9 +202,8 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     difference = np.abs(moved - fresh).mean(axis=-1)
     assert difference.mean() < 0.01 * fresh.mean()
     assert np.percentile(difference, 99) < 0.1 * fresh.mean()
-    # New lights: every shadow is looked up again, and kept from the next frame on.
+    # New lights: every shadow is looked up again.
     orbiting.set_lights(rig)
-    orbiting.render(camera(6))
     orbiting.render(camera(6))
     covered = int((fresh.max(axis=-1) > 0).sum())
     assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered

@@ -46,11 +46,12 @@ struct RenderReport {
     /// How often the shadow maps have been drawn since the renderer was made. They depend on the
     /// scene, the lights and the shadow options only: a render from a new camera draws none.
     int shadow_map_updates = 0;
-    /// Pixels of the last frame whose shadows were looked up in the shadow maps. From the third
-    /// frame with the same scene and lights on (the second keeps them), most pixels take their
-    /// shadows from the frame before instead, with at most 32 light groups and up to 1920x1080
-    /// (docs/renderer.md); only the newly seen ones and those the old frame saw too far off look
-    /// them up. Without the cache (a first frame, more groups, a larger frame): every pixel.
+    /// Pixels of the last frame whose shadows were looked up in the shadow maps. From the second
+    /// frame with the same scene and lights on, most pixels take their shadows from the frame
+    /// before instead, with at most 32 light groups and up to 1920x1080 (docs/renderer.md); only
+    /// the newly seen ones and those the old frame saw too far off look them up. In a first
+    /// frame: the pixels the scene covers; without the cache (more groups, a larger frame): every
+    /// pixel.
     int shadow_lookup_pixels = 0;
 };
 
