@@ -186,10 +186,12 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     orbiting = ibl.Renderer(options)
     orbiting.set_scene(scene)
     orbiting.set_lights(rig)
-    first = np.asarray(orbiting.render(camera(0)))  # looks every shadow up and keeps them
+    # A first frame looks the shadows up at one pixel in four (and at the pixels none of those
+    # four sees the same surface as), and keeps them.
+    first = np.asarray(orbiting.render(camera(0)))
     # Pixels the scene covers (some of the edge pixels by samples only, not at their centres).
     covered = int((first.max(axis=-1) > 0).sum())
-    assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered
+    assert 0.24 * covered < orbiting.report.shadow_lookup_pixels < 0.4 * covered
     for degrees in (2, 4, 6):
         moved = np.asarray(orbiting.render(camera(degrees)))
         assert orbiting.report.shadow_lookup_pixels < 0.4 * covered, degrees
@@ -202,8 +204,8 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     difference = np.abs(moved - fresh).mean(axis=-1)
     assert difference.mean() < 0.01 * fresh.mean()
     assert np.percentile(difference, 99) < 0.1 * fresh.mean()
-    # New lights: every shadow is looked up again.
+    # New lights: every shadow is looked up again, as in a first frame.
     orbiting.set_lights(rig)
     orbiting.render(camera(6))
     covered = int((fresh.max(axis=-1) > 0).sum())
-    assert 0.98 * covered < orbiting.report.shadow_lookup_pixels <= covered
+    assert 0.24 * covered < orbiting.report.shadow_lookup_pixels < 0.4 * covered

@@ -50,8 +50,9 @@ struct RenderReport {
     /// frame with the same scene and lights on, most pixels take their shadows from the frame
     /// before instead, with at most 32 light groups and up to 1920x1080 (docs/renderer.md); only
     /// the newly seen ones and those the old frame saw too far off look them up. In a first
-    /// frame: the pixels the scene covers; without the cache (more groups, a larger frame): every
-    /// pixel.
+    /// frame: a quarter of the pixels the scene covers (one in four, the others take theirs; a
+    /// sun's sharp shadow is looked up at every pixel besides) and the pixels near none of them;
+    /// without the cache (more groups, a larger frame): every pixel.
     int shadow_lookup_pixels = 0;
 };
 

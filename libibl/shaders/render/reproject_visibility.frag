@@ -6,6 +6,16 @@
 // spans 1 / cos θ times its size across the view), with the point they were computed at. Pixels
 // that take them are marked in the stencil (the draw's stencil op), so the lighting pass reads
 // them instead of the shadow maps; the others are discarded and look their shadows up.
+//
+// In a first frame (`coarse`) the same camera's coarse points (coarse_visibility.frag, one at
+// each even pixel) take the last frame's place: a pixel takes the bilinear mean of the up to four
+// around it that pass the same tests (its own alone at an even pixel) for the soft groups, looks
+// the sharp ones (0 to sharp_count - 1) up itself, and keeps its own point with them, so that the
+// next frame reaches the pixels that took them as far as those that looked theirs up. A last
+// frame's kept point travels with its values instead, so errors never add up over frames.
+
+#define IBL_KEEP_VISIBILITY
+#include "render/blinn_phong_lights.glsl"
 
 in vec2 ndc;
 layout(location = 0) out uvec4 visibility_low;
@@ -18,6 +28,8 @@ uniform mat4 previous_world_to_clip;   // the last one
 uniform vec4 viewer;  // the camera's position (w 1), or its direction from the scene (w 0: orthographic)
 uniform float pixel_angle;             // a pixel's size at unit distance, 2 tan(fov / 2) / height; orthographic: its size
 uniform float reach;                   // in pixels
+uniform bool coarse;                   // the previous_* textures hold this frame's coarse points
+uniform int sharp_count;               // groups to look up here (0 without coarse points)
 uniform sampler2D scene_depth;         // the G-buffer's
 uniform sampler2D emitted;             // the G-buffer's: mesh id in alpha
 uniform sampler2D geometric_normal;    // the G-buffer's
@@ -36,19 +48,59 @@ void main() {
     if (clip.w <= 0.0) discard;
     vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) discard;
-    ivec2 there = ivec2(uv * vec2(textureSize(previous_surface, 0)));
-    vec4 kept = texelFetch(previous_surface, there, 0);
-    if (kept.w != texelFetch(emitted, pixel, 0).a) discard;
+    float id = texelFetch(emitted, pixel, 0).a;
     vec3 ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
-    vec4 kept_normal = texelFetch(previous_normal, there, 0);
-    if (dot(kept_normal.xyz * 2.0 - 1.0, ng) < 0.95) discard;
     vec3 to_camera = viewer.xyz - p * viewer.w;
     float slant = max(abs(dot(ng, normalize(to_camera))), 0.25);
     // A pixel's width at p: its angle times the distance, or in an orthographic view its size.
     float footprint = viewer.w > 0.5 ? pixel_angle * length(to_camera) : pixel_angle;
-    if (distance(kept.xyz, p) > reach * footprint / slant) discard;
-    visibility_low = texelFetch(previous_low, there, 0);
-    visibility_high = texelFetch(previous_high, there, 0);
-    lit_surface = kept;
-    lit_normal = kept_normal;
+    float within = reach * footprint / slant;
+
+    // The texel the point falls in, or the coarse points around the pixel (coarse point (i, j)
+    // was computed at pixel (2i, 2j)) with their bilinear weights.
+    ivec2 size = textureSize(previous_surface, 0);
+    vec2 t = coarse ? vec2(pixel) * 0.5 : floor(uv * vec2(size));
+    ivec2 base = ivec2(floor(t));
+    vec2 f = t - floor(t);
+    int candidates = coarse ? 4 : 1;
+    // The coarse mean's weighted sums, a word's four bytes a column; loops of `words` (0 without
+    // coarse points), not branches, so that a CPU driver skips them (lighting.frag).
+    int words = coarse ? 4 : 0;
+    mat4 lows = mat4(0.0), highs = mat4(0.0);
+    float total = 0.0;
+    vec4 kept, kept_normal;
+    uvec4 kept_low, kept_high;
+    for (int k = 0; k < candidates; ++k) {
+        ivec2 offset = ivec2(k & 1, k >> 1);
+        float weight = mix(1.0 - f.x, f.x, float(offset.x)) * mix(1.0 - f.y, f.y, float(offset.y));
+        ivec2 there = min(base + offset, size - 1);
+        vec4 surface = texelFetch(previous_surface, there, 0);
+        vec4 normal = texelFetch(previous_normal, there, 0);
+        if (weight <= 0.0 || surface.w != id || dot(normal.xyz * 2.0 - 1.0, ng) < 0.95 ||
+            distance(surface.xyz, p) > within)
+            continue;
+        kept = surface, kept_normal = normal;
+        kept_low = texelFetch(previous_low, there, 0), kept_high = texelFetch(previous_high, there, 0);
+        for (int w = 0; w < words; ++w) {
+            lows[w] += weight * unpackUnorm4x8(kept_low[w]);
+            highs[w] += weight * unpackUnorm4x8(kept_high[w]);
+        }
+        total += weight;
+    }
+    if (total <= 0.0) discard;
+    for (int w = 0; w < words; ++w) {
+        kept_low[w] = packUnorm4x8(lows[w] / total);
+        kept_high[w] = packUnorm4x8(highs[w] / total);
+    }
+    visibility_words[0] = kept_low;
+    visibility_words[1] = kept_high;
+    for (int i = 0; i < sharp_count; ++i) {
+        Light light = lights[i];
+        vec3 l = light.position.w != 0.0 ? normalize(light.position.xyz - p) : light.position.xyz;
+        if (dot(ng, l) > -light.shape.x) group_visibility(light, i, p, ng, l);  // as coarse_visibility.frag
+    }
+    visibility_low = visibility_words[0];
+    visibility_high = visibility_words[1];
+    lit_surface = coarse ? vec4(p, id) : kept;
+    lit_normal = coarse ? vec4(ng * 0.5 + 0.5, 0.0) : kept_normal;
 }

@@ -36,6 +36,11 @@ using detail::GLName;
 // Shadow maps may use at most this much memory; beyond it their size is halved.
 constexpr double shadow_budget_bytes = 1024.0 * 1024.0 * 1024.0;
 
+// Light groups narrower than this (radians) cast shadows a first frame looks up at every pixel:
+// their penumbra may be narrower than the coarse points' spacing (a sun's 0.27°; the sky's
+// clusters span 5° and more).
+constexpr double sharp_radius = 2.0 * 3.14159265358979 / 180.0;
+
 // Texture units, one per sampler: GL refuses to draw when samplers of different types share one.
 constexpr GLint unit_diffuse = 0, unit_specular = 1, unit_bump = 2, unit_normal = 3, unit_shadows = 4, unit_environment = 5,
                 unit_shadow_depths = 6, unit_scene_depth = 7, unit_normal_shininess = 8, unit_geometric_normal = 9,
@@ -180,6 +185,7 @@ struct Renderer::Impl {
     // reused for look them up and keep them; the rest read them.
     detail::GLProgram uncovered_pixels{"render/fullscreen.vert", "render/uncovered_pixels.frag"};
     detail::GLProgram reproject_visibility{"render/fullscreen.vert", "render/reproject_visibility.frag"};
+    detail::GLProgram coarse_visibility{"render/fullscreen.vert", "render/coarse_visibility.frag"};
     detail::ShaderVariants lit_samples{"render/blinn_phong.vert", "render/lit_samples.frag"};
     detail::GLProgram background{"render/fullscreen.vert", "render/background.frag"};
     detail::ShaderVariants transparent_shading{"render/blinn_phong.vert", "render/transparent.frag", material_flags};
@@ -200,6 +206,7 @@ struct Renderer::Impl {
     LightRig rig;
     int light_count = 0;     // light groups in light_buffer
     int shadowed_count = 0;  // of them, those with shadow maps, which come first
+    int sharp_count = 0;     // of those, the ones narrower than sharp_radius, first again
     GLName light_buffer = detail::make_buffer();
     GLName shadow_view_buffer = detail::make_buffer();
 
@@ -250,6 +257,11 @@ struct Renderer::Impl {
         return lighting.program(cache | (options.reflections ? lighting_reflections : 0u));
     }
     void draw_lighting(const detail::GLProgram& program, const Camera& camera, const glm::mat4& world_to_clip) const;
+    /// The shadow cache's reprojection pass: stencil 1 where a pixel takes the visibilities of
+    /// `from` (the last frame's set, or this frame's `coarse` one), seen through
+    /// `from_world_to_clip`.
+    void reproject(const Camera& camera, const glm::mat4& world_to_clip, const glm::mat4& from_world_to_clip,
+                   const std::array<GLuint, 4>& from, bool coarse) const;
     /// The lighting pass, with the shadow cache where it is kept; sets report.shadow_lookup_pixels.
     void light_pixels(const Camera& camera, const glm::mat4& world_to_clip);
     void draw_background(const glm::mat4& world_to_clip) const;
@@ -286,14 +298,19 @@ void Renderer::Impl::update_lights() {
         throw Error("Renderer: " + std::to_string(groups.size()) + " light groups, more than the " +
                     std::to_string(max_light_groups) + " the shader holds");
     // Shadowed groups first: the shader loops over them, then over the others
-    // (blinn_phong_lights.glsl's shadowed_count).
+    // (blinn_phong_lights.glsl's shadowed_count); and of them the sharp ones first, which a
+    // first frame looks up at every pixel rather than at its coarse points (sharp_count).
     std::vector<GpuLight> gpu_lights;
     gpu_lights.reserve(max_light_groups);
-    for (bool shadowed : {true, false}) {
+    enum Kind { sharp, soft, unshadowed };
+    const auto kind = [&](std::size_t i) {
+        return plan.first_layer[i] < 0 ? unshadowed : groups[i].angular_radius < sharp_radius ? sharp : soft;
+    };
+    for (Kind k : {sharp, soft, unshadowed}) {
         for (std::size_t i = 0; i < groups.size(); ++i)
-            if ((plan.first_layer[i] >= 0) == shadowed)
-                gpu_lights.push_back(gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]));
-        if (shadowed) shadowed_count = int(gpu_lights.size());
+            if (kind(i) == k) gpu_lights.push_back(gpu_light(groups[i], plan.first_layer[i], plan.layer_count[i]));
+        if (k == sharp) sharp_count = int(gpu_lights.size());
+        if (k == soft) shadowed_count = int(gpu_lights.size());
     }
     light_count = int(groups.size());
     gpu_lights.resize(max_light_groups);
@@ -482,12 +499,47 @@ void Renderer::Impl::draw_lighting(const detail::GLProgram& p, const Camera& cam
     glEnable(GL_DEPTH_TEST);
 }
 
+void Renderer::Impl::reproject(const Camera& camera, const glm::mat4& world_to_clip, const glm::mat4& from_world_to_clip,
+                               const std::array<GLuint, 4>& from, bool coarse) const {
+    const detail::GLProgram& p = reproject_visibility;
+    glUseProgram(p.id());
+    glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
+    glUniformMatrix4fv(p.uniform("previous_world_to_clip"), 1, GL_FALSE, glm::value_ptr(from_world_to_clip));
+    glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
+    const double pixel = camera.orthographic_height > 0.0 ? camera.orthographic_height
+                                                          : 2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0);
+    glUniform1f(p.uniform("pixel_angle"), float(pixel / double(options.height)));
+    // Shadows from a point within a pixel and a half: an edge moves by less than the sun's 3x3
+    // filter spans on the screen at the demo's scale, and a coarse point is at most √2 pixels
+    // from the pixels that take its shadows. With 0.75, points drifted out of reach one by one,
+    // and the few scattered pixels left to look up (12 % of a 5° orbit's frame) made most of
+    // llvmpipe's pixel blocks run the whole lookup: frames cost twice as much, for a picture
+    // 0.45 % instead of 0.59 % (mean) from a fresh frame's.
+    glUniform1f(p.uniform("reach"), 1.5f);
+    glUniform1i(p.uniform("coarse"), coarse);
+    bind_lights(p);
+    glUniform1i(p.uniform("sharp_count"), coarse ? sharp_count : 0);
+    bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
+    bind_sampler(p, "emitted", unit_emission, buffers->emission());
+    bind_sampler(p, "geometric_normal", unit_geometric_normal, buffers->geometric_normal());
+    bind_sampler(p, "previous_low", unit_kept_low, from[0]);
+    bind_sampler(p, "previous_high", unit_kept_high, from[1]);
+    bind_sampler(p, "previous_surface", unit_kept_surface, from[2]);
+    bind_sampler(p, "previous_normal", unit_kept_normal, from[3]);
+    glStencilFunc(GL_ALWAYS, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glDisable(GL_DEPTH_TEST);
+    glBindVertexArray(empty_vertex_array.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_DEPTH_TEST);
+}
+
 void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_to_clip) {
     buffers->bind_lighting();
     glClear(GL_COLOR_BUFFER_BIT);
-    // The first frame of new lights keeps its shadows too: the stencil that leaves out the
-    // pixels the scene does not cover pays for the keeping (1280x720 demo on llvmpipe: 3.7 s
-    // either way), and the second frame then costs 1.2 s instead of 2.6 s.
+    // Every frame keeps its shadows, the first of new lights too: a render job's only frame
+    // pays nothing for it (the stencil leaves out the pixels the scene does not cover), and an
+    // orbit's second frame reprojects them.
     if (!visibility || shadowed_count > detail::VisibilityCache::max_groups) {
         draw_lighting(lighting_program(0), camera, world_to_clip);
         report.shadow_lookup_pixels = options.width * options.height;
@@ -495,12 +547,13 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     }
     detail::VisibilityCache& cache = *visibility;
     cache.begin_frame();
+    int coarse_points = 0;
     glEnable(GL_STENCIL_TEST);
     glStencilMask(0xFF);
     glDisable(GL_DEPTH_TEST);
     glBindVertexArray(empty_vertex_array.id());
-    // Stencil: 2 where the scene covers nothing, 1 where the last frame's shadows are taken, 0
-    // where they are looked up.
+    // Stencil: 2 where the scene covers nothing, 1 where the last frame's (or the coarse points')
+    // shadows are taken, 0 where they are looked up.
     glUseProgram(uncovered_pixels.id());
     bind_sampler(uncovered_pixels, "scene_depth", unit_scene_depth, buffers->depth());
     glStencilFunc(GL_ALWAYS, 2, 0xFF);
@@ -511,33 +564,35 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     glEnable(GL_DEPTH_TEST);
     if (cache.has_previous()) {
         // Pixels whose point the last frame lit take its shadows.
-        const detail::GLProgram& p = reproject_visibility;
+        reproject(camera, world_to_clip, cache.previous_world_to_clip(),
+                  {cache.previous_low(), cache.previous_high(), cache.previous_surface(), cache.previous_normal()},
+                  false);
+    } else {
+        // A first frame: shadows looked up for one pixel in four, then taken by the pixels
+        // around it that see the same surface.
+        cache.bind_coarse();
+        const detail::GLProgram& p = coarse_visibility;
         glUseProgram(p.id());
         glUniformMatrix4fv(p.uniform("clip_to_world"), 1, GL_FALSE, glm::value_ptr(glm::inverse(world_to_clip)));
-        glUniformMatrix4fv(p.uniform("previous_world_to_clip"), 1, GL_FALSE, glm::value_ptr(cache.previous_world_to_clip()));
-        glUniform4fv(p.uniform("viewer"), 1, glm::value_ptr(viewer_of(camera)));
-        const double pixel = camera.orthographic_height > 0.0 ? camera.orthographic_height
-                                                              : 2.0 * std::tan(glm::radians(camera.vertical_fov_degrees) / 2.0);
-        glUniform1f(p.uniform("pixel_angle"), float(pixel / double(options.height)));
-        // Shadows from a point within a pixel and a half: an edge moves by less than the sun's
-        // 3x3 filter spans on the screen at the demo's scale. With 0.75, points drifted out of
-        // reach one by one, and the few scattered pixels left to look up (12 % of a 5° orbit's
-        // frame) made most of llvmpipe's pixel blocks run the whole lookup: frames cost twice
-        // as much, for a picture 0.45 % instead of 0.59 % (mean) from a fresh frame's.
-        glUniform1f(p.uniform("reach"), 1.5f);
+        bind_lights(p);
+        glUniform1i(p.uniform("sharp_count"), sharp_count);
         bind_sampler(p, "scene_depth", unit_scene_depth, buffers->depth());
-        bind_sampler(p, "emitted", unit_emission, buffers->emission());
         bind_sampler(p, "geometric_normal", unit_geometric_normal, buffers->geometric_normal());
-        bind_sampler(p, "previous_low", unit_kept_low, cache.previous_low());
-        bind_sampler(p, "previous_high", unit_kept_high, cache.previous_high());
-        bind_sampler(p, "previous_surface", unit_kept_surface, cache.previous_surface());
-        bind_sampler(p, "previous_normal", unit_kept_normal, cache.previous_normal());
-        glStencilFunc(GL_ALWAYS, 1, 0xFF);
-        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        bind_sampler(p, "emitted", unit_emission, buffers->emission());
+        glDisable(GL_STENCIL_TEST);
         glDisable(GL_DEPTH_TEST);
         glBindVertexArray(empty_vertex_array.id());
+        glBeginQuery(GL_SAMPLES_PASSED, samples_query.id());
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        glEndQuery(GL_SAMPLES_PASSED);
+        GLuint points = 0;
+        glGetQueryObjectuiv(samples_query.id(), GL_QUERY_RESULT, &points);
+        coarse_points = int(points);
         glEnable(GL_DEPTH_TEST);
+        glEnable(GL_STENCIL_TEST);
+        cache.bind_reprojecting();
+        reproject(camera, world_to_clip, world_to_clip,
+                  {cache.coarse_low(), cache.coarse_high(), cache.coarse_surface(), cache.coarse_normal()}, true);
     }
     // The others look their shadows up and keep them.
     cache.bind_keeping();
@@ -546,19 +601,17 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     glBeginQuery(GL_SAMPLES_PASSED, samples_query.id());
     draw_lighting(lighting_program(lighting_keeping), camera, world_to_clip);
     glEndQuery(GL_SAMPLES_PASSED);
-    if (cache.has_previous()) {
-        cache.bind_reading();
-        glStencilFunc(GL_EQUAL, 1, 0xFF);
-        const detail::GLProgram& p = lighting_program(lighting_from_kept);
-        glUseProgram(p.id());
-        bind_sampler(p, "kept_low", unit_kept_low, cache.current_low());
-        bind_sampler(p, "kept_high", unit_kept_high, cache.current_high());
-        draw_lighting(p, camera, world_to_clip);
-    }
+    cache.bind_reading();
+    glStencilFunc(GL_EQUAL, 1, 0xFF);
+    const detail::GLProgram& p = lighting_program(lighting_from_kept);
+    glUseProgram(p.id());
+    bind_sampler(p, "kept_low", unit_kept_low, cache.current_low());
+    bind_sampler(p, "kept_high", unit_kept_high, cache.current_high());
+    draw_lighting(p, camera, world_to_clip);
     glDisable(GL_STENCIL_TEST);
     GLuint looked_up = 0;
     glGetQueryObjectuiv(samples_query.id(), GL_QUERY_RESULT, &looked_up);
-    report.shadow_lookup_pixels = int(looked_up);
+    report.shadow_lookup_pixels = int(looked_up) + coarse_points;
     cache.end_frame(world_to_clip);
 }
 

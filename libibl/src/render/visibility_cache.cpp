@@ -33,13 +33,17 @@ void bind(const GLName& framebuffer, int width, int height) {
 }  // namespace
 
 VisibilityCache::VisibilityCache(const ShadingBuffers& buffers)
-    : width_(buffers.width()), height_(buffers.height()) {
+    : width_(buffers.width()), height_(buffers.height()), coarse_width_((width_ + 1) / 2), coarse_height_((height_ + 1) / 2) {
     for (int set = 0; set < 2; ++set) {
         low_[set] = texel_texture(GL_RGBA32UI, width_, height_);
         high_[set] = texel_texture(GL_RGBA32UI, width_, height_);
         surface_[set] = texel_texture(GL_RGBA32F, width_, height_);
         normal_[set] = texel_texture(GL_RGBA8, width_, height_);  // n / 2 + 1/2: RGBA8 is renderable everywhere
     }
+    coarse_low_ = texel_texture(GL_RGBA32UI, coarse_width_, coarse_height_);
+    coarse_high_ = texel_texture(GL_RGBA32UI, coarse_width_, coarse_height_);
+    coarse_surface_ = texel_texture(GL_RGBA32F, coarse_width_, coarse_height_);
+    coarse_normal_ = texel_texture(GL_RGBA8, coarse_width_, coarse_height_);
     stencil_ = renderbuffer(GL_STENCIL_INDEX8, width_, height_, 1);
     if (glGetError() == GL_OUT_OF_MEMORY)
         throw Error("out of GPU memory for the " + std::to_string(width_) + "x" + std::to_string(height_) +
@@ -52,6 +56,8 @@ VisibilityCache::VisibilityCache(const ShadingBuffers& buffers)
                                      low_[set].id(), high_[set].id(), surface_[set].id(), normal_[set].id()},
                                     s, "lighting keeping its shadows");
     }
+    coarse_ = framebuffer({coarse_low_.id(), coarse_high_.id(), coarse_surface_.id(), coarse_normal_.id()}, 0,
+                          "coarse shadow cache");
     reading_ = framebuffer({buffers.diffuse_light(), buffers.specular_light(), buffers.radiance()}, s,
                            "lighting from kept shadows");
 }
@@ -67,6 +73,14 @@ void VisibilityCache::begin_frame() const {
     glClearStencil(0);
     glClear(GL_STENCIL_BUFFER_BIT);
 }
+
+void VisibilityCache::bind_coarse() const {
+    bind(coarse_, coarse_width_, coarse_height_);
+    const GLfloat nowhere[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // mesh id 0 where the scene covers nothing
+    glClearBufferfv(GL_COLOR, 2, nowhere);
+}
+
+void VisibilityCache::bind_reprojecting() const { bind(reprojecting_[current_], width_, height_); }
 
 void VisibilityCache::bind_keeping() const { bind(keeping_[current_], width_, height_); }
 

@@ -18,11 +18,17 @@ namespace ibl::detail {
 /// Real-Time Shading with Reverse Reprojection Caching", Graphics Hardware 2007, applied to
 /// visibility alone, which is view-independent, rather than to the shaded colour).
 ///
-/// Two sets of targets, the last frame's and this one's, swapped after each frame.
+/// A first frame has no last frame to take them from: it looks them up at half the resolution
+/// (coarse_visibility.frag, into the coarse set) and reprojects those to its own pixels the same
+/// way, with the same camera, so that only the pixels no coarse point is near (edges, thin parts)
+/// read the shadow maps at full resolution.
+///
+/// Two sets of targets, the last frame's and this one's, swapped after each frame, and the
+/// coarse set.
 class VisibilityCache {
 public:
     static constexpr int max_groups = 32;
-    /// Past this many pixels (1920x1080) the 100 bytes a pixel of both sets are not spent.
+    /// Past this many pixels (1920x1080) the 120 bytes a pixel of the three sets are not spent.
     static constexpr long long max_pixels = 1920LL * 1080LL;
 
     /// For the lighting targets of `buffers` (which must outlive it). Throws ibl::Error when the
@@ -32,6 +38,11 @@ public:
     /// Clears this frame's set and the stencil and binds them for the reprojection pass
     /// (reproject_visibility.frag's three outputs).
     void begin_frame() const;
+    /// Clears the coarse set's points (mesh id 0) and binds it for coarse_visibility.frag's four
+    /// outputs, with the viewport of its half resolution.
+    void bind_coarse() const;
+    /// Binds this frame's set again for a reprojection pass after bind_coarse.
+    void bind_reprojecting() const;
     /// The lighting pass that looks shadows up and keeps them: the three lighting targets and
     /// this frame's set (lighting.frag with IBL_KEEP_VISIBILITY).
     void bind_keeping() const;
@@ -49,6 +60,10 @@ public:
     GLuint previous_high() const noexcept { return high_[1 - current_].id(); }
     GLuint previous_surface() const noexcept { return surface_[1 - current_].id(); }
     GLuint previous_normal() const noexcept { return normal_[1 - current_].id(); }
+    GLuint coarse_low() const noexcept { return coarse_low_.id(); }
+    GLuint coarse_high() const noexcept { return coarse_high_.id(); }
+    GLuint coarse_surface() const noexcept { return coarse_surface_.id(); }
+    GLuint coarse_normal() const noexcept { return coarse_normal_.id(); }
     GLuint current_low() const noexcept { return low_[current_].id(); }
     GLuint current_high() const noexcept { return high_[current_].id(); }
 
@@ -59,6 +74,8 @@ private:
     GLName low_[2], high_[2], surface_[2], normal_[2];
     GLName stencil_;
     GLName reprojecting_[2], keeping_[2], reading_;
+    int coarse_width_, coarse_height_;
+    GLName coarse_low_, coarse_high_, coarse_surface_, coarse_normal_, coarse_;
     int current_ = 0;
     bool has_previous_ = false;
     glm::mat4 previous_world_to_clip_{1.0f};
