@@ -1,9 +1,9 @@
 #version 430 core
 // Shadows across a camera move (src/render/visibility_cache.hpp): each pixel's surface point,
-// projected into the last frame, takes the group visibilities kept there when the last frame saw
-// the same mesh, facing the same way (not the other face of an edge), within `reach` pixels of
-// the point (measured along the surface, where a pixel
-// spans 1 / cos θ times its size across the view), with the point they were computed at. Pixels
+// projected into the last frame, takes the group visibilities kept nearest to it among the four
+// texels around it where the last frame saw the same mesh, facing the same way (not the other
+// face of an edge), within `reach` pixels of the point (measured along the surface, where a
+// pixel spans 1 / cos θ times its size across the view), with the point they were computed at. Pixels
 // that take them are marked in the stencil (the draw's stencil op), so the lighting pass reads
 // them instead of the shadow maps; the others are discarded and look their shadows up.
 //
@@ -56,13 +56,15 @@ void main() {
     float footprint = viewer.w > 0.5 ? pixel_angle * length(to_camera) : pixel_angle;
     float within = reach * footprint / slant;
 
-    // The texel the point falls in, or the coarse points around the pixel (coarse point (i, j)
-    // was computed at pixel (2i, 2j)) with their bilinear weights.
+    // The four texels around the point, of which the one whose kept point is nearest; or the
+    // coarse points around the pixel (coarse point (i, j) was computed at pixel (2i, 2j)) with
+    // their bilinear weights. Four rather than the one the point falls in: kept points drift
+    // within their texels frame after frame, and the nearest of four stays in reach longer.
     ivec2 size = textureSize(previous_surface, 0);
-    vec2 t = coarse ? vec2(pixel) * 0.5 : floor(uv * vec2(size));
+    vec2 t = coarse ? vec2(pixel) * 0.5 : uv * vec2(size) - 0.5;
     ivec2 base = ivec2(floor(t));
     vec2 f = t - floor(t);
-    int candidates = coarse ? 4 : 1;
+    float nearest = within;
     // The coarse mean's weighted sums, a word's four bytes a column; loops of `words` (0 without
     // coarse points), not branches, so that a CPU driver skips them (lighting.frag).
     int words = coarse ? 4 : 0;
@@ -70,22 +72,24 @@ void main() {
     float total = 0.0;
     vec4 kept, kept_normal;
     uvec4 kept_low, kept_high;
-    for (int k = 0; k < candidates; ++k) {
+    for (int k = 0; k < 4; ++k) {
         ivec2 offset = ivec2(k & 1, k >> 1);
-        float weight = mix(1.0 - f.x, f.x, float(offset.x)) * mix(1.0 - f.y, f.y, float(offset.y));
-        ivec2 there = min(base + offset, size - 1);
+        float weight = coarse ? mix(1.0 - f.x, f.x, float(offset.x)) * mix(1.0 - f.y, f.y, float(offset.y)) : 1.0;
+        ivec2 there = clamp(base + offset, ivec2(0), size - 1);
         vec4 surface = texelFetch(previous_surface, there, 0);
         vec4 normal = texelFetch(previous_normal, there, 0);
-        if (weight <= 0.0 || surface.w != id || dot(normal.xyz * 2.0 - 1.0, ng) < 0.95 ||
-            distance(surface.xyz, p) > within)
+        float gap = distance(surface.xyz, p);
+        if (weight <= 0.0 || surface.w != id || dot(normal.xyz * 2.0 - 1.0, ng) < 0.95 || gap > within ||
+            (!coarse && gap >= nearest))
             continue;
+        nearest = gap;
         kept = surface, kept_normal = normal;
         kept_low = texelFetch(previous_low, there, 0), kept_high = texelFetch(previous_high, there, 0);
         for (int w = 0; w < words; ++w) {
             lows[w] += weight * unpackUnorm4x8(kept_low[w]);
             highs[w] += weight * unpackUnorm4x8(kept_high[w]);
         }
-        total += weight;
+        total = coarse ? total + weight : 1.0;
     }
     if (total <= 0.0) discard;
     for (int w = 0; w < words; ++w) {

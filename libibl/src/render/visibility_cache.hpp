@@ -10,10 +10,9 @@ namespace ibl::detail {
 /// scene and the lights only, so the lighting pass keeps every pixel's visibilities (8 bits a
 /// group, at most `max_groups`) with the point they were computed at (world position, mesh id).
 /// The next frame, if only the camera moved, reprojects each pixel's point into the last frame
-/// and takes the visibilities kept there when that frame saw the same mesh, facing the same way,
-/// within a fraction of a pixel of it (the kept point travels with them, so errors never add up
-/// over frames); those
-/// pixels are marked in a stencil and lit without reading a shadow map, the others look their
+/// and takes the visibilities kept nearest to it of the four texels around it where that frame
+/// saw the same mesh, facing the same way, within a pixel and a half of it (the kept point
+/// travels with them, so errors never add up over frames); those pixels are marked in a stencil and lit without reading a shadow map, the others look their
 /// shadows up as in a first frame (Nehab, Sander, Lawrence, Tatarchuk & Isidoro, "Accelerating
 /// Real-Time Shading with Reverse Reprojection Caching", Graphics Hardware 2007, applied to
 /// visibility alone, which is view-independent, rather than to the shaded colour).
