@@ -4,7 +4,7 @@ image-based lighting (PBR, no shadows from the probe) and with VTK's vtkShadowMa
 light, measured in the same run; also the pass's quick frames while an interactor moves the
 camera (InteractiveResolution, half the width and height). Under Xvfb (Debian's VTK draws through X11):
 
-    PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1920x1080x24" /usr/bin/python3 bench/bench_vtk_pass.py \
+    PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" /usr/bin/python3 bench/bench_vtk_pass.py \
         [MODEL.wrl|.stl|.ply|.obj] [--probe PROBE] [--frames 10]
 
 The model defaults to the teapot of $IBL_DATA_DIR (../shared/data) on a ground plane; the probe to

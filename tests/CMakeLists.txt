@@ -68,11 +68,14 @@ set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
 
 # The VTK pass in VTK's own Python under Xvfb (tests/vtk); not in a sanitizer build, as FreeCAD.
-# One Xvfb at a time: two `xvfb-run -a` starting together can pick the same display.
+# One Xvfb at a time: two `xvfb-run -a` starting together can pick the same display. -noreset: an X
+# server resets when its last client leaves, and a window opened meanwhile finds no server (VTK:
+# "bad X server connection", then abort()); each test closes all its windows, so without it about
+# one run in four aborted.
 if(IBL_BUILD_PYTHON AND NOT IBL_SANITIZE AND TARGET IBL::IBLRendering)
   if(IBL_XVFB_RUN)
     add_test(NAME vtk_pass
-      COMMAND ${IBL_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      COMMAND ${IBL_XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset"
               ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/vtk)
     set_tests_properties(vtk_pass PROPERTIES
       ENVIRONMENT "PYTHONPATH=${IBL_PYTHON_BUILD_DIR};IBL_SOURCE_DIR=${PROJECT_SOURCE_DIR};IBL_VTK_EXAMPLE=$<TARGET_FILE:vtk_ibl_example>"
