@@ -1,7 +1,8 @@
 """Shadows of the renderer's default configuration against closed forms: a sphere resting on a
 plane under a uniform probe darkens the ground by the sphere's view factor, a sun adds a shadow
 whose darkness is the sky's share, and a thousand lights cost no more shadow maps than the
-default. Images are written under pytest's tmp_path; a person can look at them there."""
+default; a first frame's coarse shadows match every pixel's own. Images are written under
+pytest's tmp_path; a person can look at them there."""
 
 import math
 
@@ -209,3 +210,39 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     orbiting.render(camera(6))
     covered = int((fresh.max(axis=-1) > 0).sum())
     assert 0.24 * covered < orbiting.report.shadow_lookup_pixels < 0.4 * covered
+
+
+def test_a_first_frames_coarse_shadows_are_every_pixels_own(gl, blender_probe):
+    # A first frame looks the soft groups' shadows up at one pixel in four and hands them on; a
+    # frame too large for the shadow cache (more than 1920x1080 pixels) looks every pixel's up.
+    # The demo cloister under a low sun and its sky (arcades, piers and a well: soft shadows at
+    # every scale), the same view at half and at full size, compared in blocks of 8x8 full-size
+    # pixels: the soft shadows' grain differs, their light must not. (Measured on llvmpipe: mean
+    # 0.74 %, 90th percentile 1.8 %; coarse points taken half a pixel off give 0.84 % and 2.3 %,
+    # four soft groups left out of the coarse pass 13 % and 23 %.)
+    probe = ibl.Probe.load(blender_probe("sunrise"))
+    scene = ibl.make_demo_scene()
+    rig = ibl.place_lights(ibl.extract_lights(probe), scene.bounds())
+    camera = ibl.default_camera(scene)
+    gl.make_current()
+    full = 1448  # 1448² pixels: past the cache's 1920x1080
+
+    def frame(size):
+        renderer = ibl.Renderer(ibl.RenderOptions(width=size, height=size))
+        renderer.set_scene(scene)
+        renderer.set_lights(rig)
+        image = np.asarray(renderer.render(camera))[..., :3].mean(-1)
+        return image, renderer.report.shadow_lookup_pixels
+
+    coarse, coarse_lookups = frame(full // 2)
+    every, every_lookups = frame(full)
+    assert every_lookups == full * full
+    assert coarse_lookups < 0.4 * (full // 2) ** 2
+    blocks = full // 8
+    every_blocks = every.reshape(blocks, 8, blocks, 8).mean(axis=(1, 3))
+    coarse_blocks = coarse.reshape(blocks, 4, blocks, 4).mean(axis=(1, 3))
+    difference = np.abs(coarse_blocks - every_blocks) / np.maximum(every_blocks, 0.05 * every.mean())
+    print(f"{blocks * blocks} blocks: mean difference {difference.mean():.2%}, 90th percentile "
+          f"{np.percentile(difference, 90):.2%}")
+    assert difference.mean() < 0.01
+    assert np.percentile(difference, 90) < 0.02
