@@ -162,6 +162,20 @@ float group_visibility(Light light, int i, vec3 p, vec3 ng, vec3 l) {
 #endif
 }
 
+#ifdef IBL_KEEP_VISIBILITY
+// Keeps the visibilities of groups first to end - 1 at p, without the lighting (the shadow
+// cache's coarse points and its first frame's sharp groups). A group wholly below the surface's
+// own horizon is hidden by the surface: 0, and no lookup (the lighting pass skips such groups by
+// the shading normal, which a bump or normal map may turn a little towards it).
+void keep_visibilities(int first, int end, vec3 p, vec3 ng) {
+    for (int i = first; i < end; ++i) {
+        Light light = lights[i];
+        vec3 l = light.position.w != 0.0 ? normalize(light.position.xyz - p) : light.position.xyz;
+        if (dot(ng, l) > -light.shape.x) group_visibility(light, i, p, ng, l);
+    }
+}
+#endif
+
 // Group i's contribution at surface point p with shading normal n, geometric normal ng (on the
 // side of n), view direction v and Blinn-Phong exponent s, added to the sums blinn_phong_lights
 // returns; `shadowed`, a constant where it is called, says whether the group has a shadow map.

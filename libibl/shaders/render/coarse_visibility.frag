@@ -2,11 +2,10 @@
 // The shadow cache's first frame (src/render/visibility_cache.hpp), at half the resolution: the
 // visibility of every soft shadowed group (groups sharp_count to shadowed_count - 1) at the
 // surface point of one pixel in four (the even ones of the G-buffer), kept with that point like
-// the lighting pass keeps them; the sharp groups' bytes are left 0 for the reprojection pass,
-// which looks those up at every pixel. The reprojection pass then
-// hands them to the pixels around it that see the same surface within its reach, as it hands a
-// last frame's on, and only the others look their shadows up: a first frame reads the shadow
-// maps about a quarter as often.
+// the lighting pass keeps them. The reprojection pass then hands them to the pixels around each
+// point that see the same surface within its reach, as it hands a last frame's on, and looks the
+// sharp groups (left 0 here) up at every pixel; only the other pixels look their shadows up: a
+// first frame reads the soft groups' maps about a quarter as often.
 
 #define IBL_KEEP_VISIBILITY
 #include "render/blinn_phong_lights.glsl"
@@ -34,14 +33,7 @@ void main() {
     vec4 world = clip_to_world * vec4(ndc, depth * 2.0 - 1.0, 1.0);
     vec3 p = world.xyz / world.w;
     vec3 ng = normalize(texelFetch(geometric_normal, pixel, 0).xyz);
-    for (int i = sharp_count; i < shadowed_count; ++i) {
-        Light light = lights[i];
-        vec3 l = light.position.w != 0.0 ? normalize(light.position.xyz - p) : light.position.xyz;
-        // A group wholly below the surface's own horizon is hidden by the surface: 0, and no
-        // lookup (the lighting pass skips such groups by the shading normal, which a bump or
-        // normal map may turn a little towards it).
-        if (dot(ng, l) > -light.shape.x) group_visibility(light, i, p, ng, l);
-    }
+    keep_visibilities(sharp_count, shadowed_count, p, ng);
     visibility_low = visibility_words[0];
     visibility_high = visibility_words[1];
     lit_surface = vec4(p, texelFetch(emitted, pixel, 0).a);

@@ -3,9 +3,9 @@
 // projected into the last frame, takes the group visibilities kept nearest to it among the four
 // texels around it where the last frame saw the same mesh, facing the same way (not the other
 // face of an edge), within `reach` pixels of the point (measured along the surface, where a
-// pixel spans 1 / cos θ times its size across the view), with the point they were computed at. Pixels
-// that take them are marked in the stencil (the draw's stencil op), so the lighting pass reads
-// them instead of the shadow maps; the others are discarded and look their shadows up.
+// pixel spans 1 / cos θ times its size across the view), with the point they were computed at.
+// Pixels that take them are marked in the stencil (the draw's stencil op), so the lighting pass
+// reads them instead of the shadow maps; the others are discarded and look their shadows up.
 //
 // In a first frame (`coarse`) the same camera's coarse points (coarse_visibility.frag, one at
 // each even pixel) take the last frame's place: a pixel takes the bilinear mean of the up to four
@@ -98,11 +98,7 @@ void main() {
     }
     visibility_words[0] = kept_low;
     visibility_words[1] = kept_high;
-    for (int i = 0; i < sharp_count; ++i) {
-        Light light = lights[i];
-        vec3 l = light.position.w != 0.0 ? normalize(light.position.xyz - p) : light.position.xyz;
-        if (dot(ng, l) > -light.shape.x) group_visibility(light, i, p, ng, l);  // as coarse_visibility.frag
-    }
+    keep_visibilities(0, sharp_count, p, ng);
     visibility_low = visibility_words[0];
     visibility_high = visibility_words[1];
     lit_surface = coarse ? vec4(p, id) : kept;

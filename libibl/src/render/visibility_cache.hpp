@@ -12,10 +12,11 @@ namespace ibl::detail {
 /// The next frame, if only the camera moved, reprojects each pixel's point into the last frame
 /// and takes the visibilities kept nearest to it of the four texels around it where that frame
 /// saw the same mesh, facing the same way, within a pixel and a half of it (the kept point
-/// travels with them, so errors never add up over frames); those pixels are marked in a stencil and lit without reading a shadow map, the others look their
-/// shadows up as in a first frame (Nehab, Sander, Lawrence, Tatarchuk & Isidoro, "Accelerating
-/// Real-Time Shading with Reverse Reprojection Caching", Graphics Hardware 2007, applied to
-/// visibility alone, which is view-independent, rather than to the shaded colour).
+/// travels with them, so errors never add up over frames); those pixels are marked in a stencil
+/// and lit without reading a shadow map, the others look their shadows up as in a first frame
+/// (Nehab, Sander, Lawrence, Tatarchuk & Isidoro, "Accelerating Real-Time Shading with Reverse
+/// Reprojection Caching", Graphics Hardware 2007, applied to visibility alone, which is
+/// view-independent, rather than to the shaded colour).
 ///
 /// A first frame has no last frame to take them from: it looks them up at half the resolution
 /// (coarse_visibility.frag, into the coarse set) and reprojects those to its own pixels the same
