@@ -229,6 +229,7 @@ struct Renderer::Impl {
     std::optional<detail::ShadingBuffers> buffers;
     std::optional<detail::VisibilityCache> visibility;  // for buffers, made with them when it fits
     GLName samples_query = detail::make_query();
+    GLName coarse_query = detail::make_query();  // a first frame's coarse points
     RenderReport report;
 
     /// Groups and uploads the lights and draws the shadow maps of the strongest groups.
@@ -547,7 +548,7 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     }
     detail::VisibilityCache& cache = *visibility;
     cache.begin_frame();
-    int coarse_points = 0;
+    const bool coarse = !cache.has_previous();
     glEnable(GL_STENCIL_TEST);
     glStencilMask(0xFF);
     glDisable(GL_DEPTH_TEST);
@@ -562,7 +563,7 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glEnable(GL_DEPTH_TEST);
-    if (cache.has_previous()) {
+    if (!coarse) {
         // Pixels whose point the last frame lit take its shadows.
         reproject(camera, world_to_clip, cache.previous_world_to_clip(),
                   {cache.previous_low(), cache.previous_high(), cache.previous_surface(), cache.previous_normal()},
@@ -582,12 +583,9 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
         glDisable(GL_STENCIL_TEST);
         glDisable(GL_DEPTH_TEST);
         glBindVertexArray(empty_vertex_array.id());
-        glBeginQuery(GL_SAMPLES_PASSED, samples_query.id());
+        glBeginQuery(GL_SAMPLES_PASSED, coarse_query.id());
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glEndQuery(GL_SAMPLES_PASSED);
-        GLuint points = 0;
-        glGetQueryObjectuiv(samples_query.id(), GL_QUERY_RESULT, &points);
-        coarse_points = int(points);
         glEnable(GL_DEPTH_TEST);
         glEnable(GL_STENCIL_TEST);
         cache.bind_reprojecting();
@@ -609,9 +607,11 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     bind_sampler(p, "kept_high", unit_kept_high, cache.current_high());
     draw_lighting(p, camera, world_to_clip);
     glDisable(GL_STENCIL_TEST);
-    GLuint looked_up = 0;
+    // Read at the end: a result asked for right after its draw makes the CPU wait for the GPU.
+    GLuint looked_up = 0, coarse_points = 0;
     glGetQueryObjectuiv(samples_query.id(), GL_QUERY_RESULT, &looked_up);
-    report.shadow_lookup_pixels = int(looked_up) + coarse_points;
+    if (coarse) glGetQueryObjectuiv(coarse_query.id(), GL_QUERY_RESULT, &coarse_points);
+    report.shadow_lookup_pixels = int(looked_up + coarse_points);
     cache.end_frame(world_to_clip);
 }
 
