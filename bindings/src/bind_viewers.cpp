@@ -60,6 +60,8 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
     // --- the GLFW viewer (viewer.hpp) ---------------------------------------------------------
     py::class_<ibl::ViewerSummary>(m, "ViewerSummary", "What a viewer session did (ibl.run_viewer's result).")
         .def_readonly("frames", &ibl::ViewerSummary::frames, "Frames rendered.")
+        .def_readonly("moving_frames", &ibl::ViewerSummary::moving_frames,
+                      "Of them, drawn smaller than the window while the view moved (moving_frame_rate).")
         .def_readonly("last_frame_ms", &ibl::ViewerSummary::last_frame_ms, "Render and display time of the last one.")
         .def_readonly("title", &ibl::ViewerSummary::title, "The window's last title (the frame-time readout).")
         .def("__repr__", [](const ibl::ViewerSummary& s) {
@@ -70,7 +72,7 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
         "run_viewer",
         [](const ibl::Scene& scene, const std::vector<ibl::Probe>& probes, int width, int height,
            const EnumOrName<ibl::LightMethod>& method, int lights, const EnumOrName<ibl::LightPlacement>& placement,
-           bool shadows, int shadowed_lights, bool background, int msaa_samples, double exposure, double gamma,
+           bool shadows, int shadowed_lights, bool background, int msaa_samples, double moving_frame_rate, double exposure, double gamma,
            std::optional<ibl::Camera> camera, int frames, std::optional<std::filesystem::path> screenshot,
            std::string keys) {
             ibl::ViewerOptions o;
@@ -83,6 +85,7 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
             o.shadowed_lights = shadowed_lights;
             o.background = background;
             o.msaa_samples = msaa_samples;
+            o.moving_frame_rate = moving_frame_rate;
             o.exposure = exposure;
             o.gamma = gamma;
             o.camera = std::move(camera);
@@ -93,16 +96,20 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
         },
         "scene"_a, "probes"_a, py::kw_only(), "width"_a = vd.width, "height"_a = vd.height, "method"_a = "median-cut",
         "lights"_a = 0, "placement"_a = "directional", "shadows"_a = vd.shadows, "shadowed_lights"_a = vd.shadowed_lights,
-        "background"_a = vd.background, "msaa_samples"_a = vd.msaa_samples, "exposure"_a = vd.exposure,
+        "background"_a = vd.background, "msaa_samples"_a = vd.msaa_samples,
+        "moving_frame_rate"_a = vd.moving_frame_rate, "exposure"_a = vd.exposure,
         "gamma"_a = vd.gamma, "camera"_a = py::none(), "frames"_a = 0, "screenshot"_a = py::none(), "keys"_a = "",
         R"doc(
 Opens a GLFW window on the scene lit by lights extracted from probes[0] and returns a ViewerSummary
 when it closes (Esc, Q, the close button, Ctrl-C, or after `frames` frames when that is above 0).
-Mouse: left drag orbits, middle or shift-left drag pans, the wheel zooms. Keys: P next probe,
+Mouse: left drag orbits, middle or shift-left drag pans, the wheel zooms, the arrow keys orbit
+5 degrees a press. While the view moves, frames that cannot keep moving_frame_rate (frames a
+second; 0: off) are drawn at half or a quarter of the size without MSAA, then once in full when it
+rests. Keys: P next probe,
 M next light method, + / - double or halve the light count, S shadows, B background, [ / ] exposure
 -/+ half a stop, R reset the camera. The title reads e.g. "libibl — 64 median-cut lights, shadows
 on — 1830 ms/frame". Frames are shown with the gamma operator (gamma 1.8, clamp) after auto exposure.
 screenshot: write the last frame as the window showed it (PNG). keys: typed one after each frame,
-to drive the viewer without a person. Raises ibl.Error when no window can be opened (no display:
+to drive the viewer without a person (the arrows as "←→↑↓"). Raises ibl.Error when no window can be opened (no display:
 set DISPLAY or run under Xvfb). docs/viewer.md has the details.)doc");
 }

@@ -55,6 +55,16 @@ def test_keys_switch_probe_method_lights_and_shadows(view, blender_probe, requir
     assert image.max() > 0.1
 
 
+def test_arrow_keys_orbit_in_smaller_frames_while_the_view_moves(view):
+    # No frame keeps 1000 a second: after a full first move, half size, then a quarter.
+    done = view("--frames", "4", "--size", "160x120", "--msaa", "1", "--keys", "→→→", "--moving-rate", "1000")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0].endswith(" ms/frame at a quarter size"), done.stdout
+    done = view("--frames", "4", "--size", "160x120", "--msaa", "1", "--keys", "→→→", "--moving-rate", "0")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0].endswith(" ms/frame"), done.stdout
+
+
 def test_a_job_file_gives_the_flags_view(view, blender_probe, require_file, tmp_path):
     model = require_file(MODELS / "OBJ" / "spider.obj")
     flags_out, job_out = tmp_path / "flags.png", tmp_path / "job.png"
@@ -97,3 +107,5 @@ def test_bad_options_fail_before_any_window(view):
     assert done.returncode == 2 and "--size 0x10" in done.stderr
     done = view("--gamma", "0", "--frames", "1")
     assert done.returncode == 2 and "gamma" in done.stderr
+    done = view("--moving-rate", "-1", "--frames", "1")
+    assert done.returncode == 2 and "moving_frame_rate must be 0" in done.stderr

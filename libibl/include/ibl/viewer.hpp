@@ -29,6 +29,11 @@ struct ViewerOptions {
     int shadowed_lights = -1;    ///< While shadows are on (RenderOptions::shadowed_lights; -1 all).
     bool background = true;      ///< The probe behind the model.
     int msaa_samples = 4;
+    /// While the view moves (a drag, the wheel, the arrow keys), frames that could not keep
+    /// this rate at the window's size are drawn at half or a quarter of it, without MSAA, and
+    /// stretched over the window; once the view rests (a quarter of a second after the last
+    /// move), it is drawn once in full. 0 draws every frame in full.
+    double moving_frame_rate = 10.0;
     /// Display: the first paper's operator (ToneOperator::Gamma) after auto exposure, which
     /// scales the frame's log-average luminance to 0.18; `exposure` adds stops on top.
     double exposure = 0.0;
@@ -40,8 +45,9 @@ struct ViewerOptions {
     int max_frames = 0;
     /// Where to write the last frame as the window showed it (PNG, tone mapped), if anywhere.
     std::filesystem::path screenshot;
-    /// Keys typed one a frame from the first frame on, before the user's own ("m+s"): drives
-    /// the viewer without a person, for tests and scripted demonstrations.
+    /// Keys typed one a frame from the first frame on, before the user's own ("m+s"; the arrow
+    /// keys as ← → ↑ ↓, in UTF-8): drives the viewer without a person, for tests and scripted
+    /// demonstrations.
     std::string key_script;
     /// Asked a few times a second; returning true closes the viewer (a host's Ctrl-C).
     std::function<bool()> interrupted;
@@ -50,6 +56,7 @@ struct ViewerOptions {
 /// What a viewer session did, for the caller to report or check.
 struct ViewerSummary {
     int frames = 0;               ///< Frames rendered.
+    int moving_frames = 0;        ///< Of them, drawn smaller than the window while the view moved.
     double last_frame_ms = 0.0;   ///< Render and display time of the last one.
     std::string title;            ///< The window's last title (the frame-time readout).
 };

@@ -28,8 +28,55 @@ constexpr int max_light_count = 4096;
 constexpr double orbit_degrees_per_pixel = 0.4;
 constexpr double zoom_per_wheel_step = 0.9;
 constexpr double exposure_step_stops = 0.5;
+constexpr double arrow_key_degrees = 5.0;
 // While idle the viewer sleeps in GLFW's event wait, waking this often to ask `interrupted`.
 constexpr double idle_wait_seconds = 0.2;
+// Frames drawn while the view moves (ViewerOptions::moving_frame_rate) are at most this many
+// halvings of the window's size; the view at rest this long after the last move renders in full.
+constexpr int max_moving_level = 2;
+constexpr double settle_seconds = 0.25;
+
+/// The key script's characters (UTF-8, so that the arrows ← → ↑ ↓ can be written in it).
+std::u32string script_keys(const std::string& script) {
+    std::u32string keys;
+    for (std::size_t i = 0; i < script.size();) {
+        const auto lead = static_cast<unsigned char>(script[i]);
+        const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
+        if (length == 0 || i + length > script.size())
+            throw Error("run_viewer: the key script is not UTF-8 (byte " + std::to_string(i) + ")");
+        char32_t key = length == 1 ? lead : lead & (0x7Fu >> length);
+        for (std::size_t k = 1; k < length; ++k) {
+            const auto next = static_cast<unsigned char>(script[i + k]);
+            if ((next >> 6) != 0x2) throw Error("run_viewer: the key script is not UTF-8 (byte " + std::to_string(i + k) + ")");
+            key = (key << 6) | (next & 0x3Fu);
+        }
+        keys.push_back(key);
+        i += length;
+    }
+    return keys;
+}
+
+enum class Arrow { Left, Right, Up, Down };
+
+std::optional<Arrow> arrow_of_key(int key) {
+    switch (key) {
+        case GLFW_KEY_LEFT: return Arrow::Left;
+        case GLFW_KEY_RIGHT: return Arrow::Right;
+        case GLFW_KEY_UP: return Arrow::Up;
+        case GLFW_KEY_DOWN: return Arrow::Down;
+        default: return std::nullopt;
+    }
+}
+
+std::optional<Arrow> arrow_of_character(char32_t c) {
+    switch (c) {
+        case U'←': return Arrow::Left;
+        case U'→': return Arrow::Right;
+        case U'↑': return Arrow::Up;
+        case U'↓': return Arrow::Down;
+        default: return std::nullopt;
+    }
+}
 
 LightMethod next_method(LightMethod m) {
     switch (m) {
@@ -57,6 +104,7 @@ public:
 
     void on_char(unsigned codepoint);
     void on_key(int key, int action);
+    void on_arrow(Arrow arrow);
     void on_button(int button, int action, int mods);
     void on_cursor(double x, double y);
     void on_scroll(double steps);
@@ -72,7 +120,9 @@ private:
         bool operator==(const LightChoice&) const = default;
     };
 
-    RenderOptions render_options(int width, int height) const;
+    RenderOptions render_options(int width, int height, int level) const;
+    void moved();  // the camera moved: a frame is needed, drawn smaller if full ones are slow
+    int level_for(double full_frame_ms) const;
     void update_lights();
     void render_frame();
     void display();  // tone maps the kept HDR frame into the window's texture
@@ -101,7 +151,15 @@ private:
     detail::GLName display_texture_, display_framebuffer_;
     int display_width_ = 0, display_height_ = 0;
 
+    std::u32string script_;
     bool render_needed_ = true, tone_needed_ = false, present_needed_ = false, quit_ = false;
+    // Moving frames: the camera moved since the last frame; the halvings of the window's size
+    // frames are drawn at while it moves; whether the last frame was smaller than the window
+    // (so the view at rest is owed one in full); the last full frame's time; the last move.
+    bool moved_ = false, still_owed_ = false;
+    int moving_level_ = 0;
+    double full_frame_ms_ = 0.0;
+    std::chrono::steady_clock::time_point last_move_;
     Drag drag_ = Drag::None;
     double cursor_x_ = 0.0, cursor_y_ = 0.0;
     ViewerSummary summary_;
@@ -118,8 +176,9 @@ Viewer::Viewer(GLFWwindow* window, const Scene& scene, const std::vector<Probe>&
       renderer_([&] {
           int width = 0, height = 0;
           glfwGetFramebufferSize(window, &width, &height);
-          return render_options(std::max(width, 1), std::max(height, 1));
-      }()) {
+          return render_options(std::max(width, 1), std::max(height, 1), 0);
+      }()),
+      script_(script_keys(options.key_script)) {
     renderer_.set_scene(scene);
     glfwSetWindowUserPointer(window, this);
     glfwSetCharCallback(window, [](GLFWwindow* w, unsigned c) { viewer_of(w)->on_char(c); });
@@ -131,11 +190,11 @@ Viewer::Viewer(GLFWwindow* window, const Scene& scene, const std::vector<Probe>&
     glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { viewer_of(w)->on_refresh(); });
 }
 
-RenderOptions Viewer::render_options(int width, int height) const {
+RenderOptions Viewer::render_options(int width, int height, int level) const {
     RenderOptions o;
-    o.width = width;
-    o.height = height;
-    o.msaa_samples = options_.msaa_samples;
+    o.width = std::max(width >> level, 1);
+    o.height = std::max(height >> level, 1);
+    o.msaa_samples = level > 0 ? 1 : options_.msaa_samples;
     o.shadowed_lights = shadows_ ? options_.shadowed_lights : 0;
     o.background = background_;
     return o;
@@ -162,6 +221,34 @@ void Viewer::on_char(unsigned codepoint) {
 
 void Viewer::on_key(int key, int action) {
     if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) quit_ = true;
+    if (const std::optional<Arrow> arrow = arrow_of_key(key); arrow && action != GLFW_RELEASE) on_arrow(*arrow);
+}
+
+// As a drag that way would: right turns the model to the right, down tips its top towards the viewer.
+void Viewer::on_arrow(Arrow arrow) {
+    const double d = arrow_key_degrees;
+    switch (arrow) {
+        case Arrow::Left: orbit_.orbit(d, 0.0); break;
+        case Arrow::Right: orbit_.orbit(-d, 0.0); break;
+        case Arrow::Up: orbit_.orbit(0.0, -d); break;
+        case Arrow::Down: orbit_.orbit(0.0, d); break;
+    }
+    moved();
+}
+
+void Viewer::moved() {
+    moved_ = true;
+    render_needed_ = true;
+    last_move_ = std::chrono::steady_clock::now();
+}
+
+// A quarter of the pixels costs about a quarter of the time (and more than that less without
+// MSAA): the fewest halvings that bring a full frame's time within the moving frame rate's.
+int Viewer::level_for(double full_frame_ms) const {
+    const double budget_ms = 1000.0 / options_.moving_frame_rate;
+    int level = 0;
+    for (double ms = full_frame_ms; ms > budget_ms && level < max_moving_level; ms /= 4.0) ++level;
+    return level;
 }
 
 void Viewer::on_button(int button, int action, int mods) {
@@ -185,12 +272,12 @@ void Viewer::on_cursor(double x, double y) {
     // down tips its top towards the viewer (the camera rises).
     if (drag_ == Drag::Orbit) orbit_.orbit(-dx * orbit_degrees_per_pixel, dy * orbit_degrees_per_pixel);
     else orbit_.pan(-dx / std::max(height, 1), dy / std::max(height, 1));
-    render_needed_ = true;
+    moved();
 }
 
 void Viewer::on_scroll(double steps) {
     orbit_.zoom(std::pow(zoom_per_wheel_step, steps));
-    render_needed_ = true;
+    moved();
 }
 
 void Viewer::set_title(const std::string& status) {
@@ -222,16 +309,31 @@ void Viewer::render_frame() {
     glfwGetFramebufferSize(window_, &width, &height);
     if (width < 1 || height < 1) return;  // minimised: nothing to draw into
     update_lights();
+    const bool moving = moved_ && options_.moving_frame_rate > 0.0;
+    moved_ = false;
+    if (moving && !still_owed_) moving_level_ = level_for(full_frame_ms_);  // a move begins
+    const int level = moving ? moving_level_ : 0;
+    const RenderOptions options = render_options(width, height, level);
+    // A new size starts without the last frame's shadows to reuse: its first frame is no guide.
+    const bool resized = options.width != renderer_.options().width || options.height != renderer_.options().height;
+    const int map_updates = renderer_.report().shadow_map_updates;
     const auto start = std::chrono::steady_clock::now();
-    renderer_.set_options(render_options(width, height));
+    renderer_.set_options(options);
     hdr_ = renderer_.render(orbit_.camera());
     display();
     glfwSwapBuffers(window_);
-    summary_.last_frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    summary_.last_frame_ms = ms;
     ++summary_.frames;
+    if (level > 0) ++summary_.moving_frames;
+    // New lights' frames draw their shadow maps too, which moves do not.
+    if (level == 0 && renderer_.report().shadow_map_updates == map_updates) full_frame_ms_ = ms;
+    else if (!resized && ms > 1000.0 / options_.moving_frame_rate) moving_level_ = std::min(level + 1, max_moving_level);
+    still_owed_ = level > 0;
     render_needed_ = false;
+    const char* size = level == 0 ? "" : level == 1 ? " at half size" : " at a quarter size";
     set_title(std::to_string(light_total_) + " " + std::string(method_name(method_)) + " lights, shadows " +
-              (shadows_ ? "on" : "off") + " — " + std::to_string(std::lround(summary_.last_frame_ms)) + " ms/frame");
+              (shadows_ ? "on" : "off") + " — " + std::to_string(std::lround(ms)) + " ms/frame" + size);
 }
 
 void Viewer::display() {
@@ -276,12 +378,18 @@ ViewerSummary Viewer::run() {
     present();  // black, not garbage, while the first frame renders
     glfwSwapBuffers(window_);
     while (!quit_ && glfwWindowShouldClose(window_) == GLFW_FALSE) {
+        const double since_move = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_move_).count();
+        // A driven viewer's view rests as soon as the script stops moving it.
+        if (still_owed_ && !moved_ && (driven || since_move >= settle_seconds)) render_needed_ = true;
         if (render_needed_ || driven) {
             const int before = summary_.frames;
             render_frame();
             // Scripted keys are typed one after each frame.
-            if (summary_.frames > before && std::size_t(before) < options_.key_script.size())
-                on_char(static_cast<unsigned char>(options_.key_script[std::size_t(before)]));
+            if (summary_.frames > before && std::size_t(before) < script_.size()) {
+                const char32_t key = script_[std::size_t(before)];
+                if (const std::optional<Arrow> arrow = arrow_of_character(key)) on_arrow(*arrow);
+                else on_char(unsigned(key));
+            }
             if (driven && summary_.frames >= options_.max_frames) break;
         } else if (tone_needed_ && !hdr_.empty()) {
             display();
@@ -292,7 +400,7 @@ ViewerSummary Viewer::run() {
         }
         if (options_.interrupted && options_.interrupted()) break;
         if (render_needed_ || driven) glfwPollEvents();
-        else glfwWaitEventsTimeout(idle_wait_seconds);
+        else glfwWaitEventsTimeout(still_owed_ ? std::max(settle_seconds - since_move, 0.01) : idle_wait_seconds);
     }
     if (!options_.screenshot.empty() && display_framebuffer_) {
         present();
@@ -308,6 +416,10 @@ ViewerSummary Viewer::run() {
 ViewerSummary run_viewer(const Scene& scene, const std::vector<Probe>& probes, const ViewerOptions& options) {
     if (probes.empty()) throw Error("run_viewer: no probe to light the scene with");
     if (options.max_frames < 0) throw Error("run_viewer: max_frames must be 0 (until closed) or more, not " + std::to_string(options.max_frames));
+    if (!(options.moving_frame_rate >= 0.0) || !std::isfinite(options.moving_frame_rate))
+        throw Error("run_viewer: moving_frame_rate must be 0 (every frame in full) or a rate in frames a second, not " +
+                    std::to_string(options.moving_frame_rate));
+    script_keys(options.key_script);
     ToneMapOptions display;
     display.op = ToneOperator::Gamma;
     display.exposure = options.exposure;

@@ -115,6 +115,45 @@ TEST_F(ViewerTest, ExposureKeysChangeTheDisplayedFrame) {
     EXPECT_GT(mean_rows(read_png(dir / "brighter.png"), 0, 240), 1.2 * mean_rows(read_png(dir / "plain.png"), 0, 240));
 }
 
+/// Mean absolute difference of two same-sized pictures, over all channels.
+double mean_difference(const ibl::Image& a, const ibl::Image& b) {
+    double sum = 0.0;
+    const std::size_t n = std::size_t(a.width()) * a.height() * 3;
+    for (std::size_t i = 0; i < n; ++i) sum += std::abs(a.data()[i] - b.data()[i]);
+    return sum / double(n);
+}
+
+TEST_F(ViewerTest, ArrowKeysOrbitInSmallerFramesThenTheViewAtRestIsDrawnInFull) {
+    const auto dir = ibl::test::scratch_dir("viewer_moving");
+    const ibl::Scene scene = ibl::make_demo_scene();
+    ibl::run_viewer(scene, {sky()}, small_window(dir / "start.png", 1));
+    // No frame can keep 1000 a second: the first move is drawn in full (no full frame without
+    // new shadow maps has been timed yet), the next ones at half size, then a quarter.
+    ibl::ViewerOptions o = small_window(dir / "moving.png", 4);
+    o.moving_frame_rate = 1000.0;
+    o.key_script = "→→→";
+    ibl::ViewerSummary summary = ibl::run_viewer(scene, {sky()}, o);
+    EXPECT_EQ(summary.moving_frames, 2);
+    EXPECT_EQ(summary.title.substr(summary.title.size() - 26), "ms/frame at a quarter size") << summary.title;
+    // Once the script stops moving it, the view rests: its fifth frame is drawn in full ...
+    o.max_frames = 5;
+    o.screenshot = dir / "rested.png";
+    summary = ibl::run_viewer(scene, {sky()}, o);
+    EXPECT_EQ(summary.moving_frames, 2);
+    EXPECT_EQ(summary.title.substr(summary.title.size() - 9), " ms/frame") << summary.title;
+    // ... and is the picture of the same view with every frame in full.
+    o.moving_frame_rate = 0.0;
+    o.screenshot = dir / "full.png";
+    summary = ibl::run_viewer(scene, {sky()}, o);
+    EXPECT_EQ(summary.moving_frames, 0);
+    const ibl::Image start = read_png(dir / "start.png"), rested = read_png(dir / "rested.png"),
+                     full = read_png(dir / "full.png"), moving = read_png(dir / "moving.png");
+    EXPECT_LT(mean_difference(rested, full), 0.005);
+    EXPECT_GT(mean_difference(rested, start), 0.03) << "three 5° turns moved the view";
+    EXPECT_LT(mean_difference(moving, full), 0.03) << "a quarter-size frame is a blurred picture of the same view";
+    EXPECT_GT(mean_difference(moving, full), mean_difference(rested, full));
+}
+
 TEST_F(ViewerTest, RefusesBadOptionsBeforeOpeningAWindow) {
     const ibl::Scene scene = ibl::make_demo_scene();
     EXPECT_THROW(ibl::run_viewer(scene, {}, {}), ibl::Error);
@@ -123,6 +162,12 @@ TEST_F(ViewerTest, RefusesBadOptionsBeforeOpeningAWindow) {
     EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
     o = {};
     o.width = 0;
+    EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
+    o = {};
+    o.moving_frame_rate = -1.0;
+    EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
+    o = {};
+    o.key_script = "m\xE2\x86";  // an arrow's first two bytes
     EXPECT_THROW(ibl::run_viewer(scene, {sky()}, o), ibl::Error);
 }
 

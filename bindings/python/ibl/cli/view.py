@@ -39,12 +39,13 @@ def cmd_view(args: argparse.Namespace) -> int:
     if not probes:
         job.probe = None
         probes.append(ibl.job_probe(job))
-    stage("viewing: drag to orbit, shift- or middle-drag to pan, wheel to zoom; P probe, M method, +/- lights, "
+    stage("viewing: drag or arrow keys to orbit, shift- or middle-drag to pan, wheel to zoom; P probe, M method, +/- lights, "
           "S shadows, B background, [ ] exposure, R reset, Esc quit")
     summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
                              placement=args.placement, shadows=args.shadows != 0,
                              shadowed_lights=args.shadows if args.shadows != 0 else -1,
-                             background=args.background, msaa_samples=args.msaa, exposure=args.exposure,
+                             background=args.background, msaa_samples=args.msaa,
+                             moving_frame_rate=args.moving_rate, exposure=args.exposure,
                              gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
                              keys=args.keys)
     print(f"{summary.frames} frames; {summary.title}")
@@ -54,7 +55,7 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 
 # What a --job file leaves to the command line: how long the window stays and what it shows.
-VIEW_JOB_OVERRIDES = ("gamma", "frames", "screenshot", "keys")
+VIEW_JOB_OVERRIDES = ("gamma", "moving_rate", "frames", "screenshot", "keys")
 
 
 def view_job(args: argparse.Namespace) -> int:
@@ -73,7 +74,8 @@ def view_job(args: argparse.Namespace) -> int:
                              method=job.lights.method, lights=job.lights.count, placement=job.rig.placement,
                              shadows=shadowed != 0, shadowed_lights=shadowed if shadowed != 0 else -1,
                              background=job.background if job.background is not None else job.probe is None,
-                             msaa_samples=job.render.msaa_samples, exposure=job.tone.exposure, gamma=args.gamma,
+                             msaa_samples=job.render.msaa_samples, moving_frame_rate=args.moving_rate,
+                             exposure=job.tone.exposure, gamma=args.gamma,
                              camera=camera, frames=args.frames, screenshot=args.screenshot, keys=args.keys)
     print(f"{summary.frames} frames; {summary.title}")
     if args.screenshot:
@@ -85,8 +87,8 @@ def register(commands) -> None:
     view = commands.add_parser(
         "view", help="look at a model in a window",
         description="Opens a window on a model (default: the built-in demo cloister) lit by lights found in a "
-                    "probe (default: the built-in sky). Left drag orbits, shift- or middle-drag pans, the wheel "
-                    "zooms; P next probe, M next light method, + and - double or halve the lights, S shadows, "
+                    "probe (default: the built-in sky). Left drag or the arrow keys orbit, shift- or middle-drag "
+                    "pans, the wheel zooms; P next probe, M next light method, + and - double or halve the lights, S shadows, "
                     "B background, [ and ] exposure, R reset the camera, Esc or Q quit. The title shows the "
                     "frame time. Needs a display (DISPLAY, or run under xvfb-run).")
     view.add_argument("model", metavar="MODEL", nargs="?",
@@ -107,6 +109,9 @@ def register(commands) -> None:
                            "0 starts with shadows off)")
     view.add_argument("--msaa", type=positive_int, default=4, metavar="N", help="MSAA samples (default 4)")
     view.add_argument("--size", default="1280x720", metavar="WxH", help="window size (default 1280x720)")
+    view.add_argument("--moving-rate", type=float, default=10.0, metavar="FPS",
+                      help="while the view moves, draw frames at half or a quarter of the size (no MSAA) when full "
+                           "ones cannot keep this rate, then once in full when it rests (default 10; 0: always full)")
     view.add_argument("--camera", metavar="NAME|VIEW",
                       help=f"one of the model's cameras by name, or {CAMERA_FORM} (default: the model's first, "
                            "else a three-quarter view); R returns to it")
@@ -118,9 +123,9 @@ def register(commands) -> None:
     view.add_argument("--frames", type=positive_int, default=0, metavar="N", help="close after N frames")
     view.add_argument("--screenshot", metavar="FILE", help="write the last frame as shown (.png, .jpg, .tif)")
     view.add_argument("--keys", default="", metavar="KEYS",
-                      help="keys typed one after each frame, e.g. 'm+s' (scripted runs without a person)")
+                      help="keys typed one after each frame, e.g. 'm+s', the arrows as '←→↑↓' (scripted runs without a person)")
     view.add_argument("--job", metavar="JOB",
                       help="a render job file (.json, docs/render-job.md) for the model, probe or sky, lights, "
-                           "size and camera instead of the options above; --gamma, --frames, --screenshot and "
-                           "--keys may still be given")
+                           "size and camera instead of the options above; --gamma, --moving-rate, --frames, "
+                           "--screenshot and --keys may still be given")
     view.set_defaults(run=cmd_view, parser=view)
