@@ -768,21 +768,27 @@ GpuFrame Renderer::render_on_gpu(const Camera& camera) {
     r.light_pixels(camera, world_to_clip);
 
     // Every sample: the radiance of the pixel that saw its surface, or for a surface no pixel
-    // centre saw (thinner than a pixel), its material's colours lit by its nearest pixel.
+    // centre saw (thinner than a pixel), its material's colours lit by its nearest pixel. One
+    // sample a pixel is at its centre, which the G-buffer saw: the lit pixels as they are, without
+    // drawing the scene again.
     r.target->bind();
-    glEnable(GL_MULTISAMPLE);
-    // Alpha 0 where nothing is drawn: resolved, alpha is the coverage a host composites by.
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    r.draw_depth_then(world_to_clip, [&] {
-        r.draw_meshes(r.lit_samples, world_to_clip, r.opaque, [&](const detail::GLProgram& p) {
-            r.set_ambient(p);
-            bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
-            bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
-            bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
-            bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
-            bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
+    if (samples == 1) {
+        r.buffers->copy_lit_pixels();
+    } else {
+        glEnable(GL_MULTISAMPLE);
+        // Alpha 0 where nothing is drawn: resolved, alpha is the coverage a host composites by.
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        r.draw_depth_then(world_to_clip, [&] {
+            r.draw_meshes(r.lit_samples, world_to_clip, r.opaque, [&](const detail::GLProgram& p) {
+                r.set_ambient(p);
+                bind_sampler(p, "scene_depth", unit_scene_depth, r.buffers->depth());
+                bind_sampler(p, "emitted", unit_emission, r.buffers->emission());
+                bind_sampler(p, "radiance", unit_radiance, r.buffers->radiance());
+                bind_sampler(p, "diffuse_light", unit_diffuse_light, r.buffers->diffuse_light());
+                bind_sampler(p, "specular_light", unit_specular_light, r.buffers->specular_light());
+            });
         });
-    });
+    }
     if (o.background) r.draw_background(world_to_clip);
     r.draw_transparent(camera, world_to_clip);
     glBindSampler(GLuint(unit_shadow_depths), 0);  // a host's later use of the unit gets its texture's own sampling

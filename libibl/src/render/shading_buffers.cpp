@@ -49,4 +49,12 @@ void ShadingBuffers::bind_lighting() const {
     glViewport(0, 0, width_, height_);
 }
 
+void ShadingBuffers::copy_lit_pixels() const {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, lighting_.id());
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gbuffer_.id());
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+}
+
 }  // namespace ibl::detail

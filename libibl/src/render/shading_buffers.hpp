@@ -19,6 +19,10 @@ public:
     /// Bind for drawing (with the viewport set to cover them).
     void bind_gbuffer() const;
     void bind_lighting() const;
+    /// Copies the lit radiance (alpha 1 where the scene covers the pixel, 0 elsewhere) and the
+    /// depth into the bound draw framebuffer, which must be single-sample, of their size, with
+    /// RGBA32F colour and 32-bit float depth: a picture of one sample a pixel is the G-buffer's.
+    void copy_lit_pixels() const;
 
     GLuint depth() const noexcept { return depth_.id(); }
     GLuint normal_shininess() const noexcept { return normal_shininess_.id(); }
