@@ -14,6 +14,7 @@
 #include "gl/gl_name.hpp"
 #include "glfw_window.hpp"
 #include "ibl/error.hpp"
+#include "ibl/gpu_tone_mapper.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/orbit_camera.hpp"
 #include "ibl/renderer.hpp"
@@ -125,7 +126,7 @@ private:
     int level_for(double full_frame_ms) const;
     void update_lights();
     void render_frame();
-    void display();  // tone maps the kept HDR frame into the window's texture
+    void display();  // tone maps the last frame into the window's texture
     void present();  // draws that texture into the back buffer
     void set_title(const std::string& status);
 
@@ -147,7 +148,8 @@ private:
     std::size_t light_total_ = 0;
 
     Renderer renderer_;
-    Image hdr_;
+    GpuToneMapper tone_mapper_;
+    std::optional<GpuFrame> frame_;  // the last frame, on the GPU until the next render
     detail::GLName display_texture_, display_framebuffer_;
     int display_width_ = 0, display_height_ = 0;
 
@@ -319,7 +321,7 @@ void Viewer::render_frame() {
     const int map_updates = renderer_.report().shadow_map_updates;
     const auto start = std::chrono::steady_clock::now();
     renderer_.set_options(options);
-    hdr_ = renderer_.render(orbit_.camera());
+    frame_ = renderer_.render_on_gpu(orbit_.camera());
     display();
     glfwSwapBuffers(window_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -342,21 +344,23 @@ void Viewer::display() {
     t.auto_exposure = true;
     t.exposure = exposure_;
     t.gamma = options_.gamma;
-    const Image shown = tone_map(hdr_, t);
-    if (!display_texture_ || display_width_ != shown.width() || display_height_ != shown.height()) {
+    const GpuFrame& frame = *frame_;
+    if (!display_texture_ || display_width_ != frame.width || display_height_ != frame.height) {
         display_texture_ = detail::make_texture();
         glBindTexture(GL_TEXTURE_2D, display_texture_.id());
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, shown.width(), shown.height(), 0, GL_RGB, GL_FLOAT, nullptr);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, frame.width, frame.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        glBindTexture(GL_TEXTURE_2D, 0);
         display_framebuffer_ = detail::make_framebuffer();
         glBindFramebuffer(GL_READ_FRAMEBUFFER, display_framebuffer_.id());
         glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, display_texture_.id(), 0);
-        display_width_ = shown.width();
-        display_height_ = shown.height();
+        display_width_ = frame.width;
+        display_height_ = frame.height;
     }
-    glBindTexture(GL_TEXTURE_2D, display_texture_.id());
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, shown.width(), shown.height(), GL_RGB, GL_FLOAT, shown.data());
-    glBindTexture(GL_TEXTURE_2D, 0);
+    // On the GPU, from the renderer's own texture: no read-back, the same picture as tone_map's
+    // within a code value.
+    ToneMapTarget target;
+    target.framebuffer = display_framebuffer_.id();
+    tone_mapper_.apply(frame.colour_texture, frame.width, frame.height, t, target);
     tone_needed_ = false;
     present();
 }
@@ -365,10 +369,10 @@ void Viewer::present() {
     const glm::ivec2 window_size = detail::clear_window(window_);
     const int width = window_size.x, height = window_size.y;
     if (display_framebuffer_) {
-        // Image row 0 (the top) went into GL's row 0 (the bottom): the blit turns it upright, and
-        // stretches the last frame over a resized window until the next one is rendered.
+        // Stretched over the window: a moving frame, and the last frame over a resized window
+        // until the next one is rendered.
         glBindFramebuffer(GL_READ_FRAMEBUFFER, display_framebuffer_.id());
-        glBlitFramebuffer(0, 0, display_width_, display_height_, 0, height, width, 0, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+        glBlitFramebuffer(0, 0, display_width_, display_height_, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_LINEAR);
     }
     present_needed_ = false;
 }
@@ -391,7 +395,7 @@ ViewerSummary Viewer::run() {
                 else on_char(unsigned(key));
             }
             if (driven && summary_.frames >= options_.max_frames) break;
-        } else if (tone_needed_ && !hdr_.empty()) {
+        } else if (tone_needed_ && frame_) {
             display();
             glfwSwapBuffers(window_);
         } else if (present_needed_) {
