@@ -218,6 +218,7 @@ struct Renderer::Impl {
     GLName depth_sampler = make_depth_sampler();
     int shadow_layers = 0;
     int shadow_size = 0;
+    GLenum shadow_format = 0;
 
     GLName environment;
     glm::mat3 world_to_probe{1.0f};
@@ -287,8 +288,17 @@ void Renderer::Impl::update_lights() {
     if (count != options.shadowed_lights)
         warn("shadow maps for only the " + std::to_string(count) + " strongest light groups: the GPU holds at most " +
              std::to_string(max_layers) + " shadow-map layers");
+    // Depths in 16 bits where every view is orthographic (directional groups): linear in the
+    // distance from the light, their step is 1/65536 of a view's depth range, far finer than a
+    // texel across it (1/2048 of about the same span), and a first frame clears, draws and reads
+    // half the bytes of 32-bit floats (the demo's 32 maps: 0.65 -> 0.45 s). A perspective view's
+    // depth (a point group's cube) crowds its precision near the light: floats.
+    const bool orthographic = std::all_of(plan.views.begin(), plan.views.end(),
+                                          [](const detail::ShadowView& v) { return v.depth.w == 0.0f; });
+    const GLenum depth_format = orthographic ? GL_DEPTH_COMPONENT16 : GL_DEPTH_COMPONENT32F;
+    const double texel_bytes = orthographic ? 2.0 : 4.0;
     const double layers = double(plan.views.size());
-    while (size > 256 && layers * double(size) * double(size) * 4.0 > shadow_budget_bytes) size /= 2;
+    while (size > 256 && layers * double(size) * double(size) * texel_bytes > shadow_budget_bytes) size /= 2;
     if (size != options.shadow_map_size) {
         warn("shadow maps reduced to " + std::to_string(size) + "x" + std::to_string(size) + " so " +
              std::to_string(plan.views.size()) + " of them fit in 1 GiB");
@@ -336,10 +346,10 @@ void Renderer::Impl::update_lights() {
         shadow_layers = 0;
         return;
     }
-    if (shadow_layers != int(plan.views.size()) || shadow_size != size) {
+    if (shadow_layers != int(plan.views.size()) || shadow_size != size || shadow_format != depth_format) {
         shadow_maps = detail::make_texture();
         glBindTexture(GL_TEXTURE_2D_ARRAY, shadow_maps.id());
-        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT32F, size, size, GLsizei(plan.views.size()), 0,
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GLint(depth_format), size, size, GLsizei(plan.views.size()), 0,
                      GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
         // Hardware comparison with bilinear filtering: each tap is already a 2x2 PCF.
         glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -352,6 +362,7 @@ void Renderer::Impl::update_lights() {
         shadow_framebuffer = detail::make_framebuffer();
         shadow_layers = int(plan.views.size());
         shadow_size = size;
+        shadow_format = depth_format;
     }
 
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_framebuffer.id());
