@@ -48,10 +48,14 @@ void bind_composite(py::module_& m) {
             {
                 py::gil_scoped_release release;
                 const ibl::CompositeJob job = ibl::load_composite_job(job_path);
+                ibl::check_composite_outputs(job, {{png.value_or(std::filesystem::path()), "the display image"},
+                                                   {exr.value_or(std::filesystem::path()), "the EXR"}});
                 camera_fit = job.camera_fit;
                 r = ibl::composite(job, report);
+                // Tone mapped before anything is written: its checks (a NaN pixel) leave no file behind.
+                const std::optional<ibl::Image> display = png ? std::optional(ibl::tone_map(r.composite)) : std::nullopt;
                 if (exr) ibl::write_composite_exr(r, *exr);
-                if (png) ibl::write_image(ibl::tone_map(r.composite), *png, ibl::ImageEncoding::Encoded);
+                if (png) ibl::write_image(*display, *png, ibl::ImageEncoding::Encoded);
             }
             py::dict facts;
             facts["near_weight"] = r.near_weight;

@@ -6,6 +6,7 @@
 #include "bind.hpp"
 #include "ibl/color.hpp"
 #include "ibl/file_hash.hpp"
+#include "ibl/same_file.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/log.hpp"
 #include "ibl/parallel.hpp"
@@ -126,6 +127,9 @@ image alive.)doc")
 
     m.def("sha256_file", &ibl::sha256_file, "path"_a, py::call_guard<py::gil_scoped_release>(),
           "SHA-256 of a file's bytes as 64 lower-case hex digits. Raises ibl.Error naming the file.");
+    m.def("same_file", &ibl::same_file, "a"_a, "b"_a,
+          "Whether two paths name one file (a link or another spelling of it; for a file not written yet, "
+          "the same absolute path). The command line refuses an output that is one of its inputs with it.");
 
     // --- spherical harmonics -----------------------------------------------------------------
 

@@ -220,8 +220,17 @@ two); a count above the pixels that can hold a light is clamped with a warning.)
                    std::string(ibl::placement_name(r.placement)) + ">";
         });
 
+    const ibl::RigOptions rd;
     py::class_<ibl::RigOptions>(m, "RigOptions", "Options of place_lights.")
-        .def(py::init<>())
+        .def(py::init([](const EnumOrName<ibl::LightPlacement>& placement, double radius_factor, bool ambient) {
+                 ibl::RigOptions o;
+                 o.placement = to_placement(placement);
+                 o.radius_factor = radius_factor;
+                 o.ambient = ambient;
+                 return o;
+             }),
+             py::kw_only(), "placement"_a = ibl::placement_name(rd.placement), "radius_factor"_a = rd.radius_factor,
+             "ambient"_a = rd.ambient)
         .def_property(
             "placement", [](const ibl::RigOptions& o) { return o.placement; },
             [](ibl::RigOptions& o, const EnumOrName<ibl::LightPlacement>& p) { o.placement = to_placement(p); },

@@ -7,6 +7,9 @@ under pytest's tmp_path; a person can look at them there."""
 import ctypes
 import gc
 import math
+import os
+import pathlib
+import re
 import resource
 
 import numpy as np
@@ -609,3 +612,13 @@ def test_lines_wireframes_and_empty_renderers_are_left_to_vtk_with_a_word():
     assert any("lines and vertices" in w for w in messages.warnings), messages.warnings
     assert any("wireframe" in w for w in messages.warnings), messages.warnings
     assert capture(win).std() > 0.02
+
+
+def test_the_readmes_vtk_example_sets_the_pass_as_it_says():
+    readme = pathlib.Path(os.environ["IBL_SOURCE_DIR"]) / "README.md"
+    (example,) = [b for b in re.findall(r"^```python\n(.*?)^```", readme.read_text(), flags=re.S | re.M) if "ibl_vtk" in b]
+    renderer = vtk.vtkRenderer()
+    names = {"renderer": renderer}
+    exec(compile(example, "README.md", "exec"), names)
+    assert renderer.GetPass() is names["ibl_pass"]
+    assert names["ibl_pass"].GetProbeFileName() == "courtyard.exr"

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -66,6 +67,9 @@ struct CompositeFloor {
 /// `name` (the job file) and the JSON field names start every error message.
 struct CompositeJob {
     std::string name = "job";
+    /// The job file and every file it names, as read: no output may be one of them
+    /// (check_composite_outputs).
+    std::vector<std::filesystem::path> files;
     Image local;  ///< The local image: linear RGB, the photograph the object goes into.
     /// Pose and vertical field of view of the local image's camera (principal point at the centre).
     Camera camera;
@@ -100,5 +104,11 @@ struct CompositeJob {
 /// names, paths relative to the file's folder. Throws ibl::Error naming the file and the field,
 /// e.g. "job.json: lamps[0].model: ...".
 IBL_API CompositeJob load_composite_job(const std::filesystem::path& path);
+
+/// Refuses, with an ibl::Error naming it, an output (a path and what it is, e.g. {"out.exr",
+/// "--exr"}) that is one of the job's files or another output's: an output never overwrites an
+/// input. Empty paths are skipped.
+IBL_API void check_composite_outputs(const CompositeJob& job,
+                                     const std::vector<std::pair<std::filesystem::path, std::string>>& outputs);
 
 }  // namespace ibl

@@ -54,6 +54,9 @@ public:
     const std::filesystem::path& path() const noexcept { return path_; }
     const std::string& name() const noexcept { return name_; }
 
+    /// The turn about +Y, in (-360, 360): set_rotation_degrees keeps the remainder of a whole
+    /// number of turns (exactly: 1e308 is a turn like any other). Throws ibl::Error for a
+    /// non-finite angle.
     double rotation_degrees() const noexcept { return rotation_degrees_; }
     void set_rotation_degrees(double degrees);
     /// The fixed turn about +Y from the file's orientation convention to ours (180 for OpenEXR

@@ -6,13 +6,16 @@
 #include "ibl/composite_job.hpp"
 
 #include <algorithm>
+#include <cmath>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/json_field.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/probe_layout.hpp"
+#include "ibl/same_file.hpp"
 #include "pixel_camera.hpp"
 
 namespace ibl {
@@ -57,9 +60,11 @@ std::vector<PointPair> read_points(const JsonField& points) {
     return pairs;
 }
 
-Scene read_model(const JsonField& f, const std::filesystem::path& folder, std::string& source) {
+Scene read_model(const JsonField& f, const std::filesystem::path& folder, std::string& source,
+                 std::vector<std::filesystem::path>& files) {
     const std::filesystem::path path = folder / f.string();
     source = path.filename().string();
+    files.push_back(path);
     return naming(f, [&] { return load_scene(path); });
 }
 
@@ -73,8 +78,15 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
 
     CompositeJob job;
     job.name = file;
+    job.files.push_back(path);
     const JsonField local = root["local_image"];
-    job.local = naming(local, [&] { return read_image(folder / local.string()).image; });
+    job.files.push_back(folder / local.string());
+    job.local = naming(local, [&] { return read_image(job.files.back()).image; });
+    const float* value = job.local.data();
+    const std::size_t values = job.local.pixel_count() * std::size_t(job.local.channels());
+    if (const std::size_t bad = std::size_t(std::count_if(value, value + values, [](float v) { return !std::isfinite(v); })))
+        local.fail(job.files.back().filename().string() + ": " + std::to_string(bad) + " pixel value" +
+                   (bad == 1 ? " is" : "s are") + " NaN or infinite; a photograph's radiance must be finite everywhere");
 
     const JsonField camera = root["camera"];
     // With point pairs the pose and field of view may be left out: given, they start the solve
@@ -84,8 +96,15 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     if (posed) {
         job.camera.position = camera["position"].vec<3>();
         job.camera.target = camera["target"].vec<3>();
+        if (job.camera.target == job.camera.position) camera["target"].fail("is the camera's position: it looks nowhere");
     }
     if (camera.has("up")) job.camera.up = camera["up"].vec<3>();
+    if (posed) {
+        const glm::dvec3 forward = job.camera.target - job.camera.position;
+        if (glm::length(glm::cross(forward, job.camera.up)) <= 1e-9 * glm::length(forward) * glm::length(job.camera.up))
+            (camera.has("up") ? camera["up"] : camera).fail("the up vector is zero or along the view direction" +
+                                                            std::string(camera.has("up") ? "" : " (give camera.up)"));
+    }
     if (camera.has("image_size")) {
         const JsonField size = camera["image_size"];
         if (size.size() != 2) size.fail("expected [width, height]");
@@ -138,7 +157,8 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
             });
         }
         const JsonField image = distant["image"];
-        job.distant = naming(image, [&] { return Probe::load(folder / image.string(), options); });
+        job.files.push_back(folder / image.string());
+        job.distant = naming(image, [&] { return Probe::load(job.files.back(), options); });
         if (distant.has("position")) job.probe_position = distant["position"].vec<3>();
     }
 
@@ -146,7 +166,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField objects = root["objects"];
         for (std::size_t i = 0; i < objects.size(); ++i) {
             CompositeObject object;
-            object.model = read_model(objects[i]["model"], folder, object.source);
+            object.model = read_model(objects[i]["model"], folder, object.source, job.files);
             object.placement = read_placement(objects[i]);
             job.objects.push_back(std::move(object));
         }
@@ -155,7 +175,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField lamps = root["lamps"];
         for (std::size_t i = 0; i < lamps.size(); ++i) {
             CompositeLamp lamp;
-            lamp.model = read_model(lamps[i]["model"], folder, lamp.source);
+            lamp.model = read_model(lamps[i]["model"], folder, lamp.source, job.files);
             lamp.placement = read_placement(lamps[i]);
             if (lamps[i].has("light_materials")) lamp.light_materials = lamps[i]["light_materials"].strings();
             if (lamps[i].has("light_objects")) lamp.light_objects = lamps[i]["light_objects"].strings();
@@ -181,6 +201,10 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField weights = root["weights"];
         if (weights.has("near")) job.near_weight = weights["near"].weight();
         if (weights.has("distant")) job.distant_weight = weights["distant"].weight();
+        // "auto" weighs a light against the photograph: without it there is nothing to weigh.
+        if (!job.near_weight && job.lamps.empty()) weights["near"].fail("\"auto\" needs lamps to weigh: the job has none");
+        if (!job.distant_weight && !job.distant)
+            weights["distant"].fail("\"auto\" needs the distant image to weigh: the job has none");
     }
     if (root.has("radiosity")) {
         const JsonField radiosity = root["radiosity"];
@@ -203,6 +227,20 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         if (specular.has("lamp_samples")) job.specular_lamp_samples = specular["lamp_samples"].integer(0, 4096);
     }
     return job;
+}
+
+void check_composite_outputs(const CompositeJob& job,
+                             const std::vector<std::pair<std::filesystem::path, std::string>>& outputs) {
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const auto& [output, what] = outputs[i];
+        for (const std::filesystem::path& input : job.files)
+            if (same_file(output, input))
+                throw Error(output.string() + ": " + what + " is a file of " + job.name + " (" + input.string() +
+                            "): an output may not overwrite an input");
+        for (std::size_t k = 0; k < i; ++k)
+            if (same_file(output, outputs[k].first))
+                throw Error(output.string() + ": " + what + " and " + outputs[k].second + " are one file: give them different names");
+    }
 }
 
 }  // namespace ibl

@@ -1,7 +1,5 @@
 #include "ibl/image_io.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <system_error>
@@ -13,6 +11,7 @@
 #include "ibl/log.hpp"
 #include "file_extension.hpp"
 #include "image_file_output.hpp"
+#include "temporary_file.hpp"
 
 namespace ibl {
 
@@ -56,7 +55,11 @@ ImageFile read_image(const std::filesystem::path& path) {
     // Colour is RGB; grey stays one channel; alpha is dropped (a probe's alpha carries no light).
     const int channels = spec.nchannels >= 3 ? 3 : 1;
     ImageFile file;
-    file.image = Image(spec.width, spec.height, channels);
+    try {
+        file.image = Image(spec.width, spec.height, channels);  // refuses an absurd header's size
+    } catch (const Error& e) {
+        throw Error(quoted(path) + ": " + e.what());
+    }
     if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()))
         throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
                     oiio_message(input->geterror()));
@@ -84,8 +87,7 @@ void detail::write_image_file(const std::filesystem::path& path, const OIIO::Ima
         throw Error(quoted(path) + ": no image writer for this file type: " + oiio_message(OIIO::geterror()));
     // Write beside the target and rename over it: readers never see a partial file. The writer was
     // chosen by the target's extension, so the temporary's name does not matter to it.
-    std::filesystem::path temp = path;
-    temp += ".tmp-" + std::to_string(::getpid());
+    const std::filesystem::path temp = temporary_beside(path);
     const bool ok = output->open(temp.string(), spec) && output->write_image(OIIO::TypeDesc::FLOAT, pixels) &&
                     output->close();
     if (!ok) {

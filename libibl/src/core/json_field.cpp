@@ -6,7 +6,7 @@
 #include <sstream>
 #include <system_error>
 
-#include <unistd.h>
+#include "temporary_file.hpp"
 
 namespace ibl::detail {
 
@@ -23,8 +23,7 @@ Json read_json_file(const std::filesystem::path& path, const std::string& what) 
 }
 
 void write_json_file(const std::filesystem::path& path, const std::string& text) {
-    std::filesystem::path temporary = path;
-    temporary += ".tmp-" + std::to_string(::getpid());
+    const std::filesystem::path temporary = temporary_beside(path);
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(path.string() + ": cannot write: " + std::strerror(errno));

@@ -102,13 +102,16 @@ public:
         for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());
         return out;
     }
-    /// A weight: a number ≥ 0 or "auto" (empty).
+    /// A weight: a number from 0 to 10⁶ (a scale of light read from a photograph: beyond it the
+    /// light overflows a float) or "auto" (empty).
     std::optional<double> weight() const {
         if (value_.is_string()) {
             if (value_.get<std::string>() != "auto") fail("expected a number or \"auto\", got " + value_.dump());
             return std::nullopt;
         }
-        return non_negative();
+        const double w = non_negative();
+        if (w > 1e6) fail("must be at most 1e6, got " + value_.dump());
+        return w;
     }
 
 private:

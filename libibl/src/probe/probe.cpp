@@ -106,7 +106,8 @@ Probe Probe::scaled(double intensity) const {
 
 void Probe::set_rotation_degrees(double degrees) {
     if (!std::isfinite(degrees)) throw Error(name_ + ": rotation must be a finite number of degrees");
-    rotation_degrees_ = degrees;
+    // fmod is exact, so a huge angle keeps its true remainder (its sine would not be exact).
+    rotation_degrees_ = std::fmod(degrees, 360.0);
 }
 
 glm::dmat3 Probe::to_world() const noexcept { return detail::rotation_y(rotation_degrees_ + convention_degrees_); }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 
@@ -94,6 +96,21 @@ PatchMesh mesh_patches(const std::vector<RadiositySurface>& surfaces, double pat
         throw Error("radiosity: patch_size must be a positive number of metres, got " + std::to_string(patch_size));
     if (surfaces.empty()) throw Error("radiosity: surfaces: none given");
     for (std::size_t s = 0; s < surfaces.size(); ++s) check_surface(surfaces[s], s);
+    double patches = 0.0;  // n² a triangle, n at least its longest edge over patch_size
+    for (const RadiositySurface& surface : surfaces)
+        for (std::size_t t = 0; surface.subdivide && t < surface.indices.size() / 3; ++t) {
+            const dvec3 a = surface.positions[surface.indices[3 * t]], b = surface.positions[surface.indices[3 * t + 1]],
+                        c = surface.positions[surface.indices[3 * t + 2]];
+            const double n = std::ceil(std::max({glm::distance(a, b), glm::distance(b, c), glm::distance(c, a)}) / patch_size);
+            patches += n * n;
+        }
+    if (patches > max_patches) {
+        std::ostringstream message;
+        message << "radiosity: patch_size " << patch_size << " m would make about " << std::setprecision(2) << patches
+                << " patches, more than the " << std::setprecision(7) << max_patches
+                << " a model may have: give a larger patch_size";
+        throw Error(message.str());
+    }
 
     PatchMesh mesh;
     // Positions closer than a thousandth of a patch are one corner; the same edge split from its two

@@ -36,6 +36,10 @@ struct PatchMesh {
 
 /// Up to 2^max_shooter_levels patches along each edge of a shooting patch (64 patches in one).
 inline constexpr int max_shooter_levels = 3;
+/// The most patches a mesh may have: past it mesh_patches refuses before meshing (a patch size
+/// typed in millimetres would otherwise take tens of gigabytes; 77 504 patches already take
+/// minutes to solve, docs/radiosity.md).
+inline constexpr double max_patches = 1e6;
 
 /// Checks the surfaces (ibl::Error naming the parameter or surface) and splits every triangle of a
 /// subdivided surface into n² patches, n = ceil(longest edge / patch_size) rounded up by at most a

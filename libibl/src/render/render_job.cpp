@@ -18,6 +18,7 @@
 #include "ibl/gpu_tone_mapper.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/probe_stats.hpp"
+#include "ibl/same_file.hpp"
 
 namespace ibl {
 namespace {
@@ -141,6 +142,15 @@ void validate(const RenderJob& job) {
     if (!job.model.empty() && !std::filesystem::exists(job.model)) throw Error(job.model.string() + ": no such file");
     check_output(job.image, render_display_extensions, "the display image");
     check_output(job.hdr, render_hdr_extensions, "the linear HDR image");
+    // An output is never written over an input, nor over the other output.
+    for (const auto& [output, name] : {std::pair{&job.image, "image"}, std::pair{&job.hdr, "hdr"}}) {
+        for (const auto& [input, input_name] : {std::pair{&job.probe, "probe"}, std::pair{&job.model, "model"}})
+            if (same_file(*output, *input))
+                throw Error(output->string() + ": the job's " + name + " is its " + input_name +
+                            ": an output may not overwrite an input");
+    }
+    if (same_file(job.image, job.hdr))
+        throw Error(job.image.string() + ": the job's image and hdr are one file: give them different names");
 }
 
 Scene job_scene(const RenderJob& job) {

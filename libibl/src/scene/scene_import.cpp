@@ -1,14 +1,19 @@
 // load_scene through Assimp: the file's node hierarchy resolved to world space (+Y up), its
 // materials mapped to Blinn-Phong, its textures decoded by kind, its cameras placed in the world.
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numbers>
 #include <system_error>
+#include <type_traits>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
@@ -402,6 +407,75 @@ FaceCounts count_faces(const aiScene& scene) {
     return counts;
 }
 
+/// Drops the faces that repeat another's three corners in the same turn (a model of 10⁶ copies of
+/// one triangle), and the vertices only they used, before Assimp joins vertices and smooths
+/// normals: their searches for the vertices at a position take time quadratic in how many share
+/// it. Two faces on the same corners in opposite turns are both kept (a sheet's two sides).
+/// Meshes with bones or morph targets, which index their vertices, keep everything. Returns the
+/// faces dropped.
+std::size_t drop_duplicate_faces(aiMesh& mesh) {
+    if (mesh.HasBones() || mesh.mNumAnimMeshes > 0) return 0;
+    using Key = std::array<float, 9>;  // the corners' positions, the least corner first
+    struct KeyHash {
+        std::size_t operator()(const Key& key) const noexcept {
+            std::size_t h = 0;
+            for (float v : key) h = h * 1000003u ^ std::hash<float>{}(v);
+            return h;
+        }
+    };
+    std::unordered_set<Key, KeyHash> seen;
+    std::vector<unsigned> kept;
+    kept.reserve(mesh.mNumFaces);
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) {
+            kept.push_back(f);
+            continue;
+        }
+        std::array<std::array<float, 3>, 3> corners;
+        for (int k = 0; k < 3; ++k) {
+            const aiVector3D& p = mesh.mVertices[face.mIndices[k]];
+            corners[std::size_t(k)] = {p.x, p.y, p.z};
+        }
+        std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
+        Key key;
+        for (std::size_t k = 0; k < 9; ++k) key[k] = corners[k / 3][k % 3];
+        if (seen.insert(key).second) kept.push_back(f);
+    }
+    const std::size_t dropped = mesh.mNumFaces - kept.size();
+    if (dropped == 0) return 0;
+    std::vector<int> remap(mesh.mNumVertices, -1);
+    unsigned vertices = 0;
+    auto* faces = new aiFace[kept.size()];
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+        faces[i] = mesh.mFaces[kept[i]];
+        for (unsigned k = 0; k < faces[i].mNumIndices; ++k) {
+            int& to = remap[faces[i].mIndices[k]];
+            if (to < 0) to = int(vertices++);
+            faces[i].mIndices[k] = unsigned(to);
+        }
+    }
+    delete[] mesh.mFaces;
+    mesh.mFaces = faces;
+    mesh.mNumFaces = unsigned(kept.size());
+    const auto compact = [&](auto*& values) {
+        if (!values) return;
+        auto* out = new std::remove_reference_t<decltype(*values)>[vertices];
+        for (unsigned v = 0; v < mesh.mNumVertices; ++v)
+            if (remap[v] >= 0) out[remap[v]] = values[v];
+        delete[] values;
+        values = out;
+    };
+    compact(mesh.mVertices);
+    compact(mesh.mNormals);
+    compact(mesh.mTangents);
+    compact(mesh.mBitangents);
+    for (auto*& colours : mesh.mColors) compact(colours);
+    for (auto*& uvs : mesh.mTextureCoords) compact(uvs);
+    mesh.mNumVertices = vertices;
+    return dropped;
+}
+
 }  // namespace
 
 Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
@@ -432,12 +506,15 @@ Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
 
     const aiScene* scene = nullptr;
     FaceCounts before, after;
+    std::size_t duplicates = 0;
     try {
         scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
         if (!scene)
             throw Error(label + ": cannot import (unreadable, truncated or not a model file): " +
                         importer.GetErrorString());
         before = count_faces(*scene);
+        // The importer's scene, changed in place as its own post-processing steps change it.
+        for (unsigned m = 0; m < scene->mNumMeshes; ++m) duplicates += drop_duplicate_faces(*scene->mMeshes[m]);
         scene = importer.ApplyPostProcessing(aiProcess_FindDegenerates | aiProcess_SortByPType |
                                              aiProcess_JoinIdenticalVertices | aiProcess_FindInvalidData |
                                              aiProcess_GenSmoothNormals | aiProcess_CalcTangentSpace |
@@ -457,10 +534,14 @@ Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
         throw Error(label + ": the model has no faces" +
                     (before.points_and_lines > 0 ? " (only " + std::to_string(before.points_and_lines) + " points and lines)"
                                                  : std::string()));
-    const std::size_t degenerate = before.triangles - after.triangles + converter.zero_area_triangles();
-    if (degenerate > 0)
-        warn(label + ": dropped " + std::to_string(degenerate) + " degenerate face" + (degenerate == 1 ? "" : "s") +
-             " (zero area)");
+    const std::size_t degenerate = before.triangles - duplicates - after.triangles + converter.zero_area_triangles();
+    const auto faces = [](std::size_t n, const char* kind) {
+        return std::to_string(n) + " " + kind + " face" + (n == 1 ? "" : "s");
+    };
+    if (degenerate > 0 || duplicates > 0)
+        warn(label + ": dropped " +
+             (degenerate > 0 ? faces(degenerate, "degenerate") + " (zero area)" + (duplicates > 0 ? " and " : "") : "") +
+             (duplicates > 0 ? faces(duplicates, "duplicate") + " (another's corners again)" : ""));
     if (before.points_and_lines > 0)
         warn(label + ": ignored " + std::to_string(before.points_and_lines) + " point and line primitives");
     return result;

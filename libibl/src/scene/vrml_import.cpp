@@ -1,5 +1,6 @@
 #include "vrml_import.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <iterator>
@@ -48,35 +49,73 @@ struct QuietVtk {
     QuietVtk& operator=(const QuietVtk&) = delete;
 };
 
-// vtkVRMLImporter (VTK 9.1) reads texture coordinates but ignores ImageTexture nodes. The texture
-// of each Shape is found here by scanning the file's tokens: Shapes come out as actors in file
-// order, so the n-th Shape's url belongs to the n-th actor. DEF/USE of textures is followed.
-std::vector<std::string> shape_texture_urls(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), {});
-    std::vector<std::string> tokens;
+// The file's tokens (comments dropped, strings whole with their quotes) and the line each starts on.
+struct Tokens {
+    std::vector<std::string> text;
+    std::vector<int> line;
+};
+
+Tokens vrml_tokens(const std::string& text) {
+    Tokens tokens;
+    int line = 1;
+    const auto add = [&](std::string token, int at) {
+        tokens.text.push_back(std::move(token));
+        tokens.line.push_back(at);
+    };
     for (std::size_t i = 0; i < text.size();) {
         const char c = text[i];
-        if (c == '#') {
+        if (c == '\n') {
+            ++line;
+            ++i;
+        } else if (c == '#') {
             while (i < text.size() && text[i] != '\n') ++i;
         } else if (std::isspace(static_cast<unsigned char>(c)) || c == ',') {
             ++i;
         } else if (c == '"') {
-            const std::size_t end = text.find('"', i + 1);
-            tokens.push_back(text.substr(i, (end == std::string::npos ? text.size() : end + 1) - i));
-            i = end == std::string::npos ? text.size() : end + 1;
+            const std::size_t end = std::min(text.find('"', i + 1), text.size() - 1);
+            const int at = line;
+            line += int(std::count(text.begin() + std::ptrdiff_t(i), text.begin() + std::ptrdiff_t(end), '\n'));
+            add(text.substr(i, end + 1 - i), at);
+            i = end + 1;
         } else if (c == '{' || c == '}' || c == '[' || c == ']') {
-            tokens.emplace_back(1, c);
+            add(std::string(1, c), line);
             ++i;
         } else {
             std::size_t end = i;
             while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end])) &&
                    std::string_view("{}[]\",#").find(text[end]) == std::string_view::npos)
                 ++end;
-            tokens.push_back(text.substr(i, end - i));
+            add(text.substr(i, end - i), line);
             i = end;
         }
     }
+    return tokens;
+}
+
+// vtkVRMLImporter reports neither a file that is not VRML nor one cut short: it imports what it
+// can, and the caller sees "no faces" or half a model. Both are told apart here first.
+void check_structure(const std::string& label, const std::string& text, const Tokens& tokens) {
+    if (text.rfind("#VRML V2.0", 0) != 0)
+        throw Error(label + ": not a VRML 2.0 file (its first line must be \"#VRML V2.0 utf8\")");
+    std::vector<std::size_t> open;
+    for (std::size_t i = 0; i < tokens.text.size(); ++i) {
+        const std::string& t = tokens.text[i];
+        if (t == "{" || t == "[") open.push_back(i);
+        if (t == "}" || t == "]") {
+            if (open.empty() || tokens.text[open.back()] != (t == "}" ? "{" : "["))
+                throw Error(label + ": line " + std::to_string(tokens.line[i]) + ": '" + t + "' closes nothing open");
+            open.pop_back();
+        }
+    }
+    if (!open.empty())
+        throw Error(label + ": truncated: the '" + tokens.text[open.back()] + "' opened at line " +
+                    std::to_string(tokens.line[open.back()]) + " is never closed");
+}
+
+// vtkVRMLImporter (VTK 9.1) reads texture coordinates but ignores ImageTexture nodes. The texture
+// of each Shape is found here by scanning the file's tokens: Shapes come out as actors in file
+// order, so the n-th Shape's url belongs to the n-th actor. DEF/USE of textures is followed.
+std::vector<std::string> shape_texture_urls(const std::vector<std::string>& tokens) {
     std::vector<std::string> urls;
     std::map<std::string, std::string> defined;
     for (std::size_t i = 0; i < tokens.size(); ++i) {
@@ -111,6 +150,10 @@ std::vector<std::string> shape_texture_urls(const std::filesystem::path& path) {
 
 Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& options, const glm::dmat4& correction) {
     const std::string label = path.string();
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    const Tokens tokens = vrml_tokens(text);
+    check_structure(label, text, tokens);
     ErrorLog log;
     vtkNew<vtkCallbackCommand> on_error;
     on_error->SetCallback(&ErrorLog::record);
@@ -133,7 +176,7 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
     vtkActorCollection* actors = importer->GetRenderer()->GetActors();
     actors->InitTraversal();
     int shape = 0;
-    const std::vector<std::string> urls = shape_texture_urls(path);
+    const std::vector<std::string> urls = shape_texture_urls(tokens.text);
     if (int(urls.size()) != actors->GetNumberOfItems() && !urls.empty())
         warn(label + ": " + std::to_string(urls.size()) + " Shapes but " + std::to_string(actors->GetNumberOfItems()) +
              " imported objects; textures are matched to objects in file order");
@@ -147,7 +190,12 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
 
         vtkNew<vtkMatrix4x4> actor_matrix;
         actor->GetMatrix(actor_matrix);
-        Mesh mesh = mesh_of_polydata(input, correction * to_glm(actor_matrix), options.crease_angle_degrees);
+        Mesh mesh;
+        try {
+            mesh = mesh_of_polydata(input, correction * to_glm(actor_matrix), options.crease_angle_degrees);
+        } catch (const Error& e) {
+            throw Error(label + ": " + name + ": " + e.what());
+        }
         mesh.name = name;
         if (mesh.indices.empty()) continue;
 

@@ -1,6 +1,7 @@
 #include "vtk_actor_mesh.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -18,6 +19,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "ibl/color.hpp"
+#include "ibl/error.hpp"
 
 namespace ibl::detail {
 
@@ -50,6 +52,19 @@ Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double c
     Mesh mesh;
     if (dropped) dropped->lines_and_vertices = surface->GetNumberOfLines() + surface->GetNumberOfVerts();
     if (surface->GetNumberOfPolys() + surface->GetNumberOfStrips() == 0) return mesh;
+    // A face naming a point the data does not have (a VRML coordIndex past its points) crashes
+    // VTK's filters below: refuse it first.
+    const vtkIdType named = surface->GetNumberOfPoints();
+    vtkIdType face = 0;
+    for (vtkCellArray* cells : {surface->GetPolys(), surface->GetStrips()}) {
+        vtkIdType count = 0;
+        const vtkIdType* ids = nullptr;
+        for (cells->InitTraversal(); cells->GetNextCell(count, ids); ++face)
+            for (vtkIdType k = 0; k < count; ++k)
+                if (ids[k] < 0 || ids[k] >= named)
+                    throw Error("face " + std::to_string(face) + " names point " + std::to_string(ids[k]) + ", but there are " +
+                                std::to_string(named) + " points (0 to " + std::to_string(named - 1) + ")");
+    }
     // The caller's data stays as it is: the colours join a shallow copy.
     vtkNew<vtkPolyData> input;
     input->ShallowCopy(surface);

@@ -31,7 +31,8 @@ struct DroppedCells {
 /// none, and its texture coordinates, every point through `to_world` (normals through its inverse
 /// transpose). `colours`, one RGB(A) 8-bit display colour a point of `surface` (a mapper's colours
 /// mapped from scalars), become the mesh's linear vertex colours. Empty (no indices) when it has
-/// no faces.
+/// no faces. Throws ibl::Error ("face 0 names point 77, but there are 3 points ...") for a face
+/// naming a point it does not have.
 Mesh mesh_of_polydata(vtkPolyData* surface, const glm::dmat4& to_world, double crease_angle_degrees,
                       DroppedCells* dropped = nullptr, vtkUnsignedCharArray* colours = nullptr);
 

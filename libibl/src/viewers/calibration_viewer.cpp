@@ -17,9 +17,9 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/trigonometric.hpp>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "composite/pixel_camera.hpp"
+#include "core/temporary_file.hpp"
 #include "gl/gl_name.hpp"
 #include "gl/gl_program.hpp"
 #include "glfw_window.hpp"
@@ -442,8 +442,7 @@ void save_job_camera(const std::filesystem::path& job, const Camera& camera, glm
     if (c.contains("points")) c["solve"] = false;
 
     // Beside the job, so the rename stays on one file system and replaces it in one step.
-    std::filesystem::path temporary = job;
-    temporary += ".tmp-" + std::to_string(::getpid());
+    const std::filesystem::path temporary = detail::temporary_beside(job);
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(temporary.string() + ": cannot write the job file's new version");

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -43,10 +44,15 @@ fs::path assimp_model(const std::string& relative) {
 using ibl::test::CapturedWarnings;
 
 // The N of the importer's "dropped N degenerate faces" warning, 0 without one.
+/// The faces a load dropped, degenerate and duplicate: "dropped 3 degenerate faces (zero area)
+/// and 2 duplicate faces (...)".
 std::size_t dropped_faces(const CapturedWarnings& warnings) {
+    const std::regex count(R"((\d+) (degenerate|duplicate) faces?)");
+    std::size_t dropped = 0;
     for (const std::string& m : warnings.messages)
-        if (const auto at = m.find("dropped "); at != std::string::npos) return std::stoul(m.substr(at + 8));
-    return 0;
+        for (auto it = std::sregex_iterator(m.begin(), m.end(), count); it != std::sregex_iterator(); ++it)
+            dropped += std::stoul((*it)[1].str());
+    return dropped;
 }
 
 void write_text(const fs::path& path, const std::string& text) {

@@ -185,7 +185,7 @@ TEST_F(CalibrationViewerTest, EnterSavesTheNudgedCameraAndKeepsTheRest) {
     original_rest.erase("camera");
     EXPECT_EQ(rest.dump(), original_rest.dump()) << "every other field, in its order";
     for (const auto& entry : std::filesystem::directory_iterator(dir))
-        EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << "no temporary file left";
+        EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos) << "no temporary file left";
 }
 
 TEST_F(CalibrationViewerTest, SavingKeepsAFocalLengthAJobGaveAsOne) {

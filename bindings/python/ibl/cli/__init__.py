@@ -31,9 +31,19 @@ from . import calibrate, composite, demo, info, lights, render, resample, tonema
 COMMANDS = (info, lights, demo, resample, tonemap, render, view, composite, calibrate)
 
 
+class Parser(argparse.ArgumentParser):
+    """Reports a bad command line as every other error: ``ibl: error: ...`` (with the command's
+    name and usage), status 2; its subcommands' parsers are of this class too."""
+
+    def error(self, message: str):
+        self.print_usage(sys.stderr)
+        command = self.prog.removeprefix("python3 -m ibl").strip()
+        print(f"ibl: error: {command + ': ' if command else ''}{message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python3 -m ibl", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = Parser(prog="python3 -m ibl", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"libibl {ibl.__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:

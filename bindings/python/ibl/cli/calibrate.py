@@ -7,7 +7,8 @@ import os
 
 import ibl
 
-from .common import DISPLAY_EXTENSIONS, check_output, format_vector, parse_size, positive_int, print_camera_fit
+from .common import (DISPLAY_EXTENSIONS, check_not_inputs, check_output, format_vector, parse_size, positive_int,
+                     print_camera_fit)
 
 
 def print_camera(camera: ibl.Camera) -> None:
@@ -31,6 +32,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     width, height = parse_size(args.size) if args.size else (0, 0)
     if args.screenshot:
         check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+        check_not_inputs({"job": args.job}, {"--screenshot": args.screenshot})
     print(ibl.calibration_viewer_help(), flush=True)
     summary = ibl.run_calibration_viewer(args.job, width=width, height=height, frames=args.frames,
                                          screenshot=args.screenshot, keys=args.keys.replace("\\n", "\n"))

@@ -44,8 +44,22 @@ def load_probe(args: argparse.Namespace) -> ibl.Probe:
                           flip_vertical=args.flip_vertical)
 
 
+# The library's counts and sizes are C ints.
+INT_MAX = 2**31 - 1
+
+
+def whole_number(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text}") from None
+    if not -INT_MAX - 1 <= value <= INT_MAX:
+        raise argparse.ArgumentTypeError(f"must be from {-INT_MAX - 1} to {INT_MAX}, got {text}")
+    return value
+
+
 def positive_int(text: str) -> int:
-    value = int(text)
+    value = whole_number(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive whole number, got {text}")
     return value
@@ -84,6 +98,20 @@ def parse_size(text: str) -> tuple[int, int]:
     if not (1 <= width <= ibl.max_render_size and 1 <= height <= ibl.max_render_size):
         raise ibl.Error(f"--size {text}: width and height must be 1 to {ibl.max_render_size} pixels")
     return width, height
+
+
+def check_not_inputs(inputs: dict[str, str | None], outputs: dict[str, str | None]) -> None:
+    """Fails before any work when an output (by its option, e.g. "--exr") is one of the command's
+    inputs or another of its outputs (ibl.same_file: links and other spellings count): an input is
+    never overwritten, and no output silently replaces another."""
+    named_outputs = [(what, path) for what, path in outputs.items() if path]
+    for i, (what, path) in enumerate(named_outputs):
+        for input_what, input_path in inputs.items():
+            if input_path and ibl.same_file(path, input_path):
+                raise ibl.Error(f"{path}: {what} is the {input_what}: an output may not overwrite an input")
+        for other_what, other_path in named_outputs[:i]:
+            if ibl.same_file(path, other_path):
+                raise ibl.Error(f"{path}: {what} and {other_what} are one file: give them different names")
 
 
 def check_output(path: str, extensions: tuple[str, ...], what: str) -> None:

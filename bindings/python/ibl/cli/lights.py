@@ -8,7 +8,7 @@ import time
 import ibl
 
 from .common import (METHOD_NAMES, add_probe_arguments, azimuth_elevation, format_rgb, format_vector, load_probe,
-                     stage)
+                     check_not_inputs, stage, whole_number)
 
 ERROR_NORMALS = 256
 SHOWN_LIGHTS = 10
@@ -91,6 +91,7 @@ def write_outputs(probe: ibl.Probe, lights: ibl.LightSet, json_path: str | None,
 
 
 def cmd_lights(args: argparse.Namespace) -> int:
+    check_not_inputs({"probe": args.probe}, {"--json": args.json, "--preview": args.preview})
     if args.threads is not None:
         ibl.set_thread_count(args.threads)
     probe = load_probe(args)
@@ -105,13 +106,13 @@ def cmd_lights(args: argparse.Namespace) -> int:
 
 
 def add_extraction_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--count", type=int, default=0, metavar="N",
+    parser.add_argument("--count", type=whole_number, default=0, metavar="N",
                         help="number of lights (default: 49 brightest, 256 median-cut, 64 lloyd; a power of "
                              "two for median-cut)")
     parser.add_argument("--separation", type=float, default=0.0, metavar="DEG",
                         help="brightest: minimum angle between two lights")
-    parser.add_argument("--iterations", type=int, default=20, metavar="N", help="lloyd: relaxation iterations")
-    parser.add_argument("--working-width", type=int, default=0, metavar="W",
+    parser.add_argument("--iterations", type=whole_number, default=20, metavar="N", help="lloyd: relaxation iterations")
+    parser.add_argument("--working-width", type=whole_number, default=0, metavar="W",
                         help="median-cut, lloyd: width of the lat-long image they work on (default: the probe's)")
 
 
@@ -123,7 +124,7 @@ def register(commands) -> None:
     add_probe_arguments(lights)
     lights.add_argument("--method", choices=METHOD_NAMES, default="median-cut", help="how lights are chosen")
     add_extraction_arguments(lights)
-    lights.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    lights.add_argument("--threads", type=whole_number, metavar="N", help="worker threads (default: all cores)")
     lights.add_argument("--json", metavar="FILE", help="write the light set as JSON")
     lights.add_argument("--preview", metavar="FILE", help="write a preview image (PNG)")
     lights.add_argument("--report", action="store_true", help="compare all methods on the probe in a table")

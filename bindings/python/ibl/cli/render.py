@@ -7,7 +7,7 @@ import argparse
 import ibl
 
 from .common import (CAMERA_FORM, LAYOUT_NAMES, METHOD_NAMES, TONE_OPERATORS, key_value, load_job_alone, parse_size,
-                     positive_int, stage)
+                     positive_int, stage, whole_number)
 
 # The operator the renderer's pictures are tone mapped with unless --tonemap says otherwise (how
 # it is exposed: tone_options).
@@ -27,7 +27,11 @@ def sky_options(args: argparse.Namespace) -> ibl.SkyOptions:
     except ValueError:
         raise ibl.Error(f"--sky-time {args.sky_time}: expected HH:MM in UTC, or with an offset (15:00+02:00)") from None
     when = dt.datetime.combine(date, clock.replace(tzinfo=clock.tzinfo or dt.timezone.utc))
-    utc = when.astimezone(dt.timezone.utc)
+    try:
+        utc = when.astimezone(dt.timezone.utc)
+    except OverflowError:
+        raise ibl.Error(f"--sky-date {args.sky_date} --sky-time {args.sky_time}: in UTC that is past the calendar's "
+                        "years 1 to 9999") from None
     if not -90.0 <= args.latitude <= 90.0:
         raise ibl.Error(f"--latitude {args.latitude:g}: must be -90 to 90 degrees")
     if not -180.0 <= args.longitude <= 360.0:
@@ -165,7 +169,7 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
                        help="scale the probe's radiance by K (default 1)")
     probe.add_argument("--method", choices=METHOD_NAMES, default="median-cut",
                        help="how lights are found (default median-cut)")
-    probe.add_argument("--lights", type=int, default=0, metavar="N",
+    probe.add_argument("--lights", type=whole_number, default=0, metavar="N",
                        help="number of lights (default: the method's, 256 for median-cut, 64 for lloyd, the first paper's "
                             "49 for brightest; a power of two for median-cut)")
     probe.add_argument("--separation", type=float, default=0.0, metavar="DEG",
@@ -184,11 +188,11 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     sky.add_argument("--turbidity", type=float, default=3.0, metavar="T",
                      help="2 (very clear) to 10 (hazy), default 3")
     render = parser.add_argument_group("rendering")
-    render.add_argument("--light-groups", type=int, default=32, metavar="K",
+    render.add_argument("--light-groups", type=whole_number, default=32, metavar="K",
                         help="shade and shadow the lights in at most K groups, strong lights alone and the rest "
                              "clustered by direction with soft shadows (default 32; 0: every light on its own, "
                              "as the first paper)")
-    render.add_argument("--shadows", type=int, default=-1, metavar="N",
+    render.add_argument("--shadows", type=whole_number, default=-1, metavar="N",
                         help="shadow maps for the strongest N light groups (default -1: all; 0 none)")
     render.add_argument("--shadow-map", type=positive_int, default=2048, metavar="S",
                         help="shadow map size in texels (default 2048)")
@@ -203,7 +207,7 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     render.add_argument("--reflections", action=argparse.BooleanOptionalAction, default=False,
                         help="glossy reflections of the probe on specular materials, in place of the lights' "
                              "highlights (default off)")
-    render.add_argument("--threads", type=int, metavar="N", help="worker threads of the CPU stages (default: all)")
+    render.add_argument("--threads", type=whole_number, metavar="N", help="worker threads of the CPU stages (default: all)")
     tone = parser.add_argument_group("tone mapping")
     tone.add_argument("--tonemap", choices=TONE_OPERATORS, default=DEFAULT_RENDER_TONEMAP, metavar="OP",
                       help=f"operator for the display image: {', '.join(TONE_OPERATORS)} (default "

@@ -6,10 +6,11 @@ import argparse
 
 import ibl
 
-from .common import LAYOUT_NAMES, add_probe_arguments, load_probe, positive_int, stage
+from .common import LAYOUT_NAMES, add_probe_arguments, check_not_inputs, load_probe, positive_int, stage, whole_number
 
 
 def cmd_resample(args: argparse.Namespace) -> int:
+    check_not_inputs({"probe": args.probe}, {"OUT": args.output})
     probe = load_probe(args)
     aspect_w, aspect_h = ibl.layout_aspect(ibl.parse_layout(args.to))
     height = args.height or args.width * aspect_h // aspect_w
@@ -30,6 +31,6 @@ def register(commands) -> None:
     resample.add_argument("--width", type=positive_int, required=True, metavar="W", help="target width")
     resample.add_argument("--height", type=positive_int, metavar="H",
                           help="target height (default: from the layout's aspect ratio)")
-    resample.add_argument("--oversample", type=int, default=2, metavar="N",
+    resample.add_argument("--oversample", type=whole_number, default=2, metavar="N",
                           help="N x N lookups per target pixel (default 2)")
     resample.set_defaults(run=cmd_resample)

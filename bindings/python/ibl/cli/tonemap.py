@@ -8,7 +8,7 @@ import time
 
 import ibl
 
-from .common import DISPLAY_EXTENSIONS, TONE_OPERATORS, key_value, stage
+from .common import DISPLAY_EXTENSIONS, TONE_OPERATORS, check_not_inputs, key_value, stage, whole_number
 
 
 def cmd_tonemap(args: argparse.Namespace) -> int:
@@ -16,6 +16,7 @@ def cmd_tonemap(args: argparse.Namespace) -> int:
         ibl.set_thread_count(args.threads)
     if os.path.splitext(args.output)[1].lower() not in DISPLAY_EXTENSIONS:
         raise ibl.Error(f"{args.output}: the output must be a display image ({', '.join(DISPLAY_EXTENSIONS)})")
+    check_not_inputs({"input": args.input}, {"OUT": args.output})
     stage(f"loading {args.input}...")
     hdr = ibl.read_image(args.input).image
     params = {name: getattr(args, name) for name in
@@ -57,9 +58,9 @@ def register(commands) -> None:
     tonemap.add_argument("--gamma", type=float, metavar="G", help="gamma: display gamma (default 1.8)")
     tonemap.add_argument("--phi", type=float, help="reinhard-local: sharpening (default 8)")
     tonemap.add_argument("--epsilon", type=float, help="reinhard-local: activity threshold (default 0.05)")
-    tonemap.add_argument("--scales", type=int, metavar="N", help="reinhard-local: number of scales (default 8)")
+    tonemap.add_argument("--scales", type=whole_number, metavar="N", help="reinhard-local: number of scales (default 8)")
     tonemap.add_argument("--bias", type=float, help="drago: bias (default 0.85)")
     tonemap.add_argument("--saturation", type=float, metavar="S",
                          help="reinhard, reinhard-local, drago: colour saturation (default 1)")
-    tonemap.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    tonemap.add_argument("--threads", type=whole_number, metavar="N", help="worker threads (default: all cores)")
     tonemap.set_defaults(run=cmd_tonemap)

@@ -6,8 +6,8 @@ import argparse
 
 import ibl
 
-from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_output,
-                     load_job_alone, parse_size, positive_int, stage)
+from .common import (CAMERA_FORM, DISPLAY_EXTENSIONS, LAYOUT_NAMES, METHOD_NAMES, Clock, check_not_inputs, check_output,
+                     load_job_alone, parse_size, positive_int, stage, whole_number)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -15,6 +15,8 @@ def cmd_view(args: argparse.Namespace) -> int:
     the built-in sky); keys and options in docs/viewer.md."""
     if args.screenshot:
         check_output(args.screenshot, DISPLAY_EXTENSIONS, "--screenshot")
+        check_not_inputs({"model": args.model, "job": args.job, **{"probe " + p: p for p in args.probe or []}},
+                         {"--screenshot": args.screenshot})
     if args.job:
         return view_job(args)
     width, height = parse_size(args.size)
@@ -104,7 +106,7 @@ def register(commands) -> None:
                       help="lights at the start (default: the method's; median-cut takes the power of two below)")
     view.add_argument("--placement", choices=[ibl.placement_name(p) for p in ibl.LightPlacement.__members__.values()],
                       default="directional", help="where the lights go around the model (default directional)")
-    view.add_argument("--shadows", type=int, default=-1, metavar="N",
+    view.add_argument("--shadows", type=whole_number, default=-1, metavar="N",
                       help="shadow maps for the strongest N light groups while shadows are on (default -1: all; "
                            "0 starts with shadows off)")
     view.add_argument("--msaa", type=positive_int, default=4, metavar="N", help="MSAA samples (default 4)")
