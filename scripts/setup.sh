@@ -18,17 +18,8 @@ PACKAGES="
   xvfb
 "
 
-missing=""
-for p in $PACKAGES; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
-if [ -n "$missing" ]; then
-  echo "libibl setup: installing$missing"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  # shellcheck disable=SC2086
-  apt-get install -y -qq --no-install-recommends $missing
-fi
+# shellcheck disable=SC2086
+scripts/install_missing.sh $PACKAGES
 
 BUILD_DIR="${1:-build}"
 BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}"

@@ -1,7 +1,8 @@
 #pragma once
 // An Xvfb server of the tests' own for the GLFW windows (test_viewer.cpp,
 // test_calibration_viewer.cpp), and the fixture that starts one for a test suite.
-#if defined(__SANITIZE_ADDRESS__)
+#include "address_sanitizer.hpp"
+#if defined(IBL_TEST_ASAN)
 #include <sanitizer/lsan_interface.h>
 #endif
 #include <fcntl.h>
@@ -81,7 +82,7 @@ private:
 /// when it is missing in CI or does not start.
 class VirtualDisplayTest : public ::testing::Test {
 protected:
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(IBL_TEST_ASAN)
     // Xlib's client libraries (under GLFW) keep a few blocks until exit, and without frame
     // pointers their stacks cannot be matched by a suppression: LeakSanitizer ignores what these
     // tests allocate. The renderer's own GL resources are RAII and checked by its tests.

@@ -3,6 +3,7 @@ file or field, never a crash, a traceback or an input written over, and work tha
 
 import hashlib
 import json
+import pathlib
 import re
 import subprocess
 import sys
@@ -59,6 +60,24 @@ def test_vrml_that_is_not_vrml_or_is_cut_short_says_so(tmp_path):
         ibl.load_scene(tmp_path / "cut.wrl")
     (tmp_path / "whole.wrl").write_text(whole)
     assert ibl.load_scene(tmp_path / "whole.wrl").triangle_count() == 1
+
+
+REGRESSIONS = pathlib.Path(__file__).resolve().parents[2] / "fuzz" / "regressions"
+
+
+@pytest.mark.parametrize("model", sorted(REGRESSIONS.iterdir()), ids=lambda p: p.name)
+def test_what_fuzzing_found_in_the_importers_is_an_error(tmp_path, run_cli, model):
+    # fuzz_scene's finds (their names say what they did): Assimp and VTK's VRML parser crashed on
+    # these, or read them for minutes.
+    refused(run_cli("render", model, "--out", tmp_path / "a.png", "--size", "16x16"), model.name)
+
+
+def test_a_ply_header_without_its_end_or_with_absurd_counts_is_refused_at_once(tmp_path):
+    with pytest.raises(ibl.Error, match="not a valid PLY header: the file ends before end_header"):
+        ibl.load_scene(REGRESSIONS / "assimp_ply_no_end_header_hang.ply")
+    (tmp_path / "huge.ply").write_text("ply\nformat ascii 1.0\nelement vertex 4000000000\nend_header\n")
+    with pytest.raises(ibl.Error, match="line 3: element vertex claims 4000000000 items"):
+        ibl.load_scene(tmp_path / "huge.ply")
 
 
 def test_a_million_copies_of_one_face_load_as_one_with_a_warning(tmp_path):

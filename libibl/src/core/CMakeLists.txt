@@ -3,6 +3,7 @@
 ibl_stage(core
   PUBLIC_HEADERS error.hpp export.hpp log.hpp parallel.hpp image.hpp image_io.hpp color.hpp file_hash.hpp same_file.hpp spherical_harmonics.hpp bounds.hpp
   SOURCES
+    child_trial.cpp
     error.cpp
     file_hash.cpp
     image.cpp
@@ -14,6 +15,7 @@ ibl_stage(core
     spherical_harmonics.cpp
     temporary_file.cpp
     barycentric.hpp
+    child_trial.hpp
     file_extension.hpp
     image_file_output.hpp
     json_field.hpp

@@ -5,12 +5,14 @@ ibl_stage(scene
   SOURCES
     camera.cpp
     mesh_tangents.cpp
+    ply_header.cpp
     scene.cpp
     scene_export.cpp
     scene_import.cpp
     texture_loading.cpp
     three_ds_cameras.cpp
     mesh_tangents.hpp
+    ply_header.hpp
     texture_loading.hpp
     three_ds_cameras.hpp
     vrml_import.hpp

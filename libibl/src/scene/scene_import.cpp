@@ -24,10 +24,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/child_trial.hpp"
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "ibl/scene.hpp"
+#include "ply_header.hpp"
 #include "texture_loading.hpp"
 #ifdef IBL_HAVE_VTK
 #include "vrml_import.hpp"
@@ -496,31 +498,44 @@ Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
 #endif
     }
 
-    Assimp::Importer importer;
-    importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_angle_degrees));
-    importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-    // Assimp's area test uses an absolute epsilon, which drops real millimetre-sized faces of
-    // models in metres; zero-area faces are dropped exactly while converting instead.
-    importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    if (extension == ".ply") detail::check_ply_header(path);
 
-    const aiScene* scene = nullptr;
     FaceCounts before, after;
     std::size_t duplicates = 0;
-    try {
-        scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
-        if (!scene)
-            throw Error(label + ": cannot import (unreadable, truncated or not a model file): " +
-                        importer.GetErrorString());
-        before = count_faces(*scene);
+    // Reads the file into `importer`, its faces counted before and after the clean-up.
+    const auto read = [&](Assimp::Importer& importer) {
+        importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(options.crease_angle_degrees));
+        importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
+        // Assimp's area test uses an absolute epsilon, which drops real millimetre-sized faces of
+        // models in metres; zero-area faces are dropped exactly while converting instead.
+        importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
+        importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        const aiScene* read_scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+        if (!read_scene)
+            throw Error(label + ": cannot import (unreadable, truncated or not a model file): " + importer.GetErrorString());
+        before = count_faces(*read_scene);
         // The importer's scene, changed in place as its own post-processing steps change it.
-        for (unsigned m = 0; m < scene->mNumMeshes; ++m) duplicates += drop_duplicate_faces(*scene->mMeshes[m]);
-        scene = importer.ApplyPostProcessing(aiProcess_FindDegenerates | aiProcess_SortByPType |
-                                             aiProcess_JoinIdenticalVertices | aiProcess_FindInvalidData |
-                                             aiProcess_GenSmoothNormals | aiProcess_CalcTangentSpace |
-                                             aiProcess_GenUVCoords);
-        if (!scene) throw Error(label + ": cannot import: " + importer.GetErrorString());
-        after = count_faces(*scene);
+        for (unsigned m = 0; m < read_scene->mNumMeshes; ++m) duplicates += drop_duplicate_faces(*read_scene->mMeshes[m]);
+        read_scene = importer.ApplyPostProcessing(aiProcess_FindDegenerates | aiProcess_SortByPType |
+                                                  aiProcess_JoinIdenticalVertices | aiProcess_FindInvalidData |
+                                                  aiProcess_GenSmoothNormals | aiProcess_CalcTangentSpace |
+                                                  aiProcess_GenUVCoords);
+        if (!read_scene) throw Error(label + ": cannot import: " + importer.GetErrorString());
+        after = count_faces(*read_scene);
+        return read_scene;
+    };
+    // Assimp 5.2 crashes on some malformed files (fuzz_scene: a PLY whose faces name points it
+    // lacks, in a post-processing step): it reads the file once where a crash is an error.
+    detail::try_in_child(
+        [&] {
+            Assimp::Importer trial;
+            read(trial);
+        },
+        30.0 + double(fs::file_size(path, ec)) / 1e6, label, "import", "Assimp");
+    Assimp::Importer importer;
+    const aiScene* scene = nullptr;
+    try {
+        scene = read(importer);
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {

@@ -21,6 +21,7 @@
 #include <vtkRenderer.h>
 #include <vtkVRMLImporter.h>
 
+#include "core/child_trial.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "mesh_tangents.hpp"
@@ -154,6 +155,20 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
     const std::string text((std::istreambuf_iterator<char>(in)), {});
     const Tokens tokens = vrml_tokens(text);
     check_structure(label, text, tokens);
+    // vtkVRMLImporter's parser crashes on some malformed files that pass check_structure (a field
+    // its node does not have: "IndexedLineSet { head ... }"), beyond what a check short of a VRML
+    // parser of our own foresees: it parses the file once where a crash is an error.
+    std::error_code size_error;
+    try_in_child(
+        [&] {
+            vtkObject::GlobalWarningDisplayOff();
+            vtkNew<vtkVRMLImporter> trial;
+            trial->SetFileName(label.c_str());
+            vtkNew<vtkRenderWindow> trial_window;
+            trial->SetRenderWindow(trial_window);
+            trial->Update();
+        },
+        30.0 + double(std::filesystem::file_size(path, size_error)) / 1e6, label, "import VRML", "VTK's VRML parser");
     ErrorLog log;
     vtkNew<vtkCallbackCommand> on_error;
     on_error->SetCallback(&ErrorLog::record);

@@ -156,9 +156,10 @@ TEST(CameraCalibration, FindsTheCameraFromManyViewpoints) {
         EXPECT_LE(fit.rms_px, ibl::evaluate_camera(truth, pairs, kSize).rms_px + 1e-9);
         // A 1.5 m floor patch seen from 6 m leaves focal length against distance loosely held
         // (0.3 px of noise moves the camera by decimetres along that trade-off); points in space
-        // pin it down.
+        // pin it down, within 2.5 %: the minimum is flat enough along that trade-off that clang's
+        // and GCC's arithmetic land 0.5 % apart in it (trial 4: 2.01 % under clang 14 -O1).
         if (!floor) {
-            EXPECT_LT(glm::length(fit.camera.position - truth.position), 0.02 * distance);
+            EXPECT_LT(glm::length(fit.camera.position - truth.position), 0.025 * distance);
         }
     }
 }

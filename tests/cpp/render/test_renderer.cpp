@@ -23,6 +23,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "address_sanitizer.hpp"
 #include "ibl/error.hpp"
 #include "ibl/gl_context.hpp"
 #include "ibl/image_io.hpp"
@@ -598,7 +599,7 @@ long resident_pages() {
 }
 
 TEST_F(Render, ThousandRendersKeepMemoryFlat) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(IBL_TEST_ASAN)
     // AddressSanitizer holds freed memory in quarantine, so resident size grows by design; in
     // that build LeakSanitizer checks for leaks instead.
     GTEST_SKIP() << "resident memory is not meaningful under AddressSanitizer";
