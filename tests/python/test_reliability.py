@@ -157,7 +157,10 @@ def test_a_composite_job_names_its_bad_field_and_writes_nothing(tmp_path, run_cl
              ({"weights": {"near": 1e308}}, "job.json: weights.near: must be at most 1e6"),
              ({"camera": {**base["camera"], "up": [0, 0, 0]}}, "job.json: camera.up: the up vector is zero"),
              ({"camera": {**base["camera"], "target": base["camera"]["position"]}},
-              "job.json: camera.target: is the camera's position")]
+              "job.json: camera.target: is the camera's position"),
+             ({"lamps": [{"model": "box.obj", "light_parts": ["box"]}]},
+              "job.json: lamps[0].light_parts: unknown field (expected one of: model, translation"),
+             ({"radiosity": {"patch_sise": 0.3}}, "job.json: radiosity.patch_sise: unknown field")]
     for change, message in cases:
         job.write_text(json.dumps({**base, **change}))
         refused(run_cli("composite", job, "--exr", out, "--out", tmp_path / "out.png"), message)

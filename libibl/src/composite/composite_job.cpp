@@ -56,7 +56,10 @@ Placement read_placement(const JsonField& f) {
 /// camera.points: [{"pixel": [x, y], "world": [x, y, z]}, ...], pixels row 0 at the top.
 std::vector<PointPair> read_points(const JsonField& points) {
     std::vector<PointPair> pairs;
-    for (std::size_t i = 0; i < points.size(); ++i) pairs.push_back({points[i]["pixel"].vec<2>(), points[i]["world"].vec<3>()});
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i].only({"pixel", "world"});
+        pairs.push_back({points[i]["pixel"].vec<2>(), points[i]["world"].vec<3>()});
+    }
     return pairs;
 }
 
@@ -76,6 +79,8 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     const JsonField root(file, doc, "");
     const std::filesystem::path folder = path.parent_path();
 
+    root.only({"local_image", "camera", "distant", "objects", "lamps", "floor", "weights", "radiosity", "supersampling",
+               "specular"});
     CompositeJob job;
     job.name = file;
     job.files.push_back(path);
@@ -89,6 +94,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
                    (bad == 1 ? " is" : "s are") + " NaN or infinite; a photograph's radiance must be finite everywhere");
 
     const JsonField camera = root["camera"];
+    camera.only({"position", "target", "up", "image_size", "vertical_fov_degrees", "focal_length_px", "points", "solve"});
     // With point pairs the pose and field of view may be left out: given, they start the solve
     // (or, with "solve": false, are the camera the points only check).
     const bool points = camera.has("points");
@@ -143,6 +149,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
 
     if (root.has("distant")) {
         const JsonField distant = root["distant"];
+        distant.only({"image", "layout", "rotation_degrees", "position"});
         ProbeLoadOptions options;
         if (distant.has("rotation_degrees")) options.rotation_degrees = distant["rotation_degrees"].number();
         if (distant.has("layout")) {
@@ -166,6 +173,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField objects = root["objects"];
         for (std::size_t i = 0; i < objects.size(); ++i) {
             CompositeObject object;
+            objects[i].only({"model", "translation", "rotation_y_degrees", "scale"});
             object.model = read_model(objects[i]["model"], folder, object.source, job.files);
             object.placement = read_placement(objects[i]);
             job.objects.push_back(std::move(object));
@@ -175,6 +183,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField lamps = root["lamps"];
         for (std::size_t i = 0; i < lamps.size(); ++i) {
             CompositeLamp lamp;
+            lamps[i].only({"model", "translation", "rotation_y_degrees", "scale", "light_materials", "light_objects"});
             lamp.model = read_model(lamps[i]["model"], folder, lamp.source, job.files);
             lamp.placement = read_placement(lamps[i]);
             if (lamps[i].has("light_materials")) lamp.light_materials = lamps[i]["light_materials"].strings();
@@ -184,6 +193,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (root.has("floor")) {
         const JsonField floor = root["floor"];
+        floor.only({"height", "center", "size", "albedo"});
         if (floor.has("height")) job.floor.height = floor["height"].number();
         if (floor.has("center")) job.floor.center = floor["center"].vec<2>();
         if (floor.has("size")) {
@@ -199,6 +209,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (root.has("weights")) {
         const JsonField weights = root["weights"];
+        weights.only({"near", "distant"});
         if (weights.has("near")) job.near_weight = weights["near"].weight();
         if (weights.has("distant")) job.distant_weight = weights["distant"].weight();
         // "auto" weighs a light against the photograph: without it there is nothing to weigh.
@@ -208,6 +219,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (root.has("radiosity")) {
         const JsonField radiosity = root["radiosity"];
+        radiosity.only({"patch_size", "threshold", "hemisphere_subdivision"});
         if (radiosity.has("patch_size")) job.patch_size = radiosity["patch_size"].positive();
         if (radiosity.has("threshold")) {
             job.threshold = radiosity["threshold"].positive();
@@ -218,6 +230,7 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     if (root.has("supersampling")) job.supersampling = root["supersampling"].integer(1, 16);
     if (root.has("specular")) {
         const JsonField specular = root["specular"];
+        specular.only({"probe_lights", "lamp_samples"});
         if (specular.has("probe_lights")) {
             const JsonField lights = specular["probe_lights"];
             job.specular_probe_lights = lights.integer(0, 4096);

@@ -4,8 +4,10 @@
 // file's author needs to find the line.
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -101,6 +103,19 @@ public:
         std::vector<std::string> out;
         for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());
         return out;
+    }
+    /// Fails on a key of this object that is not among `known`: a misspelt field is an error,
+    /// not a default silently kept.
+    void only(std::initializer_list<std::string_view> known) const {
+        if (!value_.is_object()) fail("expected an object");
+        for (const auto& item : value_.items()) {
+            bool found = false;
+            for (std::string_view k : known) found = found || k == item.key();
+            if (found) continue;
+            std::string list;
+            for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+            (*this)[item.key().c_str()].fail("unknown field (expected one of: " + list + ")");
+        }
     }
     /// A weight: a number from 0 to 10⁶ (a scale of light read from a photograph: beyond it the
     /// light overflows a float) or "auto" (empty).

@@ -20,21 +20,8 @@ using detail::Json;
 using detail::JsonField;
 using detail::naming;
 
-/// Fails on a key of `object` that is not among `known`.
-void only(const JsonField& object, std::initializer_list<std::string_view> known) {
-    if (!object.json().is_object()) object.fail("expected an object");
-    for (const auto& [key, value] : object.json().items()) {
-        bool found = false;
-        for (std::string_view k : known) found = found || k == key;
-        if (found) continue;
-        std::string list;
-        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-        object[key.c_str()].fail("unknown field (expected one of: " + list + ")");
-    }
-}
-
 void read_model_options(const JsonField& f, SceneLoadOptions& o) {
-    only(f, {"up_axis", "scale", "crease_angle_degrees"});
+    f.only({"up_axis", "scale", "crease_angle_degrees"});
     if (f.has("up_axis")) {
         const std::string axis = f["up_axis"].string();
         if (axis.size() != 1) f["up_axis"].fail("expected \"x\", \"y\" or \"z\", got \"" + axis + "\"");
@@ -45,7 +32,7 @@ void read_model_options(const JsonField& f, SceneLoadOptions& o) {
 }
 
 void read_probe_options(const JsonField& f, ProbeLoadOptions& o) {
-    only(f, {"layout", "rotation_degrees", "flip_vertical", "intensity"});
+    f.only({"layout", "rotation_degrees", "flip_vertical", "intensity"});
     if (f.has("layout")) o.layout = naming(f["layout"], [&] { return parse_layout(f["layout"].string()); });
     if (f.has("rotation_degrees")) o.rotation_degrees = f["rotation_degrees"].number();
     if (f.has("flip_vertical")) o.flip_vertical = f["flip_vertical"].boolean();
@@ -53,7 +40,7 @@ void read_probe_options(const JsonField& f, ProbeLoadOptions& o) {
 }
 
 void read_sky(const JsonField& f, SkyOptions& o) {
-    only(f, {"latitude_degrees", "longitude_degrees", "year", "month", "day", "hour_utc", "turbidity", "ground_albedo",
+    f.only({"latitude_degrees", "longitude_degrees", "year", "month", "day", "hour_utc", "turbidity", "ground_albedo",
              "width"});
     if (f.has("latitude_degrees")) o.latitude_degrees = f["latitude_degrees"].number();
     if (f.has("longitude_degrees")) o.longitude_degrees = f["longitude_degrees"].number();
@@ -67,7 +54,7 @@ void read_sky(const JsonField& f, SkyOptions& o) {
 }
 
 void read_lights(const JsonField& f, ExtractionOptions& o) {
-    only(f, {"method", "count", "separation_degrees", "iterations", "working_width"});
+    f.only({"method", "count", "separation_degrees", "iterations", "working_width"});
     if (f.has("method")) o.method = naming(f["method"], [&] { return parse_method(f["method"].string()); });
     if (f.has("count")) o.count = f["count"].integer(0, 1 << 20);
     if (f.has("separation_degrees")) o.separation_degrees = f["separation_degrees"].number();
@@ -76,14 +63,14 @@ void read_lights(const JsonField& f, ExtractionOptions& o) {
 }
 
 void read_rig(const JsonField& f, RigOptions& o) {
-    only(f, {"placement", "radius_factor", "ambient"});
+    f.only({"placement", "radius_factor", "ambient"});
     if (f.has("placement")) o.placement = naming(f["placement"], [&] { return parse_placement(f["placement"].string()); });
     if (f.has("radius_factor")) o.radius_factor = f["radius_factor"].positive();
     if (f.has("ambient")) o.ambient = f["ambient"].boolean();
 }
 
 void read_render(const JsonField& f, RenderOptions& o) {
-    only(f, {"width", "height", "light_groups", "shadowed_lights", "shadow_map_size", "msaa_samples", "reflections"});
+    f.only({"width", "height", "light_groups", "shadowed_lights", "shadow_map_size", "msaa_samples", "reflections"});
     if (f.has("width")) o.width = f["width"].integer(1, max_render_size);
     if (f.has("height")) o.height = f["height"].integer(1, max_render_size);
     if (f.has("light_groups")) o.light_groups = f["light_groups"].integer(0, 256);
@@ -94,7 +81,7 @@ void read_render(const JsonField& f, RenderOptions& o) {
 }
 
 Camera read_view(const JsonField& f) {
-    only(f, {"name", "position", "target", "up", "vertical_fov_degrees", "orthographic_height", "near_plane",
+    f.only({"name", "position", "target", "up", "vertical_fov_degrees", "orthographic_height", "near_plane",
              "far_plane"});
     Camera camera;
     camera.name = f.has("name") ? f["name"].string() : "job";
@@ -119,7 +106,7 @@ Camera read_view(const JsonField& f) {
 }
 
 void read_tone(const JsonField& f, ToneMapOptions& o) {
-    only(f, {"op", "exposure", "auto_exposure", "key", "white", "phi", "epsilon", "scales", "bias", "gamma",
+    f.only({"op", "exposure", "auto_exposure", "key", "white", "phi", "epsilon", "scales", "bias", "gamma",
              "saturation"});
     if (f.has("op")) o.op = naming(f["op"], [&] { return parse_tone_operator(f["op"].string()); });
     if (f.has("exposure")) o.exposure = f["exposure"].number();
@@ -207,7 +194,7 @@ RenderJob load_render_job(const std::filesystem::path& path) {
     const std::string file = path.filename().string();
     const Json doc = detail::read_json_file(path, "job file");
     const JsonField root(file, doc, "");
-    only(root, {"model", "model_options", "probe", "probe_options", "sky", "lights", "rig", "render", "background",
+    root.only({"model", "model_options", "probe", "probe_options", "sky", "lights", "rig", "render", "background",
                 "camera", "tone", "image", "hdr"});
     const std::filesystem::path folder = path.parent_path();
     const auto file_field = [&](const char* key) {
