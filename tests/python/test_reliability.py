@@ -173,6 +173,15 @@ def test_a_composite_job_names_its_bad_field_and_writes_nothing(tmp_path, run_cl
     assert not out.exists()
 
 
+def test_a_job_file_with_a_number_past_a_double_is_invalid_json(tmp_path, run_cli):
+    # fuzz_job_files' find: nlohmann's out_of_range was not caught, and terminate() ended the process.
+    (tmp_path / "job.json").write_text('{"local_image": 8' + "8" * 60 + 'e888}')
+    refused(run_cli("composite", tmp_path / "job.json", "--out", tmp_path / "c.png"), "job.json: not valid JSON",
+            "number overflow")
+    (tmp_path / "render.json").write_text('{"render": {"width": 1e999}}')
+    refused(run_cli("render", "--job", tmp_path / "render.json"), "render.json: not valid JSON")
+
+
 @pytest.mark.parametrize("name, header", [("huge.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 200000 +X 400000\n"),
                                           ("huge.pfm", b"PF\n400000 200000\n-1.0\n")])
 def test_an_absurd_image_header_is_refused_naming_the_file(tmp_path, run_cli, name, header):

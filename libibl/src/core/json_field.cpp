@@ -17,7 +17,7 @@ Json read_json_file(const std::filesystem::path& path, const std::string& what) 
     text << in.rdbuf();
     try {
         return Json::parse(text.str());
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse errors, and numbers beyond a double's range (fuzz_job_files)
         throw Error(path.filename().string() + ": not valid JSON: " + e.what());
     }
 }
