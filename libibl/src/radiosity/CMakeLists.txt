@@ -7,7 +7,7 @@ ibl_stage(radiosity
     form_factors.cpp
     patch_mesh.cpp
     radiosity_model.cpp
-    radiosity_solver.cpp
+    progressive_solver.cpp
     ray_caster.cpp
     form_factors.hpp
     patch_mesh.hpp
