@@ -58,10 +58,16 @@ numpy copies; assign arrays to change them.)doc")
           "The distant hemisphere of a probe (the second paper, step 1): a geodesic upper half-sphere whose "
           "triangles emit pi times the probe's mean radiance over the directions they cover.");
 
+    py::enum_<ibl::RadiosityMethod>(m, "RadiosityMethod", "Which solver RadiosityModel.solve runs.")
+        .value("ProgressiveRefinement", ibl::RadiosityMethod::ProgressiveRefinement,
+               "Progressive refinement with substructuring (default).")
+        .value("Hierarchical", ibl::RadiosityMethod::Hierarchical, "Hierarchical radiosity with clustering.");
+
     py::class_<ibl::RadiosityReport>(m, "RadiosityReport", "What a solve did.")
         .def_readonly("patches", &ibl::RadiosityReport::patches)
         .def_readonly("shooters", &ibl::RadiosityReport::shooters, "Shooting patches (groups of up to 8x8 patches).")
-        .def_readonly("steps", &ibl::RadiosityReport::steps)
+        .def_readonly("steps", &ibl::RadiosityReport::steps, "Shooting steps (hierarchical: gathering iterations).")
+        .def_readonly("links", &ibl::RadiosityReport::links, "Hierarchical: links at the end.")
         .def_readonly("unshot_share", &ibl::RadiosityReport::unshot_share)
         .def_readonly("converged", &ibl::RadiosityReport::converged)
         .def_readonly("seconds", &ibl::RadiosityReport::seconds)
@@ -94,7 +100,8 @@ The steady state of one solve: per patch radiosity B and irradiance E (W/m2, B =
 
     py::class_<ibl::RadiosityModel>(m, "RadiosityModel", R"doc(
 A radiosity scene meshed into patches no longer than patch_size metres, with a BVH for visibility.
-solve() runs progressive refinement to the steady radiosity (docs/radiosity.md); exclude leaves
+solve() runs progressive refinement (or hierarchical radiosity) to the steady radiosity
+(docs/radiosity.md); exclude leaves
 groups out of a solve (their surfaces neither emit, receive nor occlude).)doc")
         .def(py::init<std::vector<ibl::RadiositySurface>, double>(), "surfaces"_a, "patch_size"_a)
         .def_property_readonly("patch_count", [](const ibl::RadiosityModel& model) { return model.patches().size(); })
@@ -126,11 +133,13 @@ groups out of a solve (their surfaces neither emit, receive nor occlude).)doc")
         .def(
             "solve",
             [](const ibl::RadiosityModel& model, std::vector<ibl::SurfaceGroup> exclude, double threshold, int max_steps,
-               const py::object& progress) {
+               const py::object& progress, ibl::RadiosityMethod method, double tolerance) {
                 ibl::RadiositySolveOptions options;
                 options.exclude = std::move(exclude);
                 options.threshold = threshold;
                 options.max_steps = max_steps;
+                options.method = method;
+                options.tolerance = tolerance;
                 if (!progress.is_none()) {
                     if (!PyCallable_Check(progress.ptr())) throw py::type_error("progress: expected a callable taking (fraction)");
                     options.progress = [&progress](double fraction) {
@@ -142,9 +151,11 @@ groups out of a solve (their surfaces neither emit, receive nor occlude).)doc")
                 return model.solve(options);
             },
             "exclude"_a = std::vector<ibl::SurfaceGroup>(), "threshold"_a = 1e-3, "max_steps"_a = 100000,
-            "progress"_a = py::none(),
-            "Shoots until the unshot power is at most `threshold` of the reference power; progress(fraction) is "
-            "called as it goes. Raises ibl.Error for a threshold outside (0, 1) or max_steps < 1.")
+            "progress"_a = py::none(), "method"_a = ibl::RadiosityMethod::ProgressiveRefinement,
+            "tolerance"_a = ibl::RadiositySolveOptions().tolerance,
+            "Solves until what is left to converge is at most `threshold` of the reference power (RadiositySolveOptions); "
+            "progress(fraction) is called as it goes. Raises ibl.Error for a threshold or tolerance outside (0, 1) or "
+            "max_steps < 1.")
         .def("occluded", &ibl::RadiosityModel::occluded, "start"_a, "end"_a,
              "exclude"_a = std::vector<ibl::SurfaceGroup>(), "Whether anything lies on the segment between two points.");
 }

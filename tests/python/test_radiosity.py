@@ -1,5 +1,5 @@
-"""The radiosity solver through the bindings (docs/radiosity.md): a closed furnace conserves energy,
-a uniform probe gives the open floor irradiance pi L, excluding a group removes its shadow, bad
+"""The radiosity solvers through the bindings (docs/radiosity.md): a closed furnace conserves energy
+and a uniform probe gives the open floor irradiance pi L with either method, excluding a group removes its shadow, bad
 input raises ibl.Error naming the parameter."""
 
 import math
@@ -29,26 +29,32 @@ def box(name, group, lo, hi, inward, albedo):
             for k, (o, u, v) in enumerate(faces)]
 
 
-def test_a_closed_furnace_reaches_the_geometric_series():
+METHODS = [ibl.RadiosityMethod.ProgressiveRefinement, ibl.RadiosityMethod.Hierarchical]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_closed_furnace_reaches_the_geometric_series(method):
     # A 2 m room of albedo 0.5 facing in, its ceiling (face 1) glowing: every watt emitted is
     # reflected again and again, so the room's total power is the ceiling's over (1 - albedo).
     rho, exitance = 0.5, 10.0
     room = box("room", ibl.SurfaceGroup.Floor, (-1, 0, -1), (1, 2, 1), True, rho)
     room[1].emission = (exitance,) * 3
     model = ibl.RadiosityModel(room, 0.25)
-    solution = model.solve(threshold=1e-6)
+    solution = model.solve(threshold=1e-6, method=method)
     assert solution.report.converged
+    assert (solution.report.links > 0) == (method == ibl.RadiosityMethod.Hierarchical)
     assert solution.radiosity.shape == (model.patch_count, 3)
     total = float((solution.radiosity[:, 1] * model.patch_areas).sum())
     assert total == pytest.approx(exitance * 4.0 / (1 - rho), rel=0.01)
 
 
-def test_a_uniform_probe_gives_pi_l_on_the_open_floor():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_uniform_probe_gives_pi_l_on_the_open_floor(method):
     radiance = 0.7
     probe = ibl.Probe(ibl.Image.from_array(np.full((32, 64, 3), radiance, np.float32)), ibl.ProbeLayout.LatLong)
     floor = quad("floor", ibl.SurfaceGroup.Floor, (-1, 0, -1), (0, 0, 2), (2, 0, 0), 0.5)
     model = ibl.RadiosityModel([floor, ibl.distant_hemisphere(probe)], 0.5)
-    e = model.solve().irradiance_at((0.2, 0.0, 0.1), (0, 1, 0))
+    e = model.solve(method=method).irradiance_at((0.2, 0.0, 0.1), (0, 1, 0))
     assert e is not None
     assert e[1] == pytest.approx(math.pi * radiance, rel=0.01)
 
@@ -78,5 +84,7 @@ def test_bad_input_names_the_parameter():
     floor.albedo = (0.5, 0.5, 0.5)
     with pytest.raises(ibl.Error, match="threshold"):
         ibl.RadiosityModel([floor], 0.5).solve(threshold=2.0)
+    with pytest.raises(ibl.Error, match="tolerance"):
+        ibl.RadiosityModel([floor], 0.5).solve(method=ibl.RadiosityMethod.Hierarchical, tolerance=0.0)
     with pytest.raises(ibl.Error, match="indices"):
         floor.indices = np.array([[0, 1]])

@@ -59,6 +59,7 @@ from ._ibl import (
     ProbeLoadOptions,
     ProbeMapping,
     ProbeStatistics,
+    RadiosityMethod,
     RadiosityModel,
     RadiosityReport,
     RadiositySolution,

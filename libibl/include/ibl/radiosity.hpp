@@ -93,16 +93,33 @@ struct PatchHit {
     glm::dvec3 barycentric{1.0, 0.0, 0.0};
 };
 
+/// Which solver RadiosityModel::solve runs (docs/radiosity.md).
+enum class RadiosityMethod : std::uint8_t {
+    /// Progressive refinement with substructuring (Cohen et al. 1988, 1986): shooting patches shoot
+    /// one by one. The default: on the scenes measured so far it is the faster (docs/radiosity.md).
+    ProgressiveRefinement,
+    /// Hierarchical radiosity with clustering (Hanrahan, Salzman & Aupperle 1991; Smits, Arvo &
+    /// Greenberg 1994): links between clusters of surfaces, surfaces and their quarters, each at
+    /// the level its error estimate allows, gathered in iterations. It meets the same known
+    /// answers; its refinement still makes more links than it needs (docs/radiosity.md).
+    Hierarchical,
+};
+
 /// How a solve runs.
 struct RadiositySolveOptions {
+    RadiosityMethod method = RadiosityMethod::ProgressiveRefinement;
     /// Groups left out of this solve: they neither emit, receive nor occlude. {Object} gives the
     /// paper's "without the virtual objects" solution.
     std::vector<SurfaceGroup> exclude;
     /// Converged when the unshot power (luminance, W) is at most this share of the reference power
     /// (RadiosityReport::reference_power): what the scene's own surfaces emit plus the distant
-    /// light that reaches them. Must lie in (0, 1).
+    /// light that reaches them. Hierarchical: when one iteration changes the reflected power by at
+    /// most this share. Must lie in (0, 1).
     double threshold = 1e-3;
-    int max_steps = 100000;  ///< At most this many shooting steps; must be ≥ 1.
+    int max_steps = 100000;  ///< At most this many shooting steps (gathering iterations); must be ≥ 1.
+    /// Hierarchical: a link is refined (its receiver or source split) while its estimated error
+    /// in irradiance exceeds this share of the scene's mean irradiance. Must lie in (0, 1).
+    double tolerance = 0.01;
     /// Called on the calling thread as the solve advances, with a fraction in [0, 1] that never
     /// decreases (the larger of the steps' share of max_steps and the solve's advance: the
     /// hemisphere's shots up to one half, then log(unshot share) on its way to log(threshold));
@@ -114,7 +131,8 @@ struct RadiositySolveOptions {
 struct RadiosityReport {
     std::size_t patches = 0;      ///< Patches that took part (the excluded groups' not counted).
     std::size_t shooters = 0;     ///< Shooting patches among them (groups of up to 8×8 patches).
-    int steps = 0;                ///< Shooting steps.
+    int steps = 0;                ///< Shooting steps (hierarchical: gathering iterations).
+    std::size_t links = 0;        ///< Hierarchical: links at the end (0 for progressive refinement).
     /// Unshot power / reference power at the end (luminance). The distant hemisphere's triangles
     /// shoot first, once each; when max_steps stops the solve among them, this is the share of all
     /// emitted power left instead.
@@ -171,8 +189,8 @@ public:
     std::optional<PatchHit> locate(const glm::dvec3& point, const glm::dvec3& normal,
                                    const std::vector<SurfaceGroup>& exclude = {}) const;
 
-    /// Progressive refinement radiosity to the steady exitance B (the paper's E2), shooting from
-    /// shooting patches (groups of up to 8×8 patches) to the patches (docs/radiosity.md).
+    /// Radiosity to the steady exitance B (the paper's E2) by options.method (docs/radiosity.md).
+    /// Throws ibl::Error for a threshold or tolerance outside (0, 1) or max_steps < 1.
     RadiositySolution solve(const RadiositySolveOptions& options = {}) const;
 
 private:

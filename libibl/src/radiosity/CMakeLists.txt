@@ -7,10 +7,13 @@ ibl_stage(radiosity
     form_factors.cpp
     patch_mesh.cpp
     radiosity_model.cpp
+    hierarchical_solver.cpp
     progressive_solver.cpp
+    radiosity_solve.cpp
     ray_caster.cpp
     form_factors.hpp
     patch_mesh.hpp
     radiosity_model.hpp
+    radiosity_solve.hpp
     ray_caster.hpp
   LINKS Threads::Threads)

@@ -131,6 +131,44 @@ double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const
     return scene.bvh.occluded(x, s.centroid, self, s.patches, scene.excluded_groups, scene.margin) ? 0.0 : 1.0;
 }
 
+bool shaft_occupied(const FormFactorScene& scene, const PatchTreeNode& node, const ShooterTriangle& shooter) {
+    // The corners moved `fraction` of the way to the triangle's centroid.
+    auto shrink = [](const dvec3* corners, double fraction, dvec3 (&out)[3]) {
+        const dvec3 centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
+        for (int k = 0; k < 3; ++k) out[k] = corners[k] + (centroid - corners[k]) * fraction;
+    };
+    dvec3 receiver[3], source[3];
+    shrink(node.corners, 1.0 / std::sqrt(double(node.patch_count)), receiver);
+    shrink(shooter.corners, 1.0 / max_visibility_split, source);
+    return scene.bvh.shaft_occupied(receiver, node.normal, source, shooter.normal,
+                                    {node.first_patch, node.first_patch + node.patch_count}, shooter.patches,
+                                    scene.excluded_groups, scene.margin);
+}
+
+Facing facing(const PatchTreeNode& node, const ShooterTriangle& shooter) {
+    bool node_ahead = true, node_behind = true, shooter_ahead = true, shooter_behind = true;
+    for (int k = 0; k < 3; ++k) {
+        const double d = glm::dot(shooter.normal, node.corners[k] - shooter.centroid);
+        const double e = glm::dot(node.normal, shooter.corners[k] - node.corners[0]);
+        node_ahead &= d > 0.0, node_behind &= d <= 0.0;
+        shooter_ahead &= e > 0.0, shooter_behind &= e <= 0.0;
+    }
+    if (node_behind || shooter_behind) return Facing::Away;
+    return node_ahead && shooter_ahead ? Facing::Ahead : Facing::Partly;
+}
+
+double CornerFactors::departure() const noexcept {
+    return at_centroid > 0.0 ? std::abs(at_centroid - mean()) / at_centroid : (mean() > 0.0 ? 1.0 : 0.0);
+}
+
+CornerFactors corner_form_factors(const PatchTreeNode& node, const ShooterTriangle& shooter) {
+    CornerFactors f;
+    for (int k = 0; k < 3; ++k) f.at_corner[k] = point_polygon_form_factor(node.corners[k], node.normal, shooter.corners, 3);
+    const dvec3 centroid = (node.corners[0] + node.corners[1] + node.corners[2]) / 3.0;
+    f.at_centroid = point_polygon_form_factor(centroid, node.normal, shooter.corners, 3);
+    return f;
+}
+
 double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s) {
     if (s.patches.contains(receiver)) return 0.0;
     const RadiosityPatch& r = scene.mesh.patches[receiver];

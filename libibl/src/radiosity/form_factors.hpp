@@ -56,6 +56,30 @@ int visibility_split(const glm::dvec3& x, const ShooterTriangle& shooter);
 /// split² sub-triangles, each weighted by its disc form factor (Wallace et al. 1989).
 double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter, int split);
 
+/// Could something block a visibility ray from the node's patches to the shooter's sample points?
+/// Rays run from patch centroids to sample points inside the shooter (form_factor), so the shaft
+/// (TriangleBvh::shaft_occupied) joins the triangles that hold just those: the node shrunk about
+/// its centroid until its corners are its corner patches' centroids, and the shooter until they
+/// are its corner samples' at the finest split. The surfaces that meet either along an edge (the
+/// floor around a patch, the wall on it) then lie outside the shaft instead of touching it.
+bool shaft_occupied(const FormFactorScene& scene, const PatchTreeNode& node, const ShooterTriangle& shooter);
+
+/// Where a node and a shooter lie for each other: Away when either is wholly behind (or in) the
+/// other's plane, so no light passes; Ahead when each is wholly in front of the other; else Partly.
+enum class Facing { Away, Partly, Ahead };
+Facing facing(const PatchTreeNode& node, const ShooterTriangle& shooter);
+
+/// The exact unoccluded factors to the shooter from a node's corners and centroid (each with the
+/// node's normal).
+struct CornerFactors {
+    double at_corner[3];
+    double at_centroid;
+    double mean() const noexcept { return (at_corner[0] + at_corner[1] + at_corner[2]) / 3.0; }
+    /// How far the factor departs from linear over the node: |centroid - mean of corners| / centroid.
+    double departure() const noexcept;
+};
+CornerFactors corner_form_factors(const PatchTreeNode& node, const ShooterTriangle& shooter);
+
 /// F from the centroid of patch `receiver` to a shooter: exact unoccluded factor times the visible
 /// share of the shooter.
 double form_factor(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter);

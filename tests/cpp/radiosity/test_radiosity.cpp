@@ -135,10 +135,38 @@ std::vector<RadiositySurface> furnace(double albedo, double exitance) {
     return room;
 }
 
-TEST(RadiosityFurnace, OneEmitterReachesTheGeometricSeries) {
+}  // namespace
+
+namespace ibl {
+// gtest prints a parameter through this (found by argument-dependent lookup).
+void PrintTo(RadiosityMethod method, std::ostream* out) {
+    *out << (method == RadiosityMethod::Hierarchical ? "hierarchical" : "progressive refinement");
+}
+}  // namespace ibl
+
+namespace {
+
+/// The known answers hold for both solvers (docs/radiosity.md): each TEST_P runs with each.
+class RadiositySolvers : public ::testing::TestWithParam<ibl::RadiosityMethod> {
+protected:
+    ibl::RadiositySolveOptions method_options() const {
+        ibl::RadiositySolveOptions options;
+        options.method = GetParam();
+        return options;
+    }
+};
+
+INSTANTIATE_TEST_SUITE_P(Methods, RadiositySolvers,
+                         ::testing::Values(ibl::RadiosityMethod::ProgressiveRefinement, ibl::RadiosityMethod::Hierarchical),
+                         [](const ::testing::TestParamInfo<ibl::RadiosityMethod>& info) {
+                             return info.param == ibl::RadiosityMethod::Hierarchical ? std::string("Hierarchical")
+                                                                                    : std::string("Progressive");
+                         });
+
+TEST_P(RadiositySolvers, FurnaceOneEmitterReachesTheGeometricSeries) {
     const double rho = 0.5, m = 10.0;
     const ibl::RadiosityModel model(furnace(rho, m), 0.5);
-    ibl::RadiositySolveOptions options;
+    ibl::RadiositySolveOptions options = method_options();
     std::vector<double> progress;
     options.progress = [&](double f) { progress.push_back(f); };
     const ibl::RadiositySolution s = model.solve(options);
@@ -159,7 +187,7 @@ TEST(RadiosityFurnace, OneEmitterReachesTheGeometricSeries) {
     for (std::size_t k = 1; k < progress.size(); ++k) EXPECT_GE(progress[k], progress[k - 1]);
 }
 
-TEST(RadiosityFurnace, UniformEmissionGivesUniformRadiosity) {
+TEST_P(RadiositySolvers, FurnaceUniformEmissionGivesUniformRadiosity) {
     // Every patch emits M: the uniform B = M / (1 - ρ) satisfies B = M + ρ Σ F B exactly when the
     // factors sum to 1. The solve stops with at most a 1e-3 share of Φ unshot, and a patch's
     // deficit is at most of the order of the mean unshot exitance / (1 - ρ), 1e-3 · 2 of B: 0.5%
@@ -168,7 +196,7 @@ TEST(RadiosityFurnace, UniformEmissionGivesUniformRadiosity) {
     auto room = box("room", SurfaceGroup::Floor, dvec3(-1, 0, -1), dvec3(1, 2, 1), true, dvec3(rho), 2);
     for (auto& s : room) s.emission = dvec3(m);
     const ibl::RadiosityModel model(room, 0.75);
-    const ibl::RadiositySolution s = model.solve();
+    const ibl::RadiositySolution s = model.solve(method_options());
     const double expected = m / (1 - rho);
     for (std::size_t i = 0; i < s.radiosity().size(); ++i) EXPECT_NEAR(s.radiosity()[i].r, expected, 5e-3 * expected);
     // Read between patch centres, on the floor, through the vertex interpolation.
@@ -314,10 +342,10 @@ std::vector<RadiositySurface> lamp_scene() {
     return s;
 }
 
-TEST(RadiosityShadow, BoxShadowsTheFloorOnItsFarSide) {
+TEST_P(RadiositySolvers, BoxShadowsTheFloorOnItsFarSide) {
     const ibl::RadiosityModel model(lamp_scene(), 0.1);
-    const ibl::RadiositySolution with = model.solve();
-    ibl::RadiositySolveOptions without_objects;
+    const ibl::RadiositySolution with = model.solve(method_options());
+    ibl::RadiositySolveOptions without_objects = method_options();
     without_objects.exclude = {SurfaceGroup::Object};
     const ibl::RadiositySolution without = model.solve(without_objects);
     EXPECT_TRUE(with.report().converged);
@@ -349,7 +377,7 @@ TEST(RadiosityShadow, BoxShadowsTheFloorOnItsFarSide) {
 // is empty, skips visibility rays and interpolates factors over groups of receivers. Direct light
 // alone (albedo 0) then equals the per-patch estimate Σ_j F_ij E1_j of form_factors_from, box
 // shadow included: a shaft wrongly taken as empty would lose the shadow.
-TEST(RadiosityShooting, DirectLightMatchesPerPatchFactors) {
+TEST_P(RadiositySolvers, DirectLightMatchesPerPatchFactors) {
     std::vector<RadiositySurface> s = {
         quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.0)),
         // 0.6 m square facing down: shooting patches of 2 x 2 patches at a patch size of 0.1 m.
@@ -359,7 +387,7 @@ TEST(RadiosityShooting, DirectLightMatchesPerPatchFactors) {
     for (auto& f : box("box", SurfaceGroup::Object, dvec3(-0.25, 0, -0.25), dvec3(0.25, 0.5, 0.25), false, dvec3(0.0)))
         s.push_back(f);
     const ibl::RadiosityModel model(s, 0.1);
-    const ibl::RadiositySolution solution = model.solve();
+    const ibl::RadiositySolution solution = model.solve(method_options());
     const auto& patches = model.patches();
     ASSERT_LT(solution.report().shooters, solution.report().patches / 8);
 
@@ -470,10 +498,9 @@ private:
 /// Solves the scene (patch 0.05 m, threshold 1e-5) and compares the floor radiosity at the
 /// points with PathTracedIrradiance's, 20 000 paths a point: within 3% (meshing, substructuring
 /// and the tracer's noise) plus a thousandth of the lit floor's.
-void expect_floor_matches_path_tracing(const std::vector<RadiositySurface>& surfaces, const std::vector<dvec3>& points,
-                                       unsigned seed) {
+void expect_floor_matches_path_tracing(ibl::RadiositySolveOptions options, const std::vector<RadiositySurface>& surfaces,
+                                       const std::vector<dvec3>& points, unsigned seed) {
     const ibl::RadiosityModel model(surfaces, 0.05);
-    ibl::RadiositySolveOptions options;
     options.threshold = 1e-5;
     const ibl::RadiositySolution solution = model.solve(options);
     const PathTracedIrradiance traced(model, surfaces);
@@ -491,8 +518,8 @@ void expect_floor_matches_path_tracing(const std::vector<RadiositySurface>& surf
 // The solver against an independent path tracer on the box-under-a-lamp scene: floor radiosity
 // at points lit, in the box's umbra (bounced light only), beside it and lit by the box's
 // reflection. Measured: lit points within 0.4%, the umbra's 2e-4 W/m² within 8%.
-TEST(RadiosityPathTraced, FloorAroundABoxMatchesMonteCarlo) {
-    expect_floor_matches_path_tracing(lamp_scene(),
+TEST_P(RadiositySolvers, FloorAroundABoxMatchesMonteCarlo) {
+    expect_floor_matches_path_tracing(method_options(), lamp_scene(),
                                       {dvec3(-1.2, 0, 0.5), dvec3(-0.5, 0, 0), dvec3(0.5, 0, 0), dvec3(0.7, 0, 0.1),
                                        dvec3(1.3, 0, 0), dvec3(0.4, 0, 0.9), dvec3(-0.4, 0, -1.1)},
                                       7);
@@ -506,16 +533,16 @@ ibl::Probe uniform_probe(float radiance) {
 
 // The same with a uniform sky (the distant hemisphere) besides the lamp: the box also hides sky
 // from the floor beside it. Measured: within 0.4%, and 2.5% low 7 cm from the box's side.
-TEST(RadiosityPathTraced, FloorUnderSkyAndLampMatchesMonteCarlo) {
+TEST_P(RadiositySolvers, FloorUnderSkyAndLampMatchesMonteCarlo) {
     std::vector<RadiositySurface> surfaces = lamp_scene();
     surfaces.push_back(ibl::distant_hemisphere(uniform_probe(0.1f)));
-    expect_floor_matches_path_tracing(surfaces,
+    expect_floor_matches_path_tracing(method_options(), surfaces,
                                       {dvec3(-1.2, 0, 0.5), dvec3(-0.35, 0, 0), dvec3(0.35, 0, 0), dvec3(0.7, 0, 0.1),
                                        dvec3(1.3, 0, 0), dvec3(0.0, 0, 0.32), dvec3(-0.4, 0, -1.1)},
                                       11);
 }
 
-TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {
+TEST_P(RadiositySolvers, UniformProbeGivesPiLOnTheOpenFloor) {
     const float l = 0.7f;
     ibl::DistantHemisphereOptions h;
     h.subdivision = 3;
@@ -528,7 +555,7 @@ TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {
         quad("lamp", SurfaceGroup::LampLight, dvec3(-0.1, 1.5, -0.1), dvec3(0.2, 0, 0), dvec3(0, 0, 0.2), dvec3(0.0)),
         sky};
     const ibl::RadiosityModel model(s, 0.25);
-    ibl::RadiositySolveOptions options;
+    ibl::RadiositySolveOptions options = method_options();
     options.exclude = {SurfaceGroup::LampLight};  // Unoccluded floor: no lamp in the way.
     const ibl::RadiositySolution solution = model.solve(options);
     // The hemisphere is 1000 m away; a floor point 1.4 m off its centre sees it within 1e-3 of the
@@ -542,7 +569,7 @@ TEST(RadiosityHemisphere, UniformProbeGivesPiLOnTheOpenFloor) {
     EXPECT_NEAR(e->r, pi * l, 0.01 * pi * l);
 }
 
-TEST(RadiosityHemisphere, FloorIrradianceMatchesTheProbe) {
+TEST_P(RadiositySolvers, FloorIrradianceMatchesTheProbe) {
     // A sky brightening towards the zenith and to +x: the floor's irradiance equals the probe's
     // own irradiance integral for +Y (irradiance.hpp) within the hemisphere's resolution (2%).
     ibl::Image image(128, 64, 3);
@@ -560,21 +587,55 @@ TEST(RadiosityHemisphere, FloorIrradianceMatchesTheProbe) {
     std::vector<RadiositySurface> s = {
         quad("floor", SurfaceGroup::Floor, dvec3(-0.5, 0, -0.5), dvec3(0, 0, 1), dvec3(1, 0, 0), dvec3(0.3)),
         ibl::distant_hemisphere(probe, h)};
-    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve();
+    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve(method_options());
     const dvec3 expected = ibl::probe_irradiance(probe, dvec3(0, 1, 0));
     const auto e = solution.irradiance_at(dvec3(0, 0, 0), dvec3(0, 1, 0));
     ASSERT_TRUE(e);
     EXPECT_NEAR(e->g, expected.g, 0.02 * expected.g);
 }
 
-TEST(RadiosityZero, NoEmissionGivesZeroEverywhere) {
+TEST_P(RadiositySolvers, NoEmissionGivesZeroEverywhere) {
     auto s = lamp_scene();
     s[1].emission = dvec3(0.0);
-    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve();
+    const ibl::RadiositySolution solution = ibl::RadiosityModel(s, 0.5).solve(method_options());
     EXPECT_EQ(solution.report().steps, 0);
     EXPECT_TRUE(solution.report().converged);
     for (const dvec3& b : solution.radiosity()) EXPECT_EQ(b, dvec3(0.0));
     for (const dvec3& b : solution.vertex_irradiance()) EXPECT_EQ(b, dvec3(0.0));
+}
+
+// The two solvers on the box under a lamp and a sky: the floor's patches agree (their meshing is
+// the same; the hierarchical solver's links reach each patch at its own level, with its own
+// visibility estimates). Measured at patch 0.1 m: mean |difference| 0.74% of the floor's mean,
+// 99% of the lit patches within 3.9% (the largest near the box, where each samples visibility
+// its own way; the path-traced tests above check both against a third answer).
+TEST(RadiositySolverComparison, HierarchicalAgreesWithProgressiveRefinement) {
+    std::vector<RadiositySurface> surfaces = lamp_scene();
+    surfaces.push_back(ibl::distant_hemisphere(uniform_probe(0.1f)));
+    const ibl::RadiosityModel model(surfaces, 0.1);
+    ibl::RadiositySolveOptions options;
+    options.threshold = 1e-4;
+    options.method = ibl::RadiosityMethod::ProgressiveRefinement;
+    const ibl::RadiositySolution progressive = model.solve(options);
+    options.method = ibl::RadiosityMethod::Hierarchical;
+    const ibl::RadiositySolution hierarchical = model.solve(options);
+    EXPECT_GT(hierarchical.report().links, 0u);
+    double sum = 0.0, difference = 0.0, area = 0.0;
+    std::vector<double> relative;
+    for (std::size_t i = 0; i < model.patches().size(); ++i) {
+        const ibl::RadiosityPatch& p = model.patches()[i];
+        if (p.group != SurfaceGroup::Floor) continue;
+        const double a = progressive.radiosity()[i].g, b = hierarchical.radiosity()[i].g;
+        sum += a * p.area, difference += std::abs(b - a) * p.area, area += p.area;
+        if (a > 0.05) relative.push_back(std::abs(b - a) / a);  // outside the box's footprint
+    }
+    std::cout << "mean |difference| " << difference / sum << " of the mean\n";
+    EXPECT_LT(difference / sum, 0.015);
+    std::sort(relative.begin(), relative.end());
+    ASSERT_FALSE(relative.empty());
+    const double p99 = relative[relative.size() * 99 / 100];
+    std::cout << "99% of the lit patches within " << p99 << "\n";
+    EXPECT_LT(p99, 0.06);
 }
 
 void expect_error_naming(const std::function<void()>& f, const std::string& word) {
@@ -611,6 +672,9 @@ TEST(RadiosityBadInput, ErrorsNameTheParameter) {
     options = {};
     options.max_steps = 0;
     expect_error_naming([&] { model.solve(options); }, "max_steps");
+    options.max_steps = 10;
+    options.tolerance = 0.0;
+    expect_error_naming([&] { model.solve(options); }, "tolerance");
     ibl::DistantHemisphereOptions h;
     h.radius = 0.0;
     expect_error_naming([&] { ibl::distant_hemisphere(uniform_probe(1.0f), h); }, "radius");

@@ -1,0 +1,126 @@
+// What the radiosity solvers share: pushing corner deposits down the patch trees, progress, and
+// RadiosityModel::solve, which checks the options, runs the chosen solver and derives the vertex
+// values every solution carries.
+#include "radiosity_solve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/barycentric.hpp"
+#include "ibl/error.hpp"
+
+namespace ibl {
+
+using glm::dvec3;
+
+namespace detail {
+
+void push_down(const PatchMesh& mesh, std::uint32_t index, const CornerIrradiance& inherited,
+               const std::vector<CornerIrradiance>& deposits, std::vector<dvec3>& irradiance) {
+    const PatchTreeNode& node = mesh.nodes[index];
+    CornerIrradiance total = deposits[index];
+    for (int k = 0; k < 3; ++k) total[k] += inherited[k];
+    if (node.leaf()) {
+        irradiance[node.first_patch] = (total[0] + total[1] + total[2]) / 3.0;
+        return;
+    }
+    for (std::uint32_t c = 0; c < 4; ++c) {
+        const PatchTreeNode& child = mesh.nodes[node.first_child + c];
+        CornerIrradiance at_child;
+        for (int k = 0; k < 3; ++k) {
+            const dvec3 w = barycentric(child.corners[k], node.corners[0], node.corners[1], node.corners[2]);
+            at_child[k] = w.x * total[0] + w.y * total[1] + w.z * total[2];
+        }
+        push_down(mesh, node.first_child + c, at_child, deposits, irradiance);
+    }
+}
+
+void SolveProgress::update(int steps, double advance) {
+    if (!options_.progress) return;
+    const double f = std::clamp(std::max(advance, double(steps) / options_.max_steps), 0.0, 1.0);
+    if (f >= last_ + 0.005) options_.progress(last_ = f);
+}
+
+void SolveProgress::finish() const {
+    if (options_.progress) options_.progress(1.0);
+}
+
+double SolveProgress::log_advance(double share) const {
+    if (!(share < 1.0)) return 0.0;
+    return std::clamp(std::log(std::max(share, 1e-300)) / std::log(options_.threshold), 0.0, 1.0);
+}
+
+}  // namespace detail
+
+RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) const {
+    if (!(options.threshold > 0.0 && options.threshold < 1.0))
+        throw Error("radiosity: threshold must lie in (0, 1), got " + std::to_string(options.threshold));
+    if (options.max_steps < 1) throw Error("radiosity: max_steps must be ≥ 1, got " + std::to_string(options.max_steps));
+    if (!(options.tolerance > 0.0 && options.tolerance < 1.0))
+        throw Error("radiosity: tolerance must lie in (0, 1), got " + std::to_string(options.tolerance));
+    const auto start = std::chrono::steady_clock::now();
+    detail::SolvedPatches solved = options.method == RadiosityMethod::Hierarchical
+                                       ? detail::solve_hierarchical(*data_, options)
+                                       : detail::solve_progressive(*data_, options);
+
+    RadiositySolution solution(*this);
+    solution.exclude_ = options.exclude;
+    solution.radiosity_ = std::move(solved.radiosity);
+    solution.irradiance_ = std::move(solved.irradiance);
+    solution.ambient_ = solved.ambient;
+    solution.report_ = solved.report;
+
+    // Vertex values: area-weighted means of the patches that share the corner.
+    const std::vector<RadiosityPatch>& patches = data_->mesh.patches;
+    const std::uint32_t mask = detail::group_mask(options.exclude);
+    const std::size_t vertex_count = data_->mesh.vertices.size();
+    std::vector<double> weight(vertex_count, 0.0);
+    solution.vertex_radiosity_.assign(vertex_count, dvec3(0.0));
+    solution.vertex_irradiance_.assign(vertex_count, dvec3(0.0));
+    for (std::size_t i = 0; i < patches.size(); ++i) {
+        if (mask & (1u << unsigned(patches[i].group))) continue;
+        for (std::uint32_t v : patches[i].vertices) {
+            solution.vertex_radiosity_[v] += solution.radiosity_[i] * patches[i].area;
+            solution.vertex_irradiance_[v] += solution.irradiance_[i] * patches[i].area;
+            weight[v] += patches[i].area;
+        }
+    }
+    for (std::size_t v = 0; v < vertex_count; ++v)
+        if (weight[v] > 0.0) solution.vertex_radiosity_[v] /= weight[v], solution.vertex_irradiance_[v] /= weight[v];
+
+    solution.report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    detail::SolveProgress(options).finish();
+    return solution;
+}
+
+namespace {
+
+dvec3 interpolate(const std::vector<dvec3>& values, const RadiosityPatch& patch, const dvec3& w) {
+    return w.x * values[patch.vertices[0]] + w.y * values[patch.vertices[1]] + w.z * values[patch.vertices[2]];
+}
+
+}  // namespace
+
+glm::dvec3 RadiositySolution::radiosity_at(const PatchHit& hit) const {
+    return interpolate(vertex_radiosity_, model_.patches().at(hit.patch), hit.barycentric);
+}
+
+glm::dvec3 RadiositySolution::irradiance_at(const PatchHit& hit) const {
+    return interpolate(vertex_irradiance_, model_.patches().at(hit.patch), hit.barycentric);
+}
+
+std::optional<glm::dvec3> RadiositySolution::radiosity_at(const dvec3& point, const dvec3& normal) const {
+    const auto hit = model_.locate(point, normal, exclude_);
+    if (!hit) return std::nullopt;
+    return radiosity_at(*hit);
+}
+
+std::optional<glm::dvec3> RadiositySolution::irradiance_at(const dvec3& point, const dvec3& normal) const {
+    const auto hit = model_.locate(point, normal, exclude_);
+    if (!hit) return std::nullopt;
+    return irradiance_at(*hit);
+}
+
+}  // namespace ibl
