@@ -170,27 +170,30 @@ enum class Transfer : std::uint8_t {
     Fixed,
 };
 
-/// Light over a link: a receiver gathers it from a source every iteration.
+/// Light over a link: a receiver gathers it from a source every iteration. Single precision
+/// where it is enough: a solve keeps millions.
 struct Link {
     std::uint32_t receiver;
     std::uint32_t source;  ///< With hemisphere_bit set when it is in the hemisphere's hierarchy.
     Transfer transfer;
     bool split_receiver;   ///< Which end refinement splits.
     /// Unit, from the receiver's centre towards the source's.
-    dvec3 direction;
-    double weight[3];
+    glm::vec3 direction;
+    float weight[3];
     /// Fixed: the irradiance at an element receiver's corners; for a cluster [0], as
     /// IntensityToCluster delivers it.
-    dvec3 fixed[3];
+    glm::vec3 fixed[3];
     /// Relative error of its estimate that repeats from link to link (geometry's approximations,
     /// a shadow smeared over the receiver): the errors of a receiver's links add up.
-    double error;
+    float error;
     /// Relative error that is random (visibility rays that found nothing in the way): a
     /// receiver's add in quadrature.
-    double noise = 0.0;
+    float noise = 0.0f;
     /// Luminance of the (mean) irradiance it brought at the last gather.
-    double brought;
+    float brought;
 };
+
+static_assert(sizeof(Link) <= 84, "a link's size decides a large solve's memory");
 
 constexpr std::uint32_t hemisphere_bit = 0x40000000u;
 
@@ -464,20 +467,20 @@ private:
         switch (link.transfer) {
             case Transfer::Factors: {
                 const dvec3& b = node_b_[source];
-                return {link.weight[0] * b, link.weight[1] * b, link.weight[2] * b};
+                return {double(link.weight[0]) * b, double(link.weight[1]) * b, double(link.weight[2]) * b};
             }
             case Transfer::IntensityAtCorners: {
-                const dvec3 i = intensity(source, -link.direction);
-                return {link.weight[0] * i, link.weight[1] * i, link.weight[2] * i};
+                const dvec3 i = intensity(source, -dvec3(link.direction));
+                return {double(link.weight[0]) * i, double(link.weight[1]) * i, double(link.weight[2]) * i};
             }
             case Transfer::IntensityToCluster: {
-                double w = link.weight[0];
+                double w = double(link.weight[0]);
                 const Cluster& c = receivers_.cluster(link.receiver);
-                if (c.flat) w *= std::max(0.0, glm::dot(c.normal, link.direction));
-                return {w * intensity(source, -link.direction), dvec3(0.0), dvec3(0.0)};
+                if (c.flat) w *= std::max(0.0, glm::dot(c.normal, dvec3(link.direction)));
+                return {w * intensity(source, -dvec3(link.direction)), dvec3(0.0), dvec3(0.0)};
             }
             case Transfer::Fixed:
-                return {link.fixed[0], link.fixed[1], link.fixed[2]};
+                return {dvec3(link.fixed[0]), dvec3(link.fixed[1]), dvec3(link.fixed[2])};
         }
         return {};
     }
@@ -510,14 +513,14 @@ private:
 
     void receive(Link& link) {
         const Delivery d = delivery(link);
-        link.brought = brought(link, d);
+        link.brought = float(brought(link, d));
         if (!is_cluster(link.receiver)) {
             for (int k = 0; k < 3; ++k) deposits_[link.receiver][k] += d[k];
             return;
         }
         const std::uint32_t k = cluster_index(link.receiver);
         if (receivers_.clusters()[k].flat) cluster_receives_flat_[k] += d[0];
-        else cluster_receives_[k].push_back({link.direction, d[0]});
+        else cluster_receives_[k].push_back({dvec3(link.direction), d[0]});
     }
 
     /// Cluster deposits down to the shooting patches, then every patch tree's down to its patches.
@@ -798,10 +801,10 @@ private:
                 return;
             }
             if (!(v > 0.0)) return;
-            for (double& w : link.weight) w *= v;
-            for (dvec3& f : link.fixed) f *= v;
+            for (float& w : link.weight) w = float(w * v);
+            for (glm::vec3& f : link.fixed) f *= float(v);
         }
-        link.brought = brought(link, delivery(link));
+        link.brought = float(brought(link, delivery(link)));
         out.push_back(link);
     }
 
@@ -839,8 +842,8 @@ private:
         const ShooterTriangle shooter = shooter_of(mesh_.nodes[source], emits(source));
         const dvec3 rc = (r.corners[0] + r.corners[1] + r.corners[2]) / 3.0;
         link.transfer = Transfer::Factors;
-        link.direction = glm::normalize(shooter.centroid - rc);
-        for (dvec3& f : link.fixed) f = dvec3(0.0);
+        link.direction = glm::vec3(glm::normalize(shooter.centroid - rc));
+        for (glm::vec3& f : link.fixed) f = glm::vec3(0.0f);
         if (r.leaf()) {
             // A patch: uniform over it, visibility sampled from its centroid over the source as
             // the progressive solver samples it; nothing left to refine on this side.
@@ -848,8 +851,8 @@ private:
             if (!(f > 0.0)) return false;
             const int split = visibility_split(rc, shooter);
             if (split < 2 || shaft_occupied(scene_, r, shooter)) f *= visible_share(scene_, r.first_patch, shooter, split);
-            for (double& w : link.weight) w = f;
-            link.error = 0.0;
+            for (float& w : link.weight) w = float(f);
+            link.error = 0.0f;
             visibility = Visibility::Known;
             return f > 0.0;
         }
@@ -857,19 +860,19 @@ private:
         if (facing == Facing::Away) return false;
         if (facing == Facing::Ahead) {
             const CornerFactors f = corner_form_factors(r, shooter);
-            for (int k = 0; k < 3; ++k) link.weight[k] = f.at_corner[k];
-            link.error = f.departure();
+            for (int k = 0; k < 3; ++k) link.weight[k] = float(f.at_corner[k]);
+            link.error = float(f.departure());
             link.split_receiver = true;  // The factor's change over the receiver is the error.
             visibility = Visibility::Shaft;
             return true;
         }
         // Part of each behind the other: each corner's factor to what it sees of the source,
         // refined where it carries light, since the horizon may cross the receiver anywhere.
-        for (int k = 0; k < 3; ++k) link.weight[k] = unoccluded_form_factor(r.corners[k], r.normal, shooter);
-        if (link.weight[0] + link.weight[1] + link.weight[2] <= 0.0) {
+        for (int k = 0; k < 3; ++k) link.weight[k] = float(unoccluded_form_factor(r.corners[k], r.normal, shooter));
+        if (link.weight[0] + link.weight[1] + link.weight[2] <= 0.0f) {
             const double f = unoccluded_form_factor(rc, r.normal, shooter);
             if (!(f > 0.0)) return false;
-            for (double& w : link.weight) w = f;
+            for (float& w : link.weight) w = float(f);
         }
         link.error = occupied_shaft_error;
         visibility = Visibility::Rays;
@@ -882,14 +885,14 @@ private:
     void cluster_link(std::uint32_t receiver, std::uint32_t source, bool hemisphere, double d, Link& link) const {
         const Hierarchy& from = hemisphere ? sources_ : receivers_;
         const dvec3 rc = receivers_.center(receiver), sc = from.center(source);
-        link.direction = (sc - rc) / d;
+        link.direction = glm::vec3((sc - rc) / d);
         const double size = (receivers_.radius(receiver) + from.radius(source)) / d;
-        link.error = size * size;
-        for (double& w : link.weight) w = 0.0;
-        for (dvec3& f : link.fixed) f = dvec3(0.0);
+        link.error = float(size * size);
+        for (float& w : link.weight) w = 0.0f;
+        for (glm::vec3& f : link.fixed) f = glm::vec3(0.0f);
         if (hemisphere && is_cluster(source)) {
             link.transfer = Transfer::Fixed;
-            link.error = fix_hemisphere(receiver, source, link);
+            link.error = float(fix_hemisphere(receiver, source, link));
             return;
         }
         // A receiving cluster's members each take their own cosine (push_cluster); a sending one
@@ -897,7 +900,7 @@ private:
         if (is_cluster(source) && !from.cluster(source).flat) link.error += orientation_error;
         if (is_cluster(receiver)) {
             link.transfer = Transfer::IntensityToCluster;
-            link.weight[0] = 1.0 / (d * d);
+            link.weight[0] = float(1.0 / (d * d));
             return;
         }
         link.transfer = Transfer::IntensityAtCorners;
@@ -905,7 +908,7 @@ private:
         for (int k = 0; k < 3; ++k) {
             const dvec3 to = sc - r.corners[k];
             const double r2 = glm::dot(to, to);
-            link.weight[k] = std::max(0.0, glm::dot(r.normal, to)) / (r2 * std::sqrt(r2));
+            link.weight[k] = float(std::max(0.0, glm::dot(r.normal, to)) / (r2 * std::sqrt(r2)));
         }
     }
 
@@ -916,6 +919,10 @@ private:
     double fix_hemisphere(std::uint32_t receiver, std::uint32_t source, Link& link) const {
         std::vector<std::uint32_t> triangles;
         hemisphere_members(source, triangles);
+        dvec3 fixed[3] = {dvec3(0.0), dvec3(0.0), dvec3(0.0)};
+        auto store = [&] {
+            for (int k = 0; k < 3; ++k) link.fixed[k] = glm::vec3(fixed[k]);
+        };
         if (!is_cluster(receiver)) {
             const PatchTreeNode& r = mesh_.nodes[receiver];
             const dvec3 rc = (r.corners[0] + r.corners[1] + r.corners[2]) / 3.0;
@@ -923,10 +930,11 @@ private:
             for (std::uint32_t t : triangles) {
                 const ShooterTriangle shooter = shooter_of(mesh_.nodes[t], true);
                 const dvec3& b = node_b_[t];
-                for (int k = 0; k < 3; ++k) link.fixed[k] += b * unoccluded_form_factor(r.corners[k], r.normal, shooter);
+                for (int k = 0; k < 3; ++k) fixed[k] += b * unoccluded_form_factor(r.corners[k], r.normal, shooter);
                 at_centroid += b * unoccluded_form_factor(rc, r.normal, shooter);
             }
-            const double c = luminance(at_centroid), mean = luminance((link.fixed[0] + link.fixed[1] + link.fixed[2]) / 3.0);
+            store();
+            const double c = luminance(at_centroid), mean = luminance((fixed[0] + fixed[1] + fixed[2]) / 3.0);
             return c > 0.0 ? std::abs(c - mean) / c : 0.0;
         }
         const Cluster& c = receivers_.cluster(receiver);
@@ -934,16 +942,17 @@ private:
         for (std::uint32_t t : triangles) {
             const ShooterTriangle shooter = shooter_of(mesh_.nodes[t], true);
             if (c.flat) {
-                link.fixed[0] += node_b_[t] * unoccluded_form_factor(c.center, c.normal, shooter);
+                fixed[0] += node_b_[t] * unoccluded_form_factor(c.center, c.normal, shooter);
             } else {
                 const dvec3 to = shooter.centroid - c.center;
                 const double r2 = glm::dot(to, to);
                 const dvec3 w = intensity(t, -to / std::sqrt(r2)) / r2;
-                link.fixed[0] += w;
+                fixed[0] += w;
                 direction += luminance(w) * to / std::sqrt(r2);
             }
         }
-        if (!c.flat && glm::length(direction) > 0.0) link.direction = glm::normalize(direction);
+        store();
+        if (!c.flat && glm::length(direction) > 0.0) link.direction = glm::vec3(glm::normalize(direction));
         const double size = c.radius / glm::distance(c.center, sources_.center(source));
         return size * size;
     }

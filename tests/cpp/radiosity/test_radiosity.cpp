@@ -448,6 +448,7 @@ private:
     };
 
     double direct(const dvec3& x, const dvec3& n, std::mt19937& rng) const {
+        if (emitters_.empty()) return 0.0;  // Only the distant hemisphere: the bounce rays find it.
         std::uniform_real_distribution<double> u(0.0, 1.0);
         // One sample on an emitter chosen by area.
         double pick = u(rng) * emitter_area_;
@@ -604,6 +605,60 @@ TEST_P(RadiositySolvers, NoEmissionGivesZeroEverywhere) {
     for (const dvec3& b : solution.vertex_irradiance()) EXPECT_EQ(b, dvec3(0.0));
 }
 
+/// The model solved by progressive refinement and by the hierarchical solver, threshold 1e-4.
+std::pair<ibl::RadiositySolution, ibl::RadiositySolution> solve_both(const ibl::RadiosityModel& model) {
+    ibl::RadiositySolveOptions options;
+    options.threshold = 1e-4;
+    options.method = ibl::RadiosityMethod::ProgressiveRefinement;
+    ibl::RadiositySolution progressive = model.solve(options);
+    options.method = ibl::RadiosityMethod::Hierarchical;
+    return {std::move(progressive), model.solve(options)};
+}
+
+// A tessellated part resting on the floor under a uniform sky: the underside near the contact sees
+// the floor in the part's own shadow. Against the path tracer above (on the same patches), the
+// hierarchical solver follows the darkening; progressive refinement does not: a floor shooting
+// patch sends its mean radiosity, the lit floor's with the shadowed (docs/radiosity.md, Limits).
+// Measured on a 3 m floor, 1 936 triangles, patch 0.15 m, 8 000 paths (irradiance: path traced /
+// hierarchical / progressive): 30° below the equator 0.844 / 0.830 / 0.828, 60° 0.441 / 0.495 /
+// 0.640, 70° 0.301 / 0.332 / 0.608. On a 6 m floor Mitsuba 3 gives the analytic sphere 0.873,
+// 0.467, 0.258 there (20 000 samples), the hierarchical solver 0.868, 0.530, 0.367.
+TEST(RadiosityContact, TheUndersideOfAPartOnTheFloorDarkensTowardsTheContact) {
+    RadiositySurface floor = quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5));
+    RadiositySurface part;
+    part.name = "sphere", part.group = SurfaceGroup::Object, part.albedo = dvec3(0.5);
+    const int rings = 22, segments = 44;  // 1 936 triangles, the poles' degenerate ones dropped
+    for (int j = 0; j <= rings; ++j)
+        for (int i = 0; i <= segments; ++i) {
+            const double theta = pi * j / rings, phi = 2 * pi * i / segments;
+            part.positions.push_back(dvec3(0, 0.4, 0) + 0.4 * dvec3(std::sin(theta) * std::cos(phi), std::cos(theta),
+                                                                      -std::sin(theta) * std::sin(phi)));
+        }
+    for (int j = 0; j < rings; ++j)
+        for (int i = 0; i < segments; ++i) {
+            const std::uint32_t a = std::uint32_t(j * (segments + 1) + i), b = a + std::uint32_t(segments + 1);
+            part.indices.insert(part.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    const std::vector<RadiositySurface> surfaces = {floor, part, ibl::distant_hemisphere(uniform_probe(0.5f))};
+    const ibl::RadiosityModel model(surfaces, 0.15);
+    const auto [progressive, hierarchical] = solve_both(model);
+    const PathTracedIrradiance traced(model, surfaces);
+    std::mt19937 rng(5);
+    for (const double below : {30.0, 60.0, 70.0}) {
+        const double t = (90.0 + below) * pi / 180.0;
+        const dvec3 n(std::sin(t), std::cos(t), 0.0), x = dvec3(0, 0.4, 0) + 0.4 * n;
+        const auto hit = model.locate(x, n);
+        ASSERT_TRUE(hit.has_value()) << below;
+        const ibl::RadiosityPatch& p = model.patches()[hit->patch];
+        const double reference = traced(p.centroid + 1e-6 * p.normal, p.normal, 8000, rng);
+        const double h = hierarchical.irradiance()[hit->patch].g, r = progressive.irradiance()[hit->patch].g;
+        std::cout << below << "° below the equator: path traced " << reference << ", hierarchical " << h
+                  << ", progressive " << r << "\n";
+        EXPECT_NEAR(h, reference, (below > 45.0 ? 0.35 : 0.05) * reference);
+        if (below > 45.0) EXPECT_LT(std::abs(h - reference), 0.5 * std::abs(r - reference));
+    }
+}
+
 // The two solvers on the box under a lamp and a sky: the floor's patches agree (their meshing is
 // the same; the hierarchical solver's links reach each patch at its own level, with its own
 // visibility estimates). Measured at patch 0.1 m: mean |difference| 0.74% of the floor's mean,
@@ -613,12 +668,7 @@ TEST(RadiositySolverComparison, HierarchicalAgreesWithProgressiveRefinement) {
     std::vector<RadiositySurface> surfaces = lamp_scene();
     surfaces.push_back(ibl::distant_hemisphere(uniform_probe(0.1f)));
     const ibl::RadiosityModel model(surfaces, 0.1);
-    ibl::RadiositySolveOptions options;
-    options.threshold = 1e-4;
-    options.method = ibl::RadiosityMethod::ProgressiveRefinement;
-    const ibl::RadiositySolution progressive = model.solve(options);
-    options.method = ibl::RadiosityMethod::Hierarchical;
-    const ibl::RadiositySolution hierarchical = model.solve(options);
+    const auto [progressive, hierarchical] = solve_both(model);
     EXPECT_GT(hierarchical.report().links, 0u);
     double sum = 0.0, difference = 0.0, area = 0.0;
     std::vector<double> relative;
