@@ -112,10 +112,10 @@ struct Cluster {
     dvec3 center;
     double radius;    ///< Half the bounds' diagonal.
     double area;      ///< The members' area.
-    /// Every member faces `normal`; their planes lie at n·x in [offset_min, offset_max].
+    /// Every member faces `normal`; the rearmost of their planes is n·x = offset_min.
     bool flat;
     dvec3 normal;
-    double offset_min, offset_max;
+    double offset_min;
     dvec3 normal_lo, normal_hi;  ///< Bounds of the members' normals, component by component.
     std::uint32_t children[2];
 };
@@ -297,7 +297,7 @@ private:
         c.lo = dvec3(std::numeric_limits<double>::max()), c.hi = -c.lo;
         c.area = 0.0;
         c.flat = true;
-        c.offset_min = std::numeric_limits<double>::max(), c.offset_max = -c.offset_min;
+        c.offset_min = std::numeric_limits<double>::max();
         c.normal_lo = dvec3(1.0), c.normal_hi = dvec3(-1.0);
         for (std::uint32_t ref : {a, b}) {
             dvec3 n;
@@ -307,15 +307,14 @@ private:
                 c.area += k.area;
                 c.flat = c.flat && k.flat;
                 n = k.normal;
-                c.offset_min = std::min(c.offset_min, k.offset_min), c.offset_max = std::max(c.offset_max, k.offset_max);
+                c.offset_min = std::min(c.offset_min, k.offset_min);
                 c.normal_lo = glm::min(c.normal_lo, k.normal_lo), c.normal_hi = glm::max(c.normal_hi, k.normal_hi);
             } else {
                 const PatchTreeNode& node = mesh_.nodes[ref];
                 for (const dvec3& p : node.corners) c.lo = glm::min(c.lo, p), c.hi = glm::max(c.hi, p);
                 c.area += node.area;
                 n = node.normal;
-                const double offset = glm::dot(n, node.corners[0]);
-                c.offset_min = std::min(c.offset_min, offset), c.offset_max = std::max(c.offset_max, offset);
+                c.offset_min = std::min(c.offset_min, glm::dot(n, node.corners[0]));
                 c.normal_lo = glm::min(c.normal_lo, n), c.normal_hi = glm::max(c.normal_hi, n);
             }
             if (ref == a) c.normal = n;
