@@ -12,8 +12,10 @@
 
 namespace ibl::detail {
 
-void try_in_child(const std::function<void()>& work, double seconds, const std::string& label, const std::string& what,
-                  const std::string& who) {
+void try_in_child(const std::function<void()>& work, const std::filesystem::path& file, const std::string& label,
+                  const std::string& what, const std::string& who) {
+    std::error_code size_error;  // an unknown size: 0, the 30 s alone
+    const double seconds = 30.0 + double(std::filesystem::file_size(file, size_error)) / 1e6;
     const pid_t child = ::fork();
     if (child < 0) return;
     if (child == 0) {

@@ -1,12 +1,14 @@
 #pragma once
 // Internal: running third-party code on an untrusted file once where its crash cannot take the
 // caller down.
+#include <filesystem>
 #include <functional>
 #include <string>
 
 namespace ibl::detail {
 
-/// Runs `work` in a child process (fork) and waits at most `seconds` for it. Throws ibl::Error
+/// Runs `work` on `file` in a child process (fork) and waits for it at most 30 s plus a second a
+/// megabyte of the file. Throws ibl::Error
 /// "<label>: cannot <what>: <who> crashed on it (signal N) ...", "... failed on it (exit status
 /// N) ..." or "... did not finish within N s ..." where the child died by a signal, its runtime
 /// ended it (a sanitizer's report, a refused allocation) or it ran too long (it is then killed); returns where it
@@ -16,7 +18,7 @@ namespace ibl::detail {
 /// does not report the child's crash as the caller's). Used before importers whose parsers
 /// crash or loop on some malformed files (Assimp 5.2, VTK 9.1's VRML importer: fuzz_scene
 /// found both), which the caller then runs itself on the file they survived.
-void try_in_child(const std::function<void()>& work, double seconds, const std::string& label, const std::string& what,
-                  const std::string& who);
+void try_in_child(const std::function<void()>& work, const std::filesystem::path& file, const std::string& label,
+                  const std::string& what, const std::string& who);
 
 }  // namespace ibl::detail

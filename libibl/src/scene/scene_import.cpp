@@ -531,7 +531,7 @@ Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
             Assimp::Importer trial;
             read(trial);
         },
-        30.0 + double(fs::file_size(path, ec)) / 1e6, label, "import", "Assimp");
+        path, label, "import", "Assimp");
     Assimp::Importer importer;
     const aiScene* scene = nullptr;
     try {

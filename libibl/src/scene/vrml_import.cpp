@@ -158,7 +158,6 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
     // vtkVRMLImporter's parser crashes on some malformed files that pass check_structure (a field
     // its node does not have: "IndexedLineSet { head ... }"), beyond what a check short of a VRML
     // parser of our own foresees: it parses the file once where a crash is an error.
-    std::error_code size_error;
     try_in_child(
         [&] {
             vtkObject::GlobalWarningDisplayOff();
@@ -168,7 +167,7 @@ Scene import_vrml(const std::filesystem::path& path, const SceneLoadOptions& opt
             trial->SetRenderWindow(trial_window);
             trial->Update();
         },
-        30.0 + double(std::filesystem::file_size(path, size_error)) / 1e6, label, "import VRML", "VTK's VRML parser");
+        path, label, "import VRML", "VTK's VRML parser");
     ErrorLog log;
     vtkNew<vtkCallbackCommand> on_error;
     on_error->SetCallback(&ErrorLog::record);
