@@ -196,6 +196,8 @@ struct Link {
 static_assert(sizeof(Link) <= 84, "a link's size decides a large solve's memory");
 
 constexpr std::uint32_t hemisphere_bit = 0x40000000u;
+bool in_hemisphere(std::uint32_t source) noexcept { return (source & hemisphere_bit) != 0; }
+std::uint32_t without_mark(std::uint32_t source) noexcept { return source & ~hemisphere_bit; }
 
 /// The nodes of one solve's hierarchy: the clusters above the shooting patches of its groups.
 class Hierarchy {
@@ -462,7 +464,7 @@ private:
     /// What the link brings with the radiosity as it stands: irradiance at an element receiver's
     /// corners, or in [0] what a cluster receiver takes (Transfer).
     Delivery delivery(const Link& link) const {
-        const std::uint32_t source = link.source & ~hemisphere_bit;
+        const std::uint32_t source = without_mark(link.source);
         switch (link.transfer) {
             case Transfer::Factors: {
                 const dvec3& b = node_b_[source];
@@ -633,15 +635,13 @@ private:
 
     bool can_split(const Link& link) const {
         return link.split_receiver ? receivers_.splittable(link.receiver)
-                                   : ((link.source & hemisphere_bit) ? sources_ : receivers_).splittable(link.source & ~hemisphere_bit);
+                                   : hierarchy_of(link.source).splittable(without_mark(link.source));
     }
 
     /// Re-judges every link with the light of the last iteration; refines those above the
     /// tolerance. Returns the power (luminance, W) at stake in those refined: the light they
     /// brought times their error, over their receivers' areas.
     double recheck(std::vector<Link>& links) {
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> split;
-        std::vector<bool> split_receiver;
         // Links come sorted by receiver (gather). A receiver's errors add up, often with one sign
         // (the same occluder missed by each of 256 sky links), so they are judged together: the
         // worst are refined until what is left is within the receiver's allowance.
@@ -671,13 +671,13 @@ private:
             }
             a = b;
         }
+        std::vector<Link> split;
         std::size_t kept = 0;
         double at_stake = 0.0;
         for (std::size_t i = 0; i < links.size(); ++i) {
             if (refine[i]) {
                 at_stake += (links[i].error + links[i].noise) * links[i].brought * receivers_.area(links[i].receiver);
-                split.push_back({links[i].receiver, links[i].source});
-                split_receiver.push_back(links[i].split_receiver);
+                split.push_back(links[i]);
             } else {
                 links[kept++] = links[i];
             }
@@ -690,7 +690,7 @@ private:
             [&](std::int64_t begin, std::int64_t end) {
                 std::vector<Link> found;
                 for (std::int64_t k = begin; k < end; ++k)
-                    split_pair(split[k].first, split[k].second, split_receiver[k], found);
+                    split_pair(split[k].receiver, split[k].source, split[k].split_receiver, found);
                 const std::lock_guard<std::mutex> lock(mutex);
                 links.insert(links.end(), found.begin(), found.end());
             },
@@ -701,11 +701,14 @@ private:
         return at_stake;
     }
 
+    /// The hierarchy a (marked) source ref belongs to.
+    const Hierarchy& hierarchy_of(std::uint32_t source) const { return in_hemisphere(source) ? sources_ : receivers_; }
+
     /// The children of a ref: a cluster's two, an element's four quarters.
-    void children(std::uint32_t ref, bool hemisphere, std::vector<std::uint32_t>& out) const {
+    void children(std::uint32_t ref, const Hierarchy& h, std::vector<std::uint32_t>& out) const {
         out.clear();
         if (is_cluster(ref)) {
-            const Cluster& c = (hemisphere ? sources_ : receivers_).cluster(ref);
+            const Cluster& c = h.cluster(ref);
             out.assign(std::begin(c.children), std::end(c.children));
         } else {
             const PatchTreeNode& node = mesh_.nodes[ref];
@@ -715,15 +718,14 @@ private:
 
     /// Refines (receiver, source) by splitting one end. `source` may carry hemisphere_bit.
     void split_pair(std::uint32_t receiver, std::uint32_t source, bool split_receiver, std::vector<Link>& out) {
-        const bool hemisphere = (source & hemisphere_bit) != 0;
-        const std::uint32_t plain_source = source & ~hemisphere_bit;
         std::vector<std::uint32_t> parts;
         if (split_receiver) {
-            children(receiver, false, parts);
+            children(receiver, receivers_, parts);
             for (std::uint32_t r : parts) refine(r, source, out);
         } else {
-            children(plain_source, hemisphere, parts);
-            for (std::uint32_t s : parts) refine(receiver, s | (hemisphere ? hemisphere_bit : 0u), out);
+            const std::uint32_t mark = source & hemisphere_bit;
+            children(without_mark(source), hierarchy_of(source), parts);
+            for (std::uint32_t s : parts) refine(receiver, s | mark, out);
         }
     }
 
@@ -737,9 +739,9 @@ private:
     /// Adds the link between receiver and source, or its refinement; nothing where no light passes.
     /// Visibility costs rays, so it is found last, only for links that may be kept.
     void refine(std::uint32_t receiver, std::uint32_t source, std::vector<Link>& out) {
-        const bool hemisphere = (source & hemisphere_bit) != 0;
-        const std::uint32_t plain_source = source & ~hemisphere_bit;
-        const Hierarchy& from = hemisphere ? sources_ : receivers_;
+        const bool hemisphere = in_hemisphere(source);
+        const std::uint32_t plain_source = without_mark(source);
+        const Hierarchy& from = hierarchy_of(source);
         if (!hemisphere && receiver == plain_source && !is_cluster(receiver)) return;  // A flat element sees nothing of itself.
         // Nothing passes where either end lies behind the other's planes.
         if (behind(receiver, receivers_, plain_source, from) || behind(plain_source, from, receiver, receivers_)) return;
@@ -783,12 +785,13 @@ private:
                 visibility = Visibility::Known;
             }
         }
+        double v = 1.0;  // what rays find of the unoccluded light
         if (visibility == Visibility::Rays) {
             if (too_coarse(link.error + unseen_occluder_error)) {
                 split_pair(receiver, source, link.split_receiver, out);
                 return;
             }
-            const double v = sampled_visibility(receiver, source);
+            v = sampled_visibility(receiver, source);
             const bool partial = 0.0 < v && v < 1.0;
             if (partial) link.error += partial_visibility_error;
             else link.noise = unseen_occluder_error;
@@ -803,7 +806,7 @@ private:
             for (float& w : link.weight) w = float(w * v);
             for (glm::vec3& f : link.fixed) f *= float(v);
         }
-        link.brought = float(brought(link, delivery(link)));
+        link.brought = float(free * v);
         out.push_back(link);
     }
 
@@ -882,7 +885,7 @@ private:
     /// whose members are summed exactly. Unoccluded; the oracle charges the distance and the
     /// orientations of a sending cluster's members (visibility is added by refine).
     void cluster_link(std::uint32_t receiver, std::uint32_t source, bool hemisphere, double d, Link& link) const {
-        const Hierarchy& from = hemisphere ? sources_ : receivers_;
+        const Hierarchy& from = hierarchy_of(link.source);
         const dvec3 rc = receivers_.center(receiver), sc = from.center(source);
         link.direction = glm::vec3((sc - rc) / d);
         const double size = (receivers_.radius(receiver) + from.radius(source)) / d;
@@ -967,9 +970,8 @@ private:
     /// The share of rays between points of the two ends (each on a member that faces the other's
     /// centre) that nothing blocks.
     double sampled_visibility(std::uint32_t receiver, std::uint32_t source) const {
-        const bool hemisphere = (source & hemisphere_bit) != 0;
-        const std::uint32_t plain = source & ~hemisphere_bit;
-        const Hierarchy& from = hemisphere ? sources_ : receivers_;
+        const std::uint32_t plain = without_mark(source);
+        const Hierarchy& from = hierarchy_of(source);
         const dvec3 rc = receivers_.center(receiver), sc = from.center(plain);
         const dvec3 toward = glm::normalize(sc - rc);
         Random random(std::uint64_t(receiver) * 0x9e3779b97f4a7c15ull ^ std::uint64_t(source) * 0xc2b2ae3d27d4eb4full);

@@ -43,10 +43,6 @@ void SolveProgress::update(int steps, double advance) {
     if (f >= last_ + 0.005) options_.progress(last_ = f);
 }
 
-void SolveProgress::finish() const {
-    if (options_.progress) options_.progress(1.0);
-}
-
 double SolveProgress::log_advance(double share) const {
     if (!(share < 1.0)) return 0.0;
     return std::clamp(std::log(std::max(share, 1e-300)) / std::log(options_.threshold), 0.0, 1.0);
@@ -91,7 +87,7 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
         if (weight[v] > 0.0) solution.vertex_radiosity_[v] /= weight[v], solution.vertex_irradiance_[v] /= weight[v];
 
     solution.report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    detail::SolveProgress(options).finish();
+    if (options.progress) options.progress(1.0);
     return solution;
 }
 

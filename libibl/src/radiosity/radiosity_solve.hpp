@@ -40,7 +40,6 @@ class SolveProgress {
 public:
     explicit SolveProgress(const RadiositySolveOptions& options) : options_(options) {}
     void update(int steps, double advance);
-    void finish() const;
     /// How far log(share) has come from 1 towards log(threshold), in [0, 1].
     double log_advance(double share) const;
 
