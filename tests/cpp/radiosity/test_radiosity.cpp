@@ -21,6 +21,7 @@
 #include "ibl/irradiance.hpp"
 #include "ibl/probe.hpp"
 #include "ibl/radiosity.hpp"
+#include "test_shapes.hpp"
 
 namespace {
 
@@ -620,25 +621,17 @@ std::pair<ibl::RadiositySolution, ibl::RadiositySolution> solve_both(const ibl::
 // hierarchical solver follows the darkening; progressive refinement does not: a floor shooting
 // patch sends its mean radiosity, the lit floor's with the shadowed (docs/radiosity.md, Limits).
 // Measured on a 3 m floor, 1 936 triangles, patch 0.15 m, 8 000 paths (irradiance: path traced /
-// hierarchical / progressive): 30° below the equator 0.844 / 0.830 / 0.828, 60° 0.441 / 0.495 /
-// 0.640, 70° 0.301 / 0.332 / 0.608. On a 6 m floor Mitsuba 3 gives the analytic sphere 0.873,
+// hierarchical / progressive): 30° below the equator 0.844 / 0.830 / 0.828, 60° 0.441 / 0.494 /
+// 0.640, 70° 0.258 / 0.326 / 0.631. On a 6 m floor Mitsuba 3 gives the analytic sphere 0.873,
 // 0.467, 0.258 there (20 000 samples), the hierarchical solver 0.868, 0.530, 0.367.
 TEST(RadiosityContact, TheUndersideOfAPartOnTheFloorDarkensTowardsTheContact) {
     RadiositySurface floor = quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5));
     RadiositySurface part;
     part.name = "sphere", part.group = SurfaceGroup::Object, part.albedo = dvec3(0.5);
-    const int rings = 22, segments = 44;  // 1 936 triangles, the poles' degenerate ones dropped
-    for (int j = 0; j <= rings; ++j)
-        for (int i = 0; i <= segments; ++i) {
-            const double theta = pi * j / rings, phi = 2 * pi * i / segments;
-            part.positions.push_back(dvec3(0, 0.4, 0) + 0.4 * dvec3(std::sin(theta) * std::cos(phi), std::cos(theta),
-                                                                      -std::sin(theta) * std::sin(phi)));
-        }
-    for (int j = 0; j < rings; ++j)
-        for (int i = 0; i < segments; ++i) {
-            const std::uint32_t a = std::uint32_t(j * (segments + 1) + i), b = a + std::uint32_t(segments + 1);
-            part.indices.insert(part.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-        }
+    // 1 936 triangles, the poles' degenerate ones dropped.
+    const ibl::Mesh sphere = ibl::test::sphere(glm::vec3(0.0f, 0.4f, 0.0f), 0.4f, 44, 22);
+    for (const glm::vec3& p : sphere.positions) part.positions.push_back(dvec3(p));
+    part.indices = sphere.indices;
     const std::vector<RadiositySurface> surfaces = {floor, part, ibl::distant_hemisphere(uniform_probe(0.5f))};
     const ibl::RadiosityModel model(surfaces, 0.15);
     const auto [progressive, hierarchical] = solve_both(model);
