@@ -73,11 +73,28 @@ def test_what_fuzzing_found_in_the_importers_is_an_error(tmp_path, run_cli, mode
 
 
 def test_a_ply_header_without_its_end_or_with_absurd_counts_is_refused_at_once(tmp_path):
-    with pytest.raises(ibl.Error, match="not a valid PLY header: the file ends before end_header"):
+    # The fuzzed file that hung Assimp also names "vertex" twice, which is now found first.
+    with pytest.raises(ibl.Error, match='line 9: a second element "vertex"'):
         ibl.load_scene(REGRESSIONS / "assimp_ply_no_end_header_hang.ply")
+    (tmp_path / "endless.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" + "0\n" * 3)
+    with pytest.raises(ibl.Error, match="endless.ply: not a valid PLY header: the file ends before end_header"):
+        ibl.load_scene(tmp_path / "endless.ply")
     (tmp_path / "huge.ply").write_text("ply\nformat ascii 1.0\nelement vertex 4000000000\nend_header\n")
     with pytest.raises(ibl.Error, match="line 3: element vertex claims 4000000000 items"):
         ibl.load_scene(tmp_path / "huge.ply")
+
+
+def test_a_ply_header_naming_an_element_or_its_format_twice_is_refused(tmp_path):
+    # Assimp 5.2 writes past a buffer on a second "vertex" element (valgrind: 12 bytes past 36),
+    # which the child trial cannot see without a checked allocator.
+    with pytest.raises(ibl.Error, match='line 4: a second "format" line'):
+        ibl.load_scene(REGRESSIONS / "assimp_ply_second_vertex_element_heap_overflow.ply")
+    xyz = "property float x\nproperty float y\nproperty float z\n"
+    (tmp_path / "two.ply").write_text("ply\nformat ascii 1.0\nelement vertex 1\n" + xyz + "element vertex 3\n" + xyz +
+                                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                      "0 0 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    with pytest.raises(ibl.Error, match=r'two\.ply: not a valid PLY header: line 7: a second element "vertex"'):
+        ibl.load_scene(tmp_path / "two.ply")
 
 
 def test_a_million_copies_of_one_face_load_as_one_with_a_warning(tmp_path):

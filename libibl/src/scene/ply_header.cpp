@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -14,6 +15,7 @@ void check_ply_header(const std::filesystem::path& path) {
     const auto bytes = std::filesystem::file_size(path);
     std::string line;
     int number = 0;
+    std::set<std::string> elements;
     const auto fail = [&](const std::string& problem) {
         throw Error(path.string() + ": not a valid PLY header: " + (number > 0 ? "line " + std::to_string(number) + ": " : "") +
                     problem);
@@ -44,6 +46,11 @@ void check_ply_header(const std::filesystem::path& path) {
             if (std::uintmax_t(count) > bytes)
                 fail("element " + name + " claims " + std::to_string(count) + " items, more than the file's " +
                      std::to_string(bytes) + " bytes");
+            // Assimp 5.2 writes past its buffers on a second "vertex" element (a fuzzed input,
+            // silent outside a checked allocator); no writer names an element twice.
+            if (!elements.insert(name).second) fail("a second element \"" + name + "\" (each element is named once)");
+        } else if (keyword == "format") {
+            fail("a second \"format\" line");
         }
         // Other lines ("property", "comment", and what writers put there, e.g. Blender 2.47's
         // "Created by Blender3D ...") Assimp reads or skips as they come.
