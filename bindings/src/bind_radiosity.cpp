@@ -68,6 +68,9 @@ numpy copies; assign arrays to change them.)doc")
         .def_readonly("shooters", &ibl::RadiosityReport::shooters, "Shooting patches (groups of up to 8x8 patches).")
         .def_readonly("steps", &ibl::RadiosityReport::steps, "Shooting steps (hierarchical: gathering iterations).")
         .def_readonly("links", &ibl::RadiosityReport::links, "Hierarchical: links at the end.")
+        .def_readonly("refined_patches", &ibl::RadiosityReport::refined_patches,
+                      "Patches split into finer elements after the solve.")
+        .def_readonly("elements", &ibl::RadiosityReport::elements, "Elements in their trees, the patches included.")
         .def_readonly("unshot_share", &ibl::RadiosityReport::unshot_share)
         .def_readonly("converged", &ibl::RadiosityReport::converged)
         .def_readonly("seconds", &ibl::RadiosityReport::seconds)
@@ -133,13 +136,16 @@ groups out of a solve (their surfaces neither emit, receive nor occlude).)doc")
         .def(
             "solve",
             [](const ibl::RadiosityModel& model, std::vector<ibl::SurfaceGroup> exclude, double threshold, int max_steps,
-               const py::object& progress, ibl::RadiosityMethod method, double tolerance) {
+               const py::object& progress, ibl::RadiosityMethod method, double tolerance, int refine_levels,
+               double refine_tolerance) {
                 ibl::RadiositySolveOptions options;
                 options.exclude = std::move(exclude);
                 options.threshold = threshold;
                 options.max_steps = max_steps;
                 options.method = method;
                 options.tolerance = tolerance;
+                options.refine_levels = refine_levels;
+                options.refine_tolerance = refine_tolerance;
                 if (!progress.is_none()) {
                     if (!PyCallable_Check(progress.ptr())) throw py::type_error("progress: expected a callable taking (fraction)");
                     options.progress = [&progress](double fraction) {
@@ -153,9 +159,12 @@ groups out of a solve (their surfaces neither emit, receive nor occlude).)doc")
             "exclude"_a = std::vector<ibl::SurfaceGroup>(), "threshold"_a = 1e-3, "max_steps"_a = 100000,
             "progress"_a = py::none(), "method"_a = ibl::RadiosityMethod::ProgressiveRefinement,
             "tolerance"_a = ibl::RadiositySolveOptions().tolerance,
+            "refine_levels"_a = ibl::RadiositySolveOptions().refine_levels,
+            "refine_tolerance"_a = ibl::RadiositySolveOptions().refine_tolerance,
             "Solves until what is left to converge is at most `threshold` of the reference power (RadiositySolveOptions); "
-            "progress(fraction) is called as it goes. Raises ibl.Error for a threshold or tolerance outside (0, 1) or "
-            "max_steps < 1.")
+            "then refines the patches where the light changes across them (refine_levels, refine_tolerance); "
+            "progress(fraction) is called as it goes. Raises ibl.Error for a threshold or tolerance outside (0, 1), "
+            "max_steps < 1 or refine_levels outside 0..6.")
         .def("occluded", &ibl::RadiosityModel::occluded, "start"_a, "end"_a,
              "exclude"_a = std::vector<ibl::SurfaceGroup>(), "Whether anything lies on the segment between two points.");
 }

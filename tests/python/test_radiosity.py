@@ -1,6 +1,6 @@
 """The radiosity solvers through the bindings (docs/radiosity.md): a closed furnace conserves energy
-and a uniform probe gives the open floor irradiance pi L with either method, excluding a group removes its shadow, bad
-input raises ibl.Error naming the parameter."""
+and a uniform probe gives the open floor irradiance pi L with either method, excluding a group removes its shadow, a
+contact shadow is refined, bad input raises ibl.Error naming the parameter."""
 
 import math
 
@@ -74,6 +74,27 @@ def test_excluding_the_objects_removes_their_shadow_and_progress_rises_to_one():
     assert not model.occluded((-1, 0.25, 0), (1, 0.25, 0), [ibl.SurfaceGroup.Object])
 
 
+def test_the_floor_at_a_box_s_foot_is_refined_to_the_path_tracer_s_and_refine_levels_0_turns_that_off():
+    # A box on the floor under a uniform sky: at its foot the floor's patches share corners with
+    # those under the box, in the dark, so unrefined the floor there reads far too dark; refined,
+    # it takes what it sees. Mitsuba 3 (65 536 samples, the same box, floor and sky) gives the
+    # irradiance 1.067 at 1 cm from the box's side and 1.103 at 3 cm; measured 1.029 and 1.058
+    # refined, 0.634 and 0.830 unrefined.
+    probe = ibl.Probe(ibl.Image.from_array(np.full((32, 64, 3), 0.5, np.float32)), ibl.ProbeLayout.LatLong)
+    floor = quad("floor", ibl.SurfaceGroup.Floor, (-1.5, 0, -1.5), (0, 0, 3), (3, 0, 0), 0.5)
+    cube = box("box", ibl.SurfaceGroup.Object, (-0.25, 0, -0.25), (0.25, 0.5, 0.25), False, 0.5)
+    model = ibl.RadiosityModel([floor, ibl.distant_hemisphere(probe)] + cube, 0.1)
+    refined, plain = model.solve(threshold=1e-4), model.solve(threshold=1e-4, refine_levels=0)
+    assert refined.report.refined_patches > 0 and refined.report.elements > refined.report.refined_patches
+    assert plain.report.refined_patches == plain.report.elements == 0
+    up = (0, 1, 0)
+    for x, path_traced in ((0.26, 1.067), (0.28, 1.103)):
+        assert refined.irradiance_at((x, 0, 0), up)[1] == pytest.approx(path_traced, rel=0.05)
+    assert plain.irradiance_at((0.26, 0, 0), up)[1] < 0.7 * 1.067
+    far = (1.2, 0.0, -1.2)  # nothing changes there: no refinement, the same value
+    assert refined.irradiance_at(far, up)[1] == pytest.approx(plain.irradiance_at(far, up)[1], rel=1e-9)
+
+
 def test_bad_input_names_the_parameter():
     floor = quad("floor", ibl.SurfaceGroup.Floor, (-1, 0, -1), (0, 0, 2), (2, 0, 0), 0.5)
     with pytest.raises(ibl.Error, match="patch_size"):
@@ -86,5 +107,7 @@ def test_bad_input_names_the_parameter():
         ibl.RadiosityModel([floor], 0.5).solve(threshold=2.0)
     with pytest.raises(ibl.Error, match="tolerance"):
         ibl.RadiosityModel([floor], 0.5).solve(method=ibl.RadiosityMethod.Hierarchical, tolerance=0.0)
+    with pytest.raises(ibl.Error, match="refine_levels must lie in 0..6, got 7"):
+        ibl.RadiosityModel([floor], 0.5).solve(refine_levels=7)
     with pytest.raises(ibl.Error, match="indices"):
         floor.indices = np.array([[0, 1]])

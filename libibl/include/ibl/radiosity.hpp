@@ -120,6 +120,15 @@ struct RadiositySolveOptions {
     /// Hierarchical: a link is refined (its receiver or source split) while its estimated error
     /// in irradiance exceeds this share of the scene's mean irradiance. Must lie in (0, 1).
     double tolerance = 0.01;
+    /// After the solve, a patch across which the irradiance changes by more than refine_tolerance
+    /// of its mean (a shadow's edge, an object's contact) is split into quarters, and those again,
+    /// down to refine_levels levels (3: an eighth of the patch size), each corner gathering its
+    /// irradiance from the solved radiosity (Cohen et al. 1986's adaptive subdivision;
+    /// docs/radiosity.md). The values at surface points (radiosity_at, irradiance_at) come from the
+    /// finest element there; patch values stay the solver's. 0 levels: no refinement. Levels must
+    /// lie in 0..6, the tolerance in (0, 1).
+    int refine_levels = 3;
+    double refine_tolerance = 0.05;
     /// Called on the calling thread as the solve advances, with a fraction in [0, 1] that never
     /// decreases (the larger of the steps' share of max_steps and the solve's advance: the
     /// hemisphere's shots up to one half, then log(unshot share) on its way to log(threshold));
@@ -133,6 +142,8 @@ struct RadiosityReport {
     std::size_t shooters = 0;     ///< Shooting patches among them (groups of up to 8×8 patches).
     int steps = 0;                ///< Shooting steps (hierarchical: gathering iterations).
     std::size_t links = 0;        ///< Hierarchical: links at the end (0 for progressive refinement).
+    std::size_t refined_patches = 0;  ///< Patches split into finer elements after the solve.
+    std::size_t elements = 0;         ///< Elements in their trees, the patches themselves included.
     /// Unshot power / reference power at the end (luminance). The distant hemisphere's triangles
     /// shoot first, once each; when max_steps stops the solve among them, this is the share of all
     /// emitted power left instead.
@@ -147,6 +158,7 @@ struct RadiosityReport {
 
 namespace detail {
 struct RadiosityModelData;
+struct RefinedElements;
 }
 
 class RadiositySolution;
@@ -205,7 +217,8 @@ public:
     const std::vector<glm::dvec3>& radiosity() const noexcept { return radiosity_; }
     const std::vector<glm::dvec3>& irradiance() const noexcept { return irradiance_; }
     /// Area-weighted means of the adjacent patches' values at each vertex, for smooth display and
-    /// for reading values between patch centres.
+    /// for reading values between patch centres; at the corners of refined patches, the values
+    /// gathered there (RadiositySolveOptions::refine_levels).
     const std::vector<glm::dvec3>& vertex_radiosity() const noexcept { return vertex_radiosity_; }
     const std::vector<glm::dvec3>& vertex_irradiance() const noexcept { return vertex_irradiance_; }
     /// Cohen et al. 1988's ambient term, an estimate of the exitance the unshot power would still
@@ -214,7 +227,8 @@ public:
     const RadiosityReport& report() const noexcept { return report_; }
     const RadiosityModel& model() const noexcept { return model_; }
 
-    /// Vertex values interpolated over the hit's patch with its barycentric weights.
+    /// Vertex values interpolated over the hit's patch with its barycentric weights; on a refined
+    /// patch, over the finest element there.
     glm::dvec3 radiosity_at(const PatchHit& hit) const;
     glm::dvec3 irradiance_at(const PatchHit& hit) const;
     /// The same at a surface point (RadiosityModel::locate among the patches this solve used).
@@ -231,6 +245,7 @@ private:
     std::vector<glm::dvec3> radiosity_, irradiance_, vertex_radiosity_, vertex_irradiance_;
     glm::dvec3 ambient_{0.0};
     RadiosityReport report_;
+    std::shared_ptr<const detail::RefinedElements> refined_;  ///< Null where no patch was refined.
 };
 
 }  // namespace ibl

@@ -4,6 +4,7 @@ ibl_stage(radiosity
   PUBLIC_HEADERS radiosity.hpp
   SOURCES
     distant_hemisphere.cpp
+    element_refinement.cpp
     form_factors.cpp
     patch_mesh.cpp
     radiosity_model.cpp
@@ -11,6 +12,7 @@ ibl_stage(radiosity
     progressive_solver.cpp
     radiosity_solve.cpp
     ray_caster.cpp
+    element_refinement.hpp
     form_factors.hpp
     patch_mesh.hpp
     radiosity_model.hpp

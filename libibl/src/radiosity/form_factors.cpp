@@ -109,17 +109,15 @@ int visibility_split(const glm::dvec3& x, const ShooterTriangle& s) {
     return std::clamp(std::max(int(std::ceil(2.0 * longest / distance)), s.min_split), 1, max_split);
 }
 
-double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s, int split) {
-    const RadiosityPatch& r = scene.mesh.patches[receiver];
-    const dvec3& x = r.centroid;
+double visible_share(const FormFactorScene& scene, const dvec3& x, const dvec3& n, IndexRange self, const ShooterTriangle& s,
+                     int split) {
     const double sample_area = s.area / double(split * split);
-    const IndexRange self{receiver, receiver + 1};
     double weight = 0.0, visible = 0.0;
     for (const dvec3& b : sample_tables().weights[split]) {
         const dvec3 y = b.x * s.corners[0] + b.y * s.corners[1] + b.z * s.corners[2];
         const dvec3 d = y - x;
         const double r2 = glm::dot(d, d);
-        const double cos_x = glm::dot(r.normal, d), cos_y = -glm::dot(s.normal, d);
+        const double cos_x = glm::dot(n, d), cos_y = -glm::dot(s.normal, d);
         if (cos_x <= 0.0 || cos_y <= 0.0) continue;
         const double w = cos_x * cos_y / r2 * sample_area / (std::numbers::pi * r2 + sample_area);
         weight += w;
@@ -129,6 +127,11 @@ double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const
     // Every sample lies behind x's plane though a sliver of the shooter is in front: one ray to
     // the shooter's centroid decides.
     return scene.bvh.occluded(x, s.centroid, self, s.patches, scene.excluded_groups, scene.margin) ? 0.0 : 1.0;
+}
+
+double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& s, int split) {
+    const RadiosityPatch& r = scene.mesh.patches[receiver];
+    return visible_share(scene, r.centroid, r.normal, {receiver, receiver + 1}, s, split);
 }
 
 bool shaft_occupied(const FormFactorScene& scene, const PatchTreeNode& node, const ShooterTriangle& shooter) {

@@ -52,8 +52,12 @@ double unoccluded_form_factor(const glm::dvec3& x, const glm::dvec3& n, const Sh
 /// How finely visibility samples the shooter from x: split² samples (1 ≤ split ≤ max_visibility_split).
 int visibility_split(const glm::dvec3& x, const ShooterTriangle& shooter);
 
-/// The share of the shooter patch `receiver`'s centroid sees, from rays to the centroids of its
-/// split² sub-triangles, each weighted by its disc form factor (Wallace et al. 1989).
+/// The share of the shooter the point x (unit normal n) sees, from rays to the centroids of the
+/// shooter's split² sub-triangles, each weighted by its disc form factor (Wallace et al. 1989).
+/// The rays ignore the patches in `own` (those x lies on) besides the shooter's.
+double visible_share(const FormFactorScene& scene, const glm::dvec3& x, const glm::dvec3& n, IndexRange own,
+                     const ShooterTriangle& shooter, int split);
+/// The same from patch `receiver`'s centroid.
 double visible_share(const FormFactorScene& scene, std::uint32_t receiver, const ShooterTriangle& shooter, int split);
 
 /// Could something block a visibility ray from the node's patches to the shooter's sample points?

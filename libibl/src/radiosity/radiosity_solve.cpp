@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/barycentric.hpp"
+#include "element_refinement.hpp"
 #include "ibl/error.hpp"
 
 namespace ibl {
@@ -56,10 +57,18 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
     if (options.max_steps < 1) throw Error("radiosity: max_steps must be ≥ 1, got " + std::to_string(options.max_steps));
     if (!(options.tolerance > 0.0 && options.tolerance < 1.0))
         throw Error("radiosity: tolerance must lie in (0, 1), got " + std::to_string(options.tolerance));
+    if (!(options.refine_levels >= 0 && options.refine_levels <= 6))
+        throw Error("radiosity: refine_levels must lie in 0..6, got " + std::to_string(options.refine_levels));
+    if (!(options.refine_tolerance > 0.0 && options.refine_tolerance < 1.0))
+        throw Error("radiosity: refine_tolerance must lie in (0, 1), got " + std::to_string(options.refine_tolerance));
     const auto start = std::chrono::steady_clock::now();
+    // The refinement's gathering takes about a tenth of a solve's time.
+    RadiositySolveOptions solver_options = options;
+    if (options.progress && options.refine_levels > 0)
+        solver_options.progress = [&options](double fraction) { options.progress(0.9 * fraction); };
     detail::SolvedPatches solved = options.method == RadiosityMethod::Hierarchical
-                                       ? detail::solve_hierarchical(*data_, options)
-                                       : detail::solve_progressive(*data_, options);
+                                       ? detail::solve_hierarchical(*data_, solver_options)
+                                       : detail::solve_progressive(*data_, solver_options);
 
     RadiositySolution solution(*this);
     solution.exclude_ = options.exclude;
@@ -86,6 +95,12 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
     for (std::size_t v = 0; v < vertex_count; ++v)
         if (weight[v] > 0.0) solution.vertex_radiosity_[v] /= weight[v], solution.vertex_irradiance_[v] /= weight[v];
 
+    detail::RefinedElements refined = detail::refine_elements(*data_, options, solution.radiosity_, solution.irradiance_,
+                                                              solution.vertex_irradiance_, solution.vertex_radiosity_);
+    solution.report_.refined_patches = refined.refined_patches;
+    solution.report_.elements = refined.elements.size();
+    if (!refined.empty()) solution.refined_ = std::make_shared<const detail::RefinedElements>(std::move(refined));
+
     solution.report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.progress) options.progress(1.0);
     return solution;
@@ -100,11 +115,17 @@ dvec3 interpolate(const std::vector<dvec3>& values, const RadiosityPatch& patch,
 }  // namespace
 
 glm::dvec3 RadiositySolution::radiosity_at(const PatchHit& hit) const {
-    return interpolate(vertex_radiosity_, model_.patches().at(hit.patch), hit.barycentric);
+    const RadiosityPatch& patch = model_.patches().at(hit.patch);
+    if (refined_ && refined_->patch_element[hit.patch] != detail::RefinedElements::none)
+        return patch.emission + patch.albedo * irradiance_at(hit);
+    return interpolate(vertex_radiosity_, patch, hit.barycentric);
 }
 
 glm::dvec3 RadiositySolution::irradiance_at(const PatchHit& hit) const {
-    return interpolate(vertex_irradiance_, model_.patches().at(hit.patch), hit.barycentric);
+    const RadiosityPatch& patch = model_.patches().at(hit.patch);
+    if (refined_ && refined_->patch_element[hit.patch] != detail::RefinedElements::none)
+        return refined_->irradiance_at(std::uint32_t(hit.patch), hit.barycentric, vertex_irradiance_);
+    return interpolate(vertex_irradiance_, patch, hit.barycentric);
 }
 
 std::optional<glm::dvec3> RadiositySolution::radiosity_at(const dvec3& point, const dvec3& normal) const {

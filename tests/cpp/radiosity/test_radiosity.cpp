@@ -616,6 +616,22 @@ std::pair<ibl::RadiositySolution, ibl::RadiositySolution> solve_both(const ibl::
     return {std::move(progressive), model.solve(options)};
 }
 
+/// A tessellated sphere of the given albedo resting on a grey 3 m floor (albedo 0.5), centred on
+/// the origin, under a uniform sky of radiance 0.5.
+std::vector<RadiositySurface> sphere_on_the_floor(float radius, int segments, int rings, double albedo) {
+    RadiositySurface floor = quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5));
+    RadiositySurface part;
+    part.name = "sphere", part.group = SurfaceGroup::Object, part.albedo = dvec3(albedo);
+    const ibl::Mesh sphere = ibl::test::sphere(glm::vec3(0.0f, radius, 0.0f), radius, segments, rings);
+    for (const glm::vec3& p : sphere.positions) part.positions.push_back(dvec3(p));
+    part.indices = sphere.indices;
+    return {floor, part, ibl::distant_hemisphere(uniform_probe(0.5f))};
+}
+
+/// A black sphere of radius 0.15 m (2 256 triangles) on the floor: the floor round the contact
+/// sees only the sky, the sphere hiding part of it, which the path tracer counts with little noise.
+std::vector<RadiositySurface> black_sphere_on_the_floor() { return sphere_on_the_floor(0.15f, 48, 24, 0.0); }
+
 // A tessellated part resting on the floor under a uniform sky: the underside near the contact sees
 // the floor in the part's own shadow. Against the path tracer above (on the same patches), the
 // hierarchical solver follows the darkening; progressive refinement does not: a floor shooting
@@ -625,14 +641,8 @@ std::pair<ibl::RadiositySolution, ibl::RadiositySolution> solve_both(const ibl::
 // 0.640, 70° 0.258 / 0.326 / 0.631. On a 6 m floor Mitsuba 3 gives the analytic sphere 0.873,
 // 0.467, 0.258 there (20 000 samples), the hierarchical solver 0.868, 0.530, 0.367.
 TEST(RadiosityContact, TheUndersideOfAPartOnTheFloorDarkensTowardsTheContact) {
-    RadiositySurface floor = quad("floor", SurfaceGroup::Floor, dvec3(-1.5, 0, -1.5), dvec3(0, 0, 3), dvec3(3, 0, 0), dvec3(0.5));
-    RadiositySurface part;
-    part.name = "sphere", part.group = SurfaceGroup::Object, part.albedo = dvec3(0.5);
     // 1 936 triangles, the poles' degenerate ones dropped.
-    const ibl::Mesh sphere = ibl::test::sphere(glm::vec3(0.0f, 0.4f, 0.0f), 0.4f, 44, 22);
-    for (const glm::vec3& p : sphere.positions) part.positions.push_back(dvec3(p));
-    part.indices = sphere.indices;
-    const std::vector<RadiositySurface> surfaces = {floor, part, ibl::distant_hemisphere(uniform_probe(0.5f))};
+    const std::vector<RadiositySurface> surfaces = sphere_on_the_floor(0.4f, 44, 22, 0.5);
     const ibl::RadiosityModel model(surfaces, 0.15);
     const auto [progressive, hierarchical] = solve_both(model);
     const PathTracedIrradiance traced(model, surfaces);
@@ -681,6 +691,75 @@ TEST(RadiositySolverComparison, HierarchicalAgreesWithProgressiveRefinement) {
     EXPECT_LT(p99, 0.06);
 }
 
+// The contact shadow changes within a patch: patches of 0.1 m read its mean, the refined elements
+// (an eighth of a patch at the default three levels) follow it. Measured against the path tracer
+// (irradiance over the open floor's π/2, at 2, 4, 6, 9 and 13 cm from the contact): progressive
+// refinement 0.031, 0.101, 0.219, 0.377, 0.574 refined, 0.171, 0.228, 0.285, 0.398, 0.578
+// unrefined, for 0.024, 0.097, 0.195, 0.373, 0.569 path traced. (The hierarchical solver's
+// unrefined patches there are far too bright, 0.56 at 2 cm and 0.79 at 13 cm, and the refinement
+// leaves those it does not split: docs/radiosity.md, Limits.)
+TEST(RadiosityRefinement, RefinedElementsFollowTheContactShadowOfAPartOnTheFloor) {
+    const std::vector<RadiositySurface> surfaces = black_sphere_on_the_floor();
+    const ibl::RadiosityModel model(surfaces, 0.1);
+    ibl::RadiositySolveOptions options;
+    options.threshold = 1e-4;
+    const ibl::RadiositySolution refined = model.solve(options);
+    options.refine_levels = 0;
+    const ibl::RadiositySolution coarse = model.solve(options);
+    EXPECT_GT(refined.report().refined_patches, 0u);
+    EXPECT_GT(refined.report().elements, refined.report().refined_patches);
+    EXPECT_EQ(coarse.report().refined_patches, 0u);
+    const PathTracedIrradiance traced(model, surfaces);
+    std::mt19937 rng(3);
+    const dvec3 up(0, 1, 0);
+    const double open = pi * 0.5;
+    double refined_error = 0.0, coarse_error = 0.0;
+    for (const double r : {0.02, 0.04, 0.06, 0.09, 0.13}) {
+        const dvec3 x(r * std::cos(0.3), 0.0, r * std::sin(0.3));
+        const double reference = traced(x + 1e-6 * up, up, 6000, rng) / open;
+        const double fine = refined.irradiance_at(x, up)->g / open, plain = coarse.irradiance_at(x, up)->g / open;
+        std::cout << r << " m from the contact: refined " << fine << ", unrefined " << plain << ", path traced " << reference
+                  << "\n";
+        EXPECT_NEAR(fine, reference, 0.035);
+        refined_error += std::abs(fine - reference), coarse_error += std::abs(plain - reference);
+    }
+    EXPECT_LT(refined_error, 0.25 * coarse_error);
+    // Without the part nothing changes across the floor: no patch is refined.
+    options.refine_levels = 3;
+    options.exclude = {SurfaceGroup::Object};
+    EXPECT_EQ(model.solve(options).report().refined_patches, 0u);
+}
+
+// Refined patches meet their unrefined neighbours (and refined ones of other depths) without a
+// jump: either side of every floor patch edge near the contact, the irradiance is the same to
+// what its slope gives over the 20 µm between the two points.
+TEST(RadiosityRefinement, RefinedValuesMeetTheirNeighboursWithoutSeams) {
+    const ibl::RadiosityModel model(black_sphere_on_the_floor(), 0.1);
+    const ibl::RadiositySolution solution = model.solve();
+    ASSERT_GT(solution.report().refined_patches, 0u);
+    const dvec3 up(0, 1, 0);
+    const double open = pi * 0.5;
+    double largest = 0.0;
+    int edges = 0;
+    for (const ibl::RadiosityPatch& p : model.patches()) {
+        if (p.group != SurfaceGroup::Floor || glm::length(p.centroid) > 0.4) continue;
+        for (int k = 0; k < 3; ++k) {
+            const dvec3 a = model.vertices()[p.vertices[k]], b = model.vertices()[p.vertices[(k + 1) % 3]];
+            const dvec3 across = glm::normalize(glm::cross(up, b - a));
+            for (int i = 1; i < 32; ++i) {
+                const dvec3 x = a + (b - a) * (i / 32.0 + 1e-3);  // beside the elements' corners
+                const auto left = solution.irradiance_at(x + 1e-5 * across, up), right = solution.irradiance_at(x - 1e-5 * across, up);
+                if (!left || !right) continue;
+                largest = std::max(largest, std::abs(left->g - right->g) / open);
+            }
+            ++edges;
+        }
+    }
+    std::cout << "largest jump across " << edges << " patch edges: " << largest << " of the open floor's\n";
+    EXPECT_GT(edges, 100);
+    EXPECT_LT(largest, 2e-3);
+}
+
 void expect_error_naming(const std::function<void()>& f, const std::string& word) {
     try {
         f();
@@ -718,6 +797,16 @@ TEST(RadiosityBadInput, ErrorsNameTheParameter) {
     options.max_steps = 10;
     options.tolerance = 0.0;
     expect_error_naming([&] { model.solve(options); }, "tolerance");
+    options.tolerance = 0.01;
+    for (const int levels : {-1, 7}) {
+        options.refine_levels = levels;
+        expect_error_naming([&] { model.solve(options); }, "refine_levels");
+    }
+    options.refine_levels = 3;
+    for (const double tolerance : {0.0, 1.0, std::nan("")}) {
+        options.refine_tolerance = tolerance;
+        expect_error_naming([&] { model.solve(options); }, "refine_tolerance");
+    }
     ibl::DistantHemisphereOptions h;
     h.radius = 0.0;
     expect_error_naming([&] { ibl::distant_hemisphere(uniform_probe(1.0f), h); }, "radius");

@@ -1,0 +1,274 @@
+// Adaptive subdivision of elements after the solve (Cohen, Greenberg, Immel & Brock 1986, "An
+// Efficient Radiosity Approach for Realistic Image Synthesis", IEEE CG&A 6(3): elements are
+// subdivided where the radiosity changes fast, and the new ones take their values from the
+// converged radiosity of the shooting patches). Both solvers store light at fixed patches; the
+// shadow of an object at its contact with the floor changes within a fraction of a patch, so a
+// patch there reads the mean of a contact that is far darker at its core. Here such patches are
+// quartered where the solved values change across them, and the irradiance at each new corner is
+// gathered, E(x) = Σ_j B_j F(x → j) V(x, j), from every shooting patch j with the solved B (a
+// final gather; the elements' own reflected light is already in the B of the coarse solve).
+#include "element_refinement.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/parallel_for.hpp"
+#include "form_factors.hpp"
+#include "ibl/color.hpp"
+
+namespace ibl::detail {
+
+namespace {
+
+using glm::dvec3;
+
+/// Irradiance below this share of the scene's mean counts as this much when changes across a
+/// patch are weighed: a change in the dark that no picture shows refines nothing.
+constexpr double dark_share = 0.01;
+
+/// How far into its patch, as a share of the way to the centroid, a corner is gathered.
+constexpr double inset = 0.01;
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(a) << 32) | b;
+}
+
+/// E(x) from every shooting patch that is not excluded, with the solved radiosity: a shooting
+/// patch large for its distance from x is taken quarter by quarter, each with its own mean B.
+class Gatherer {
+public:
+    Gatherer(const RadiosityModelData& data, std::uint32_t excluded, const std::vector<dvec3>& radiosity)
+        : mesh_(data.mesh), scene_{data.mesh, data.bvh, visibility_mask(excluded), data.margin} {
+        std::vector<dvec3> power_before(mesh_.patches.size() + 1, dvec3(0.0));  // Σ B A of the patches before
+        for (std::size_t i = 0; i < mesh_.patches.size(); ++i)
+            power_before[i + 1] = power_before[i] + radiosity[i] * mesh_.patches[i].area;
+        node_radiosity_.resize(mesh_.nodes.size());
+        for (std::size_t k = 0; k < mesh_.nodes.size(); ++k) {
+            const PatchTreeNode& node = mesh_.nodes[k];
+            node_radiosity_[k] =
+                (power_before[node.first_patch + node.patch_count] - power_before[node.first_patch]) / node.area;
+        }
+        for (std::uint32_t root : mesh_.shooters) {
+            const RadiosityPatch& first = mesh_.patches[mesh_.nodes[root].first_patch];
+            if (excluded & (1u << unsigned(first.group)) || luminance(node_radiosity_[root]) <= 0.0) continue;
+            roots_.push_back({root, luminance(first.emission) > 0.0});
+        }
+    }
+
+    dvec3 operator()(const dvec3& x, const dvec3& n, std::uint32_t patch) const {
+        dvec3 e(0.0);
+        for (const Root& root : roots_) visit(root.node, root.emits, x, n, patch, e);
+        return e;
+    }
+
+private:
+    struct Root {
+        std::uint32_t node;
+        bool emits;
+    };
+
+    void visit(std::uint32_t index, bool emits, const dvec3& x, const dvec3& n, std::uint32_t patch, dvec3& e) const {
+        const PatchTreeNode& node = mesh_.nodes[index];
+        const ShooterTriangle shooter = shooter_of(node, emits);
+        if (shooter.patches.contains(patch)) return;  // x's own plane
+        const double f = unoccluded_form_factor(x, n, shooter);
+        if (f <= 0.0) return;
+        const int split = visibility_split(x, shooter);
+        if (!node.leaf() && split >= 2) {
+            for (std::uint32_t c = 0; c < 4; ++c) visit(node.first_child + c, emits, x, n, patch, e);
+            return;
+        }
+        e += node_radiosity_[index] * (f * visible_share(scene_, x, n, {patch, patch + 1}, shooter, split));
+    }
+
+    const PatchMesh& mesh_;
+    FormFactorScene scene_;
+    std::vector<dvec3> node_radiosity_;
+    std::vector<Root> roots_;
+};
+
+/// Does `value` depart from `linear`, the linear interpolation of its neighbours' values there,
+/// by more than `tolerance` of it (values in the dark counting as `dark`)? Where light changes
+/// linearly (a curved surface turning from the light, a wide soft gradient) the elements'
+/// interpolation is already right; where it does not (a contact, a shadow's edge) it is not.
+bool departs(const dvec3& value, const dvec3& linear, double tolerance, double dark) {
+    const double l = luminance(linear);
+    return std::abs(luminance(value) - l) > tolerance * std::max(l, dark);
+}
+
+}  // namespace
+
+dvec3 RefinedElements::irradiance_at(std::uint32_t patch, dvec3 w, const std::vector<dvec3>& vertex_irradiance) const {
+    const Element* e = &elements[patch_element[patch]];
+    while (e->first_child != none) {
+        // The quarter holding w, and w in its corners (element_refinement.hpp's order).
+        int quarter = 3;
+        for (int k = 0; k < 3; ++k)
+            if (w[k] >= 0.5) quarter = k;
+        if (quarter == 3) {
+            w = dvec3(1.0) - 2.0 * w;
+        } else {
+            w *= 2.0;
+            w[quarter] -= 1.0;
+        }
+        e = &elements[e->first_child + std::uint32_t(quarter)];
+    }
+    dvec3 sum(0.0);
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t p = e->corner[k];
+        sum += w[k] * (p < vertex_count ? vertex_irradiance[p] : irradiance[p - vertex_count]);
+    }
+    return sum;
+}
+
+RefinedElements refine_elements(const RadiosityModelData& data, const RadiositySolveOptions& options,
+                                const std::vector<dvec3>& radiosity, const std::vector<dvec3>& irradiance,
+                                std::vector<dvec3>& vertex_irradiance, std::vector<dvec3>& vertex_radiosity) {
+    const PatchMesh& mesh = data.mesh;
+    const std::vector<RadiosityPatch>& patches = mesh.patches;
+    const std::uint32_t excluded = group_mask(options.exclude);
+    RefinedElements refined;
+    refined.vertex_count = std::uint32_t(mesh.vertices.size());
+    if (options.refine_levels < 1) return refined;
+
+    auto receives = [&](const RadiosityPatch& p) {
+        return !(excluded & (1u << unsigned(p.group))) && p.group != SurfaceGroup::Hemisphere &&
+               data.surfaces[p.surface].subdivide;
+    };
+    double lit = 0.0, area = 0.0;
+    for (std::size_t i = 0; i < patches.size(); ++i)
+        if (receives(patches[i])) lit += luminance(irradiance[i]) * patches[i].area, area += patches[i].area;
+    if (!(lit > 0.0)) return refined;
+    const double dark = dark_share * lit / area;
+    const double tolerance = options.refine_tolerance;
+
+    std::vector<std::uint32_t> element_patch, to_split;
+    refined.patch_element.assign(patches.size(), RefinedElements::none);
+    for (std::uint32_t i = 0; i < patches.size(); ++i) {
+        const RadiosityPatch& p = patches[i];
+        // The solver's value is the patch's mean, at its centroid.
+        if (!receives(p) ||
+            !departs(irradiance[i],
+                     (vertex_irradiance[p.vertices[0]] + vertex_irradiance[p.vertices[1]] + vertex_irradiance[p.vertices[2]]) /
+                         3.0,
+                     tolerance, dark))
+            continue;
+        refined.patch_element[i] = std::uint32_t(refined.elements.size());
+        to_split.push_back(std::uint32_t(refined.elements.size()));
+        refined.elements.push_back({{p.vertices[0], p.vertices[1], p.vertices[2]}});
+        element_patch.push_back(i);
+    }
+    refined.refined_patches = to_split.size();
+    if (to_split.empty()) {
+        refined.patch_element.clear();
+        return refined;
+    }
+
+    // Points to gather: where, on which patch.
+    struct Pending {
+        std::uint32_t point;
+        dvec3 x;
+        std::uint32_t patch;
+    };
+    std::vector<dvec3> positions;  // of the points made here
+    auto position = [&](std::uint32_t p) {
+        return p < refined.vertex_count ? mesh.vertices[p] : positions[p - refined.vertex_count];
+    };
+    auto value = [&](std::uint32_t p) -> dvec3& {
+        return p < refined.vertex_count ? vertex_irradiance[p] : refined.irradiance[p - refined.vertex_count];
+    };
+    const Gatherer gather(data, excluded, radiosity);
+    std::vector<Pending> pending;
+    auto gather_pending = [&] {
+        parallel_for(
+            std::int64_t(pending.size()),
+            [&](std::int64_t begin, std::int64_t end) {
+                for (std::int64_t k = begin; k < end; ++k) {
+                    // A hundredth of the way into the patch: a corner on the line where a box
+                    // meets the floor lies in the floor's plane, which then subtends nothing from
+                    // it, though it fills a quarter of the view of every point just above.
+                    const RadiosityPatch& p = patches[pending[k].patch];
+                    const dvec3 x = pending[k].x + inset * (p.centroid - pending[k].x);
+                    value(pending[k].point) = gather(x, p.normal, pending[k].patch);
+                }
+            },
+            8);
+    };
+
+    // The refined patches' own corners first: exact values there, which their neighbours share.
+    std::unordered_set<std::uint32_t> seen;
+    for (std::uint32_t e : to_split)
+        for (std::uint32_t v : refined.elements[e].corner)
+            if (seen.insert(v).second) pending.push_back({v, mesh.vertices[v], element_patch[e]});
+    gather_pending();
+    for (const Pending& p : pending)
+        vertex_radiosity[p.point] = patches[p.patch].emission + patches[p.patch].albedo * vertex_irradiance[p.point];
+
+    std::unordered_map<std::uint64_t, std::uint32_t> midpoint;  // of an edge, by its ends
+    for (int level = 1; level <= options.refine_levels && !to_split.empty(); ++level) {
+        pending.clear();
+        for (std::uint32_t e : to_split)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = refined.elements[e].corner[k], b = refined.elements[e].corner[(k + 1) % 3];
+                const auto [it, made] =
+                    midpoint.try_emplace(edge_key(a, b), refined.vertex_count + std::uint32_t(positions.size()));
+                if (!made) continue;
+                positions.push_back(0.5 * (position(a) + position(b)));
+                refined.irradiance.emplace_back(0.0);
+                pending.push_back({it->second, positions.back(), element_patch[e]});
+            }
+        gather_pending();
+        std::vector<std::uint32_t> next;
+        for (std::uint32_t e : to_split) {
+            const auto [c0, c1, c2] = refined.elements[e].corner;
+            const std::uint32_t m01 = midpoint.at(edge_key(c0, c1)), m12 = midpoint.at(edge_key(c1, c2)),
+                                m20 = midpoint.at(edge_key(c2, c0));
+            // A quarter is split again where a midpoint on its edges departs from the line between
+            // the ends of the parent's edge it halves.
+            const bool bent[3] = {departs(value(m01), 0.5 * (value(c0) + value(c1)), tolerance, dark),
+                                  departs(value(m12), 0.5 * (value(c1) + value(c2)), tolerance, dark),
+                                  departs(value(m20), 0.5 * (value(c2) + value(c0)), tolerance, dark)};
+            const bool split_quarter[4] = {bent[0] || bent[2], bent[0] || bent[1], bent[1] || bent[2],
+                                           bent[0] || bent[1] || bent[2]};
+            const auto first = std::uint32_t(refined.elements.size());
+            refined.elements[e].first_child = first;
+            int q = 0;
+            for (const auto& corners : {std::array{c0, m01, m20}, std::array{m01, c1, m12}, std::array{m20, m12, c2},
+                                        std::array{m12, m20, m01}}) {
+                if (level < options.refine_levels && split_quarter[q++])
+                    next.push_back(std::uint32_t(refined.elements.size()));
+                refined.elements.push_back({{corners[0], corners[1], corners[2]}});
+                element_patch.push_back(element_patch[e]);
+            }
+        }
+        to_split = std::move(next);
+    }
+
+    // No seams: a midpoint on an edge that the element across leaves whole (an unrefined patch, a
+    // coarser leaf) takes the mean of the edge's ends, and so do the midpoints of its halves.
+    std::unordered_set<std::uint64_t> whole;
+    for (std::size_t i = 0; i < patches.size(); ++i)
+        if (receives(patches[i]) && refined.patch_element[i] == RefinedElements::none)
+            for (int k = 0; k < 3; ++k) whole.insert(edge_key(patches[i].vertices[k], patches[i].vertices[(k + 1) % 3]));
+    for (const RefinedElements::Element& e : refined.elements)
+        if (e.first_child == RefinedElements::none)
+            for (int k = 0; k < 3; ++k) whole.insert(edge_key(e.corner[k], e.corner[(k + 1) % 3]));
+    for (const RefinedElements::Element& e : refined.elements) {  // coarse to fine: parents first
+        if (e.first_child == RefinedElements::none) continue;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = e.corner[k], b = e.corner[(k + 1) % 3];
+            if (!whole.count(edge_key(a, b))) continue;
+            const std::uint32_t m = midpoint.at(edge_key(a, b));
+            value(m) = 0.5 * (value(a) + value(b));
+            whole.insert(edge_key(a, m)), whole.insert(edge_key(m, b));
+        }
+    }
+    return refined;
+}
+
+}  // namespace ibl::detail
