@@ -2,8 +2,9 @@
 // (2 304 triangles) on it, a lamp with a shade beside them and a sky probe above. The photograph
 // is the empty scene's floor as the solve sees it, so "auto" has a true answer (near weight 20,
 // albedo 0.5). Prints each stage's seconds (from the progress callback) and the total, with fixed
-// weights and with "auto" ones (which adds the calibration solves), at two patch sizes. Prints
-// figures; passes or fails nothing.
+// weights and with "auto" ones (which adds the calibration solves), at two patch sizes, and with
+// fixed weights without the refinement after the solves as the baseline. Prints figures; passes or
+// fails nothing.
 #include <chrono>
 #include <cstdio>
 #include <numbers>
@@ -75,8 +76,9 @@ ibl::CompositeJob job(double patch_size, const ibl::Image& photo, bool automatic
     return job;
 }
 
-void run(double patch_size, const ibl::Image& photo, bool automatic) {
-    const ibl::CompositeJob j = job(patch_size, photo, automatic);
+void run(double patch_size, const ibl::Image& photo, bool automatic, int refine_levels = ibl::CompositeJob().refine_levels) {
+    ibl::CompositeJob j = job(patch_size, photo, automatic);
+    j.refine_levels = refine_levels;
     using clock = std::chrono::steady_clock;
     std::vector<std::pair<std::string, double>> stages;
     auto stage_start = clock::now();
@@ -90,8 +92,10 @@ void run(double patch_size, const ibl::Image& photo, bool automatic) {
     const auto start = clock::now();
     const ibl::CompositeResult r = ibl::composite(j, progress);
     const double total = std::chrono::duration<double>(clock::now() - start).count();
-    std::printf("  patch size %.3f m, weights %s: %.2f s total (%zu patches, %zu shooters, %d + %d steps)", patch_size,
-                automatic ? "auto " : "fixed", total, r.with.patches, r.with.shooters, r.with.steps, r.without.steps);
+    std::printf("  patch size %.3f m, weights %s, refine levels %d: %.2f s total (%zu patches, %zu shooters, %d + %d steps, "
+                "%zu + %zu refined)",
+                patch_size, automatic ? "auto " : "fixed", refine_levels, total, r.with.patches, r.with.shooters, r.with.steps,
+                r.without.steps, r.with.refined_patches, r.without.refined_patches);
     if (automatic) std::printf(", found near weight %.2f, albedo %.3f", r.near_weight, r.floor_albedo.y);
     std::printf("\n");
     progress("done", 1.0);
@@ -106,6 +110,7 @@ int main() {
     std::printf("composite at 1280x720, %d threads, supersampling 3x3, threshold 1e-4\n", ibl::thread_count());
     for (const double patch_size : {0.1, 0.05}) {
         const ibl::Image photo = photograph(patch_size);
+        run(patch_size, photo, false, 0);  // the baseline: no refinement
         for (const bool automatic : {false, true}) run(patch_size, photo, automatic);
     }
 }

@@ -91,6 +91,8 @@ struct CompositeJob {
     double patch_size = 0.1;          ///< Metres (RadiosityModel).
     double threshold = 1e-4;          ///< RadiositySolveOptions::threshold.
     int hemisphere_subdivision = 3;   ///< DistantHemisphereOptions::subdivision.
+    int refine_levels = 3;            ///< RadiositySolveOptions::refine_levels.
+    double refine_tolerance = 0.05;   ///< RadiositySolveOptions::refine_tolerance.
     /// Rays per pixel along each axis for the object mask's coverage (supersampling² a pixel).
     int supersampling = 3;
     /// Blinn-Phong highlights on the objects (docs/compositing.md): the distant probe's lights

@@ -219,13 +219,18 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
     }
     if (root.has("radiosity")) {
         const JsonField radiosity = root["radiosity"];
-        radiosity.only({"patch_size", "threshold", "hemisphere_subdivision"});
+        radiosity.only({"patch_size", "threshold", "hemisphere_subdivision", "refine_levels", "refine_tolerance"});
         if (radiosity.has("patch_size")) job.patch_size = radiosity["patch_size"].positive();
         if (radiosity.has("threshold")) {
             job.threshold = radiosity["threshold"].positive();
             if (job.threshold >= 1.0) radiosity["threshold"].fail("must lie in (0, 1)");
         }
         if (radiosity.has("hemisphere_subdivision")) job.hemisphere_subdivision = radiosity["hemisphere_subdivision"].integer(0, 7);
+        if (radiosity.has("refine_levels")) job.refine_levels = radiosity["refine_levels"].integer(0, 6);
+        if (radiosity.has("refine_tolerance")) {
+            job.refine_tolerance = radiosity["refine_tolerance"].positive();
+            if (job.refine_tolerance >= 1.0) radiosity["refine_tolerance"].fail("must lie in (0, 1)");
+        }
     }
     if (root.has("supersampling")) job.supersampling = root["supersampling"].integer(1, 16);
     if (root.has("specular")) {

@@ -12,6 +12,8 @@ RadiositySolution solve(const CompositeJob& job, const RadiosityModel& model, st
     progress.begin(std::string(what) + " solve");
     RadiositySolveOptions options;
     options.threshold = job.threshold;
+    options.refine_levels = job.refine_levels;
+    options.refine_tolerance = job.refine_tolerance;
     options.exclude = std::move(exclude);
     options.progress = [&progress](double fraction) { progress.report(fraction); };
     RadiositySolution solution = model.solve(options);

@@ -17,6 +17,7 @@
 #include "ibl/compositor.hpp"
 #include "ibl/error.hpp"
 #include "ibl/image_io.hpp"
+#include "ibl/radiosity.hpp"
 #include "test_shapes.hpp"
 #include "test_support.hpp"
 
@@ -187,23 +188,31 @@ TEST(CompositorBadInput, ErrorsNameTheJobField) {
     }
 }
 
-TEST(CompositorBadInput, JobFileNamesTheDistantLayout) {
+TEST(CompositorBadInput, JobFileNamesTheDistantLayoutAndTheRefinement) {
     const auto dir = std::filesystem::temp_directory_path() / "ibl_test_compositor";
     std::filesystem::create_directories(dir);
     ibl::write_image(uniform_image(kWidth, kHeight, 0.2f), dir / "local.exr");
     ibl::write_image(uniform_image(32, 16, 0.05f), dir / "probe.exr");
-    auto write_job = [&](const std::string& layout) {
+    auto write_job = [&](const std::string& layout, const std::string& radiosity = R"("patch_size": 0.3)") {
         std::ofstream(dir / "job.json") << R"({"local_image": "local.exr",
             "camera": {"position": [0, 2.5, 3.5], "target": [0, 0.3, 0], "vertical_fov_degrees": 45},
             "distant": {"image": "probe.exr", "layout": ")" << layout << R"("},
-            "floor": {"albedo": [0.5, 0.5, 0.5]}, "radiosity": {"patch_size": 0.3}})";
+            "floor": {"albedo": [0.5, 0.5, 0.5]}, "radiosity": {)" << radiosity << "}}";
     };
     write_job("angular");
     expect_error_naming([&] { ibl::load_composite_job(dir / "job.json"); }, "job.json: distant.layout");
-    write_job("latlong");
+    write_job("latlong", R"("refine_levels": 7)");
+    expect_error_naming([&] { ibl::load_composite_job(dir / "job.json"); }, "job.json: radiosity.refine_levels");
+    write_job("latlong", R"("refine_tolerance": 1.5)");
+    expect_error_naming([&] { ibl::load_composite_job(dir / "job.json"); }, "job.json: radiosity.refine_tolerance");
+    EXPECT_EQ(ibl::CompositeJob().refine_levels, ibl::RadiositySolveOptions().refine_levels);
+    EXPECT_EQ(ibl::CompositeJob().refine_tolerance, ibl::RadiositySolveOptions().refine_tolerance);
+    write_job("latlong", R"("patch_size": 0.3, "refine_levels": 1, "refine_tolerance": 0.2)");
     const ibl::CompositeJob job = ibl::load_composite_job(dir / "job.json");
     EXPECT_EQ(job.local.width(), kWidth);
     EXPECT_DOUBLE_EQ(job.patch_size, 0.3);
+    EXPECT_EQ(job.refine_levels, 1);
+    EXPECT_DOUBLE_EQ(job.refine_tolerance, 0.2);
     ASSERT_TRUE(job.distant.has_value());
     std::filesystem::remove_all(dir);
 }
