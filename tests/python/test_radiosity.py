@@ -78,7 +78,7 @@ def test_the_floor_at_a_box_s_foot_is_refined_to_the_path_tracer_s_and_refine_le
     # A box on the floor under a uniform sky: at its foot the floor's patches share corners with
     # those under the box, in the dark, so unrefined the floor there reads far too dark; refined,
     # it takes what it sees. Mitsuba 3 (65 536 samples, the same box, floor and sky) gives the
-    # irradiance 1.067 at 1 cm from the box's side and 1.103 at 3 cm; measured 1.029 and 1.058
+    # irradiance 1.067 at 1 cm from the box's side and 1.103 at 3 cm; measured 1.044 and 1.071
     # refined, 0.634 and 0.830 unrefined.
     probe = ibl.Probe(ibl.Image.from_array(np.full((32, 64, 3), 0.5, np.float32)), ibl.ProbeLayout.LatLong)
     floor = quad("floor", ibl.SurfaceGroup.Floor, (-1.5, 0, -1.5), (0, 0, 3), (3, 0, 0), 0.5)

@@ -15,6 +15,9 @@
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
+
+#include <glm/geometric.hpp>
 
 #include "core/parallel_for.hpp"
 #include "form_factors.hpp"
@@ -30,6 +33,10 @@ using glm::dvec3;
 /// patch are weighed: a change in the dark that no picture shows refines nothing.
 constexpr double dark_share = 0.01;
 
+/// Rounds of gathering again at the patches facing refined ones, and at the refined corners after
+/// them: each takes the light between the two one bounce further.
+constexpr int regather_rounds = 2;
+
 /// How far into its patch, as a share of the way to the centroid, a corner is gathered.
 constexpr double inset = 0.01;
 
@@ -38,12 +45,23 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
     return (std::uint64_t(a) << 32) | b;
 }
 
+/// The refined elements as the gather sees them: a snapshot of their corners' irradiance, so
+/// that the values being gathered anew are not read while they are written.
+struct ElementLight {
+    const RefinedElements* refined = nullptr;  ///< Null: the patches as the solver left them.
+    const std::vector<dvec3>* positions = nullptr;         ///< Of the points refine_elements made.
+    std::vector<dvec3> vertex_irradiance, irradiance;      ///< Copies of the values at the points.
+};
+
 /// E(x) from every shooting patch that is not excluded, with the solved radiosity: a shooting
-/// patch large for its distance from x is taken quarter by quarter, each with its own mean B.
+/// patch large for its distance from x is taken quarter by quarter, each with its own mean B, and
+/// a refined patch element by element, each with B from its corners' irradiance.
 class Gatherer {
 public:
-    Gatherer(const RadiosityModelData& data, std::uint32_t excluded, const std::vector<dvec3>& radiosity)
-        : mesh_(data.mesh), scene_{data.mesh, data.bvh, visibility_mask(excluded), data.margin} {
+    Gatherer(const RadiosityModelData& data, std::uint32_t excluded, const std::vector<dvec3>& radiosity,
+             ElementLight elements)
+        : mesh_(data.mesh), scene_{data.mesh, data.bvh, visibility_mask(excluded), data.margin},
+          elements_(std::move(elements)) {
         std::vector<dvec3> power_before(mesh_.patches.size() + 1, dvec3(0.0));  // Σ B A of the patches before
         for (std::size_t i = 0; i < mesh_.patches.size(); ++i)
             power_before[i + 1] = power_before[i] + radiosity[i] * mesh_.patches[i].area;
@@ -83,11 +101,42 @@ private:
             for (std::uint32_t c = 0; c < 4; ++c) visit(node.first_child + c, emits, x, n, patch, e);
             return;
         }
+        const RefinedElements* refined = elements_.refined;
+        if (node.leaf() && split >= 2 && refined && refined->patch_element[node.first_patch] != RefinedElements::none) {
+            visit_element(refined->patch_element[node.first_patch], node.first_patch, x, n, patch, e);
+            return;
+        }
         e += node_radiosity_[index] * (f * visible_share(scene_, x, n, {patch, patch + 1}, shooter, split));
+    }
+
+    void visit_element(std::uint32_t index, std::uint32_t source, const dvec3& x, const dvec3& n, std::uint32_t patch,
+                       dvec3& e) const {
+        const RefinedElements& refined = *elements_.refined;
+        const RefinedElements::Element& element = refined.elements[index];
+        const RadiosityPatch& p = mesh_.patches[source];
+        ShooterTriangle shooter{{}, p.normal, dvec3(0.0), 0.0, {source, source + 1}, 1};
+        dvec3 irradiance(0.0);
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t c = element.corner[k];
+            const bool vertex = c < refined.vertex_count;
+            shooter.corners[k] = vertex ? mesh_.vertices[c] : (*elements_.positions)[c - refined.vertex_count];
+            irradiance += vertex ? elements_.vertex_irradiance[c] : elements_.irradiance[c - refined.vertex_count];
+        }
+        shooter.centroid = (shooter.corners[0] + shooter.corners[1] + shooter.corners[2]) / 3.0;
+        shooter.area = 0.5 * glm::length(glm::cross(shooter.corners[1] - shooter.corners[0], shooter.corners[2] - shooter.corners[0]));
+        const double f = unoccluded_form_factor(x, n, shooter);
+        if (f <= 0.0) return;
+        const int split = visibility_split(x, shooter);
+        if (element.first_child != RefinedElements::none && split >= 2) {
+            for (std::uint32_t c = 0; c < 4; ++c) visit_element(element.first_child + c, source, x, n, patch, e);
+            return;
+        }
+        e += (p.emission + p.albedo * irradiance / 3.0) * (f * visible_share(scene_, x, n, {patch, patch + 1}, shooter, split));
     }
 
     const PatchMesh& mesh_;
     FormFactorScene scene_;
+    ElementLight elements_;
     std::vector<dvec3> node_radiosity_;
     std::vector<Root> roots_;
 };
@@ -127,7 +176,7 @@ dvec3 RefinedElements::irradiance_at(std::uint32_t patch, dvec3 w, const std::ve
 }
 
 RefinedElements refine_elements(const RadiosityModelData& data, const RadiositySolveOptions& options,
-                                const std::vector<dvec3>& radiosity, const std::vector<dvec3>& irradiance,
+                                std::vector<dvec3>& radiosity, std::vector<dvec3>& irradiance,
                                 std::vector<dvec3>& vertex_irradiance, std::vector<dvec3>& vertex_radiosity) {
     const PatchMesh& mesh = data.mesh;
     const std::vector<RadiosityPatch>& patches = mesh.patches;
@@ -169,8 +218,8 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
         return refined;
     }
 
-    // Points to gather: where, on which patch.
-    struct Pending {
+    // A point to gather: which, where, on which patch.
+    struct Point {
         std::uint32_t point;
         dvec3 x;
         std::uint32_t patch;
@@ -182,36 +231,35 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     auto value = [&](std::uint32_t p) -> dvec3& {
         return p < refined.vertex_count ? vertex_irradiance[p] : refined.irradiance[p - refined.vertex_count];
     };
-    const Gatherer gather(data, excluded, radiosity);
-    std::vector<Pending> pending;
-    auto gather_pending = [&] {
+    // Corners are gathered a hundredth of the way into their patch: a corner on the line where a
+    // box meets the floor lies in the floor's plane, which then subtends nothing from it, though
+    // it fills a quarter of the view of every point just above.
+    auto gather_points = [&](const Gatherer& gather, const std::vector<Point>& points) {
         parallel_for(
-            std::int64_t(pending.size()),
+            std::int64_t(points.size()),
             [&](std::int64_t begin, std::int64_t end) {
                 for (std::int64_t k = begin; k < end; ++k) {
-                    // A hundredth of the way into the patch: a corner on the line where a box
-                    // meets the floor lies in the floor's plane, which then subtends nothing from
-                    // it, though it fills a quarter of the view of every point just above.
-                    const RadiosityPatch& p = patches[pending[k].patch];
-                    const dvec3 x = pending[k].x + inset * (p.centroid - pending[k].x);
-                    value(pending[k].point) = gather(x, p.normal, pending[k].patch);
+                    const RadiosityPatch& p = patches[points[k].patch];
+                    value(points[k].point) = gather(points[k].x + inset * (p.centroid - points[k].x), p.normal, points[k].patch);
                 }
             },
             8);
     };
+    std::vector<Point> points, level_points;  // all of them; those of one level
 
-    // The refined patches' own corners first: exact values there, which their neighbours share.
+    // 1. The refined patches' own corners (exact values there, which their neighbours share), then
+    // level by level the quarters' corners, from the solver's radiosity.
+    const Gatherer from_solve(data, excluded, radiosity, {});
     std::unordered_set<std::uint32_t> seen;
     for (std::uint32_t e : to_split)
         for (std::uint32_t v : refined.elements[e].corner)
-            if (seen.insert(v).second) pending.push_back({v, mesh.vertices[v], element_patch[e]});
-    gather_pending();
-    for (const Pending& p : pending)
-        vertex_radiosity[p.point] = patches[p.patch].emission + patches[p.patch].albedo * vertex_irradiance[p.point];
-
+            if (seen.insert(v).second) level_points.push_back({v, mesh.vertices[v], element_patch[e]});
+    const std::size_t corner_points = level_points.size();
+    gather_points(from_solve, level_points);
+    points = level_points;
     std::unordered_map<std::uint64_t, std::uint32_t> midpoint;  // of an edge, by its ends
     for (int level = 1; level <= options.refine_levels && !to_split.empty(); ++level) {
-        pending.clear();
+        level_points.clear();
         for (std::uint32_t e : to_split)
             for (int k = 0; k < 3; ++k) {
                 const std::uint32_t a = refined.elements[e].corner[k], b = refined.elements[e].corner[(k + 1) % 3];
@@ -220,9 +268,10 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
                 if (!made) continue;
                 positions.push_back(0.5 * (position(a) + position(b)));
                 refined.irradiance.emplace_back(0.0);
-                pending.push_back({it->second, positions.back(), element_patch[e]});
+                level_points.push_back({it->second, positions.back(), element_patch[e]});
             }
-        gather_pending();
+        gather_points(from_solve, level_points);
+        points.insert(points.end(), level_points.begin(), level_points.end());
         std::vector<std::uint32_t> next;
         for (std::uint32_t e : to_split) {
             const auto [c0, c1, c2] = refined.elements[e].corner;
@@ -251,23 +300,98 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
 
     // No seams: a midpoint on an edge that the element across leaves whole (an unrefined patch, a
     // coarser leaf) takes the mean of the edge's ends, and so do the midpoints of its halves.
-    std::unordered_set<std::uint64_t> whole;
+    std::unordered_set<std::uint64_t> whole_edges;
     for (std::size_t i = 0; i < patches.size(); ++i)
         if (receives(patches[i]) && refined.patch_element[i] == RefinedElements::none)
-            for (int k = 0; k < 3; ++k) whole.insert(edge_key(patches[i].vertices[k], patches[i].vertices[(k + 1) % 3]));
+            for (int k = 0; k < 3; ++k) whole_edges.insert(edge_key(patches[i].vertices[k], patches[i].vertices[(k + 1) % 3]));
     for (const RefinedElements::Element& e : refined.elements)
         if (e.first_child == RefinedElements::none)
-            for (int k = 0; k < 3; ++k) whole.insert(edge_key(e.corner[k], e.corner[(k + 1) % 3]));
-    for (const RefinedElements::Element& e : refined.elements) {  // coarse to fine: parents first
-        if (e.first_child == RefinedElements::none) continue;
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = e.corner[k], b = e.corner[(k + 1) % 3];
-            if (!whole.count(edge_key(a, b))) continue;
-            const std::uint32_t m = midpoint.at(edge_key(a, b));
-            value(m) = 0.5 * (value(a) + value(b));
-            whole.insert(edge_key(a, m)), whole.insert(edge_key(m, b));
+            for (int k = 0; k < 3; ++k) whole_edges.insert(edge_key(e.corner[k], e.corner[(k + 1) % 3]));
+    auto close_seams = [&] {
+        std::unordered_set<std::uint64_t> whole = whole_edges;
+        for (const RefinedElements::Element& e : refined.elements) {  // coarse to fine: parents first
+            if (e.first_child == RefinedElements::none) continue;
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = e.corner[k], b = e.corner[(k + 1) % 3];
+                if (!whole.count(edge_key(a, b))) continue;
+                const std::uint32_t m = midpoint.at(edge_key(a, b));
+                value(m) = 0.5 * (value(a) + value(b));
+                whole.insert(edge_key(a, m)), whole.insert(edge_key(m, b));
+            }
+        }
+    };
+    close_seams();
+    auto corner_radiosity = [&] {
+        for (std::size_t k = 0; k < corner_points; ++k) {
+            const RadiosityPatch& p = patches[points[k].patch];
+            vertex_radiosity[points[k].point] = p.emission + p.albedo * vertex_irradiance[points[k].point];
+        }
+    };
+    corner_radiosity();
+
+    // 2. What the refined elements change for the surfaces facing them at close range: the
+    // underside of a part resting on the floor gets the floor's light from one shooting patch's
+    // mean in the solve, the lit floor's with the shadowed. Patches of other surfaces within two
+    // patch sizes of a refined patch and facing it gather again at their centroid, from the refined elements
+    // where those are near, and then every refined corner gathers again from their new radiosity.
+    std::vector<std::uint32_t> near;
+    {
+        const double reach = 2.0 * data.patch_size;
+        std::vector<std::uint32_t> refined_patches;
+        for (std::uint32_t i = 0; i < patches.size(); ++i)
+            if (refined.patch_element[i] != RefinedElements::none) refined_patches.push_back(i);
+        for (std::uint32_t i = 0; i < patches.size(); ++i) {
+            if (!receives(patches[i]) || refined.patch_element[i] != RefinedElements::none) continue;
+            const RadiosityPatch& p = patches[i];
+            for (std::uint32_t r : refined_patches) {
+                const dvec3 d = patches[r].centroid - p.centroid;  // facing each other, near
+                if (patches[r].surface != p.surface && glm::dot(d, d) < reach * reach && glm::dot(p.normal, d) > 0.0 &&
+                    glm::dot(patches[r].normal, d) < 0.0) {
+                    near.push_back(i);
+                    break;
+                }
+            }
         }
     }
+    if (near.empty()) return refined;
+    auto element_light = [&] { return ElementLight{&refined, &positions, vertex_irradiance, refined.irradiance}; };
+    // Their vertices' means follow them, except where a refined patch's corner holds its gathered value.
+    std::vector<char> remean(vertex_irradiance.size(), 0);
+    for (std::uint32_t i : near)
+        for (std::uint32_t v : patches[i].vertices) remean[v] = 1;
+    for (std::size_t k = 0; k < corner_points; ++k) remean[points[k].point] = 0;
+    std::vector<dvec3> gathered(near.size());
+    for (int round = 0; round < regather_rounds; ++round) {
+        const Gatherer from_elements(data, excluded, radiosity, element_light());
+        parallel_for(
+            std::int64_t(near.size()),
+            [&](std::int64_t begin, std::int64_t end) {
+                for (std::int64_t k = begin; k < end; ++k) {
+                    const RadiosityPatch& p = patches[near[k]];
+                    gathered[k] = from_elements(p.centroid, p.normal, near[k]);
+                }
+            },
+            8);
+        for (std::size_t k = 0; k < near.size(); ++k) {
+            irradiance[near[k]] = gathered[k];
+            radiosity[near[k]] = patches[near[k]].emission + patches[near[k]].albedo * gathered[k];
+        }
+        std::vector<dvec3> sum_e(vertex_irradiance.size(), dvec3(0.0)), sum_b(vertex_irradiance.size(), dvec3(0.0));
+        std::vector<double> weight(vertex_irradiance.size(), 0.0);
+        for (std::size_t i = 0; i < patches.size(); ++i) {
+            if (excluded & (1u << unsigned(patches[i].group))) continue;
+            for (std::uint32_t v : patches[i].vertices)
+                if (remean[v])
+                    sum_e[v] += irradiance[i] * patches[i].area, sum_b[v] += radiosity[i] * patches[i].area,
+                        weight[v] += patches[i].area;
+        }
+        for (std::size_t v = 0; v < vertex_irradiance.size(); ++v)
+            if (remean[v] && weight[v] > 0.0)
+                vertex_irradiance[v] = sum_e[v] / weight[v], vertex_radiosity[v] = sum_b[v] / weight[v];
+        gather_points(Gatherer(data, excluded, radiosity, element_light()), points);
+        close_seams();
+    }
+    corner_radiosity();
     return refined;
 }
 

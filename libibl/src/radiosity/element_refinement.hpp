@@ -42,9 +42,12 @@ struct RefinedElements {
 /// irradiance gathered there from the solved radiosity of all shooters; `vertex_irradiance`
 /// and `vertex_radiosity` change at the model's vertices among them, so that unrefined
 /// neighbours meet the refined values without a seam. A corner in the middle of an edge whose
-/// other side is not split takes the mean of the edge's ends for the same reason.
+/// other side is not split takes the mean of the edge's ends for the same reason. Patches of other
+/// surfaces near refined ones (within two patch sizes) then gather again at their centroid, from
+/// the refined elements: `radiosity` and `irradiance` change there (and their vertices' means),
+/// and the refined corners gather once more from that.
 RefinedElements refine_elements(const RadiosityModelData& data, const RadiositySolveOptions& options,
-                                const std::vector<glm::dvec3>& radiosity, const std::vector<glm::dvec3>& irradiance,
+                                std::vector<glm::dvec3>& radiosity, std::vector<glm::dvec3>& irradiance,
                                 std::vector<glm::dvec3>& vertex_irradiance, std::vector<glm::dvec3>& vertex_radiosity);
 
 }  // namespace ibl::detail

@@ -633,18 +633,24 @@ std::vector<RadiositySurface> sphere_on_the_floor(float radius, int segments, in
 std::vector<RadiositySurface> black_sphere_on_the_floor() { return sphere_on_the_floor(0.15f, 48, 24, 0.0); }
 
 // A tessellated part resting on the floor under a uniform sky: the underside near the contact sees
-// the floor in the part's own shadow. Against the path tracer above (on the same patches), the
-// hierarchical solver follows the darkening; progressive refinement does not: a floor shooting
-// patch sends its mean radiosity, the lit floor's with the shadowed (docs/radiosity.md, Limits).
-// Measured on a 3 m floor, 1 936 triangles, patch 0.15 m, 8 000 paths (irradiance: path traced /
-// hierarchical / progressive): 30° below the equator 0.844 / 0.830 / 0.828, 60° 0.441 / 0.494 /
-// 0.640, 70° 0.258 / 0.326 / 0.631. On a 6 m floor Mitsuba 3 gives the analytic sphere 0.873,
-// 0.467, 0.258 there (20 000 samples), the hierarchical solver 0.868, 0.530, 0.367.
+// the floor in the part's own shadow. Against the path tracer above (on the same patches): the
+// solvers alone (refine_levels 0), progressive refinement does not follow the darkening, since a
+// floor shooting patch sends its mean radiosity, the lit floor's with the shadowed; the
+// refinement after the solve splits the floor there and the underside's patches gather again from
+// it (docs/radiosity.md, Refinement after the solve). Measured on a 3 m floor, 1 936 triangles,
+// patch 0.15 m, 8 000 paths (irradiance: path traced / hierarchical / progressive / progressive
+// unrefined): 30° below the equator 0.844 / 0.830 / 0.828 / 0.828, 60° 0.441 / 0.466 / 0.477 /
+// 0.640, 70° 0.258 / 0.264 / 0.270 / 0.631. On a 6 m floor Mitsuba 3 gives the analytic sphere
+// 0.873, 0.467, 0.258 there (20 000 samples).
 TEST(RadiosityContact, TheUndersideOfAPartOnTheFloorDarkensTowardsTheContact) {
     // 1 936 triangles, the poles' degenerate ones dropped.
     const std::vector<RadiositySurface> surfaces = sphere_on_the_floor(0.4f, 44, 22, 0.5);
     const ibl::RadiosityModel model(surfaces, 0.15);
     const auto [progressive, hierarchical] = solve_both(model);
+    ibl::RadiositySolveOptions options;
+    options.threshold = 1e-4;
+    options.refine_levels = 0;
+    const ibl::RadiositySolution unrefined = model.solve(options);
     const PathTracedIrradiance traced(model, surfaces);
     std::mt19937 rng(5);
     for (const double below : {30.0, 60.0, 70.0}) {
@@ -655,10 +661,13 @@ TEST(RadiosityContact, TheUndersideOfAPartOnTheFloorDarkensTowardsTheContact) {
         const ibl::RadiosityPatch& p = model.patches()[hit->patch];
         const double reference = traced(p.centroid + 1e-6 * p.normal, p.normal, 8000, rng);
         const double h = hierarchical.irradiance()[hit->patch].g, r = progressive.irradiance()[hit->patch].g;
+        const double plain = unrefined.irradiance()[hit->patch].g;
         std::cout << below << "° below the equator: path traced " << reference << ", hierarchical " << h
-                  << ", progressive " << r << "\n";
-        EXPECT_NEAR(h, reference, (below > 45.0 ? 0.35 : 0.05) * reference);
-        if (below > 45.0) EXPECT_LT(std::abs(h - reference), 0.5 * std::abs(r - reference));
+                  << ", progressive " << r << ", progressive unrefined " << plain << "\n";
+        const double tolerance = below < 45.0 ? 0.05 : 0.12;
+        EXPECT_NEAR(h, reference, tolerance * reference);
+        EXPECT_NEAR(r, reference, tolerance * reference);
+        if (below > 45.0) EXPECT_LT(std::abs(r - reference), 0.25 * std::abs(plain - reference));
     }
 }
 
@@ -692,14 +701,25 @@ TEST(RadiositySolverComparison, HierarchicalAgreesWithProgressiveRefinement) {
 }
 
 // The contact shadow changes within a patch: patches of 0.1 m read its mean, the refined elements
-// (an eighth of a patch at the default three levels) follow it. Measured against the path tracer
-// (irradiance over the open floor's π/2, at 2, 4, 6, 9 and 13 cm from the contact): progressive
-// refinement 0.031, 0.101, 0.219, 0.377, 0.574 refined, 0.171, 0.228, 0.285, 0.398, 0.578
-// unrefined, for 0.024, 0.097, 0.195, 0.373, 0.569 path traced. (The hierarchical solver's
-// unrefined patches there are far too bright, 0.56 at 2 cm and 0.79 at 13 cm, and the refinement
-// leaves those it does not split: docs/radiosity.md, Limits.)
-TEST(RadiosityRefinement, RefinedElementsFollowTheContactShadowOfAPartOnTheFloor) {
-    const std::vector<RadiositySurface> surfaces = black_sphere_on_the_floor();
+// (an eighth of a patch at the default three levels) follow it. Floor irradiance over the open
+// floor's π/2, at 2, 4, 6, 9 and 13 cm from the contact of a sphere of radius 0.15 m, against the
+// path tracer, progressive refinement (measured):
+//   black sphere: refined 0.031, 0.101, 0.219, 0.377, 0.574; unrefined 0.171, 0.228, 0.285,
+//   0.398, 0.578; path traced 0.024, 0.097, 0.195, 0.373, 0.569.
+//   grey sphere (0.5), whose underside's light the refinement gathers again from the refined
+//   floor: refined 0.060, 0.164, 0.317, 0.481, 0.680; unrefined 0.347, 0.398, 0.448, 0.540,
+//   0.690; path traced 0.040, 0.149, 0.286, 0.480, 0.678.
+// (The hierarchical solver's unrefined patches there are far too bright, 0.56 at 2 cm and 0.79 at
+// 13 cm for the black sphere, and the refinement leaves those it does not split: docs/radiosity.md.)
+class RadiosityRefinement : public ::testing::TestWithParam<double> {};
+
+INSTANTIATE_TEST_SUITE_P(SphereAlbedo, RadiosityRefinement, ::testing::Values(0.0, 0.5),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                             return info.param == 0.0 ? std::string("Black") : std::string("Grey");
+                         });
+
+TEST_P(RadiosityRefinement, RefinedElementsFollowTheContactShadowOfAPartOnTheFloor) {
+    const std::vector<RadiositySurface> surfaces = sphere_on_the_floor(0.15f, 48, 24, GetParam());
     const ibl::RadiosityModel model(surfaces, 0.1);
     ibl::RadiositySolveOptions options;
     options.threshold = 1e-4;
@@ -716,14 +736,14 @@ TEST(RadiosityRefinement, RefinedElementsFollowTheContactShadowOfAPartOnTheFloor
     double refined_error = 0.0, coarse_error = 0.0;
     for (const double r : {0.02, 0.04, 0.06, 0.09, 0.13}) {
         const dvec3 x(r * std::cos(0.3), 0.0, r * std::sin(0.3));
-        const double reference = traced(x + 1e-6 * up, up, 6000, rng) / open;
+        const double reference = traced(x + 1e-6 * up, up, 8000, rng) / open;
         const double fine = refined.irradiance_at(x, up)->g / open, plain = coarse.irradiance_at(x, up)->g / open;
         std::cout << r << " m from the contact: refined " << fine << ", unrefined " << plain << ", path traced " << reference
                   << "\n";
-        EXPECT_NEAR(fine, reference, 0.035);
+        EXPECT_NEAR(fine, reference, GetParam() > 0.0 ? 0.045 : 0.035);
         refined_error += std::abs(fine - reference), coarse_error += std::abs(plain - reference);
     }
-    EXPECT_LT(refined_error, 0.25 * coarse_error);
+    EXPECT_LT(refined_error, 0.3 * coarse_error);
     // Without the part nothing changes across the floor: no patch is refined.
     options.refine_levels = 3;
     options.exclude = {SurfaceGroup::Object};
@@ -733,7 +753,7 @@ TEST(RadiosityRefinement, RefinedElementsFollowTheContactShadowOfAPartOnTheFloor
 // Refined patches meet their unrefined neighbours (and refined ones of other depths) without a
 // jump: either side of every floor patch edge near the contact, the irradiance is the same to
 // what its slope gives over the 20 µm between the two points.
-TEST(RadiosityRefinement, RefinedValuesMeetTheirNeighboursWithoutSeams) {
+TEST(RadiosityRefinementSeams, RefinedValuesMeetTheirNeighboursWithoutSeams) {
     const ibl::RadiosityModel model(black_sphere_on_the_floor(), 0.1);
     const ibl::RadiositySolution solution = model.solve();
     ASSERT_GT(solution.report().refined_patches, 0u);
