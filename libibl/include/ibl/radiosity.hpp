@@ -131,8 +131,9 @@ struct RadiositySolveOptions {
     double refine_tolerance = 0.05;
     /// Called on the calling thread as the solve advances, with a fraction in [0, 1] that never
     /// decreases (the larger of the steps' share of max_steps and the solve's advance: the
-    /// hemisphere's shots up to one half, then log(unshot share) on its way to log(threshold));
-    /// last with 1.
+    /// hemisphere's shots up to one half, then log(unshot share) on its way to log(threshold);
+    /// with refinement, the solve takes the first 0.9 and the refinement's batches of gathering
+    /// the rest); last with 1.
     std::function<void(double fraction_done)> progress;
 };
 

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
@@ -177,7 +178,8 @@ dvec3 RefinedElements::irradiance_at(std::uint32_t patch, dvec3 w, const std::ve
 
 RefinedElements refine_elements(const RadiosityModelData& data, const RadiositySolveOptions& options,
                                 std::vector<dvec3>& radiosity, std::vector<dvec3>& irradiance,
-                                std::vector<dvec3>& vertex_irradiance, std::vector<dvec3>& vertex_radiosity) {
+                                std::vector<dvec3>& vertex_irradiance, std::vector<dvec3>& vertex_radiosity,
+                                const std::function<void(double)>& progress) {
     const PatchMesh& mesh = data.mesh;
     const std::vector<RadiosityPatch>& patches = mesh.patches;
     const std::uint32_t excluded = group_mask(options.exclude);
@@ -234,6 +236,13 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     // Corners are gathered a hundredth of the way into their patch: a corner on the line where a
     // box meets the floor lies in the floor's plane, which then subtends nothing from it, though
     // it fills a quarter of the view of every point just above.
+    // Progress by batches of gathers: one for the patches' corners, one a level, two a round (the
+    // caller sends the end itself).
+    const int batches = 1 + options.refine_levels + 2 * regather_rounds;
+    int batches_done = 0;
+    auto batch_done = [&] {
+        if (progress) progress(double(++batches_done) / (batches + 1));
+    };
     auto gather_points = [&](const Gatherer& gather, const std::vector<Point>& points) {
         parallel_for(
             std::int64_t(points.size()),
@@ -244,6 +253,7 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
                 }
             },
             8);
+        batch_done();
     };
     std::vector<Point> points, level_points;  // all of them; those of one level
 
@@ -372,6 +382,7 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
                 }
             },
             8);
+        batch_done();
         for (std::size_t k = 0; k < near.size(); ++k) {
             irradiance[near[k]] = gathered[k];
             radiosity[near[k]] = patches[near[k]].emission + patches[near[k]].albedo * gathered[k];

@@ -1,6 +1,7 @@
 #pragma once
 // Internal: elements finer than the patches where a solve's irradiance changes across them.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -45,9 +46,11 @@ struct RefinedElements {
 /// other side is not split takes the mean of the edge's ends for the same reason. Patches of other
 /// surfaces near refined ones (within two patch sizes) then gather again at their centroid, from
 /// the refined elements: `radiosity` and `irradiance` change there (and their vertices' means),
-/// and the refined corners gather once more from that.
+/// and the refined corners gather once more from that. `progress` (may be empty) hears the share
+/// of the gathering done after each batch of it, short of 1.
 RefinedElements refine_elements(const RadiosityModelData& data, const RadiositySolveOptions& options,
                                 std::vector<glm::dvec3>& radiosity, std::vector<glm::dvec3>& irradiance,
-                                std::vector<glm::dvec3>& vertex_irradiance, std::vector<glm::dvec3>& vertex_radiosity);
+                                std::vector<glm::dvec3>& vertex_irradiance, std::vector<glm::dvec3>& vertex_radiosity,
+                                const std::function<void(double fraction_done)>& progress);
 
 }  // namespace ibl::detail

@@ -62,10 +62,16 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
     if (!(options.refine_tolerance > 0.0 && options.refine_tolerance < 1.0))
         throw Error("radiosity: refine_tolerance must lie in (0, 1), got " + std::to_string(options.refine_tolerance));
     const auto start = std::chrono::steady_clock::now();
-    // The refinement's gathering takes about a tenth of a solve's time.
+    // The refinement's gathering takes about a tenth of a solve's time (bench_compositor).
+    constexpr double solver_share = 0.9;
     RadiositySolveOptions solver_options = options;
-    if (options.progress && options.refine_levels > 0)
-        solver_options.progress = [&options](double fraction) { options.progress(0.9 * fraction); };
+    std::function<void(double)> refinement_progress;
+    if (options.progress && options.refine_levels > 0) {
+        solver_options.progress = [&options](double fraction) { options.progress(solver_share * fraction); };
+        refinement_progress = [&options](double fraction) {
+            options.progress(solver_share + (1.0 - solver_share) * fraction);
+        };
+    }
     detail::SolvedPatches solved = options.method == RadiosityMethod::Hierarchical
                                        ? detail::solve_hierarchical(*data_, solver_options)
                                        : detail::solve_progressive(*data_, solver_options);
@@ -95,8 +101,9 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
     for (std::size_t v = 0; v < vertex_count; ++v)
         if (weight[v] > 0.0) solution.vertex_radiosity_[v] /= weight[v], solution.vertex_irradiance_[v] /= weight[v];
 
-    detail::RefinedElements refined = detail::refine_elements(*data_, options, solution.radiosity_, solution.irradiance_,
-                                                              solution.vertex_irradiance_, solution.vertex_radiosity_);
+    detail::RefinedElements refined =
+        detail::refine_elements(*data_, options, solution.radiosity_, solution.irradiance_, solution.vertex_irradiance_,
+                                solution.vertex_radiosity_, refinement_progress);
     solution.report_.refined_patches = refined.refined_patches;
     solution.report_.elements = refined.elements.size();
     if (!refined.empty()) solution.refined_ = std::make_shared<const detail::RefinedElements>(std::move(refined));
