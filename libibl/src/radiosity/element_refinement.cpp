@@ -14,6 +14,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -54,27 +55,36 @@ struct ElementLight {
     std::vector<dvec3> vertex_irradiance, irradiance;      ///< Copies of the values at the points.
 };
 
-/// E(x) from every shooting patch that is not excluded, with the solved radiosity: a shooting
-/// patch large for its distance from x is taken quarter by quarter, each with its own mean B, and
-/// a refined patch element by element, each with B from its corners' irradiance.
+/// Gathers what a point sees of the solved light, E(x) = Σ_j B_j F(x → j) V(x, j) over every
+/// shooting patch that is not excluded: a shooting patch large for its distance from x is taken
+/// quarter by quarter, each with its own mean B, and, given element light, a refined patch element
+/// by element, each with B from its corners' irradiance. Given a `base` radiosity as well, it
+/// gathers the difference from what the same gather without elements found with `base`, over the
+/// shooting patches holding a `changed` patch only: a point gathered once can be brought up to
+/// date by the light that changed, at a fraction of a whole gather.
+struct GatherBase {
+    const std::vector<dvec3>* radiosity = nullptr;
+    const std::vector<char>* changed = nullptr;  ///< Per patch: is its light not the base's?
+};
+
 class Gatherer {
 public:
     Gatherer(const RadiosityModelData& data, std::uint32_t excluded, const std::vector<dvec3>& radiosity,
-             ElementLight elements)
+             ElementLight elements, GatherBase base = {})
         : mesh_(data.mesh), scene_{data.mesh, data.bvh, visibility_mask(excluded), data.margin},
-          elements_(std::move(elements)) {
-        std::vector<dvec3> power_before(mesh_.patches.size() + 1, dvec3(0.0));  // Σ B A of the patches before
-        for (std::size_t i = 0; i < mesh_.patches.size(); ++i)
-            power_before[i + 1] = power_before[i] + radiosity[i] * mesh_.patches[i].area;
-        node_radiosity_.resize(mesh_.nodes.size());
-        for (std::size_t k = 0; k < mesh_.nodes.size(); ++k) {
-            const PatchTreeNode& node = mesh_.nodes[k];
-            node_radiosity_[k] =
-                (power_before[node.first_patch + node.patch_count] - power_before[node.first_patch]) / node.area;
-        }
+          elements_(std::move(elements)), delta_(base.radiosity != nullptr) {
+        node_radiosity_ = node_means(radiosity);
+        if (delta_) node_base_ = node_means(*base.radiosity);
+        std::vector<std::uint32_t> changed_before(mesh_.patches.size() + 1, 0);
+        if (delta_)
+            for (std::size_t i = 0; i < mesh_.patches.size(); ++i) changed_before[i + 1] = changed_before[i] + (*base.changed)[i];
         for (std::uint32_t root : mesh_.shooters) {
-            const RadiosityPatch& first = mesh_.patches[mesh_.nodes[root].first_patch];
-            if (excluded & (1u << unsigned(first.group)) || luminance(node_radiosity_[root]) <= 0.0) continue;
+            const PatchTreeNode& node = mesh_.nodes[root];
+            const RadiosityPatch& first = mesh_.patches[node.first_patch];
+            if (excluded & (1u << unsigned(first.group))) continue;
+            if (delta_ ? changed_before[node.first_patch + node.patch_count] == changed_before[node.first_patch]
+                       : luminance(node_radiosity_[root]) <= 0.0)
+                continue;
             roots_.push_back({root, luminance(first.emission) > 0.0});
         }
     }
@@ -91,11 +101,40 @@ private:
         bool emits;
     };
 
+    /// F(x → shooter) unoccluded: exact (the contour integral) where the shooter is near; beyond
+    /// `far` times its longest edge the differential form cos θ_x cos θ_y A / (π r²), within a
+    /// percent there and without the contour's arc tangents, which most shooters of a gather are.
+    static double form_factor(const dvec3& x, const dvec3& n, const ShooterTriangle& s) {
+        constexpr double far = 4.0;
+        const dvec3 d = s.centroid - x;
+        const double r2 = glm::dot(d, d);
+        const double longest2 = std::max({glm::dot(s.corners[1] - s.corners[0], s.corners[1] - s.corners[0]),
+                                          glm::dot(s.corners[2] - s.corners[1], s.corners[2] - s.corners[1]),
+                                          glm::dot(s.corners[0] - s.corners[2], s.corners[0] - s.corners[2])});
+        if (r2 < far * far * longest2) return unoccluded_form_factor(x, n, s);
+        const double cos_x = glm::dot(n, d), cos_y = -glm::dot(s.normal, d);
+        if (cos_x <= 0.0 || cos_y <= 0.0) return 0.0;
+        return cos_x * cos_y * s.area / (std::numbers::pi * r2 * r2);
+    }
+
+    /// Each node's area-weighted mean of `radiosity` over its patches.
+    std::vector<dvec3> node_means(const std::vector<dvec3>& radiosity) const {
+        std::vector<dvec3> power_before(mesh_.patches.size() + 1, dvec3(0.0));  // Σ B A of the patches before
+        for (std::size_t i = 0; i < mesh_.patches.size(); ++i)
+            power_before[i + 1] = power_before[i] + radiosity[i] * mesh_.patches[i].area;
+        std::vector<dvec3> means(mesh_.nodes.size());
+        for (std::size_t k = 0; k < mesh_.nodes.size(); ++k) {
+            const PatchTreeNode& node = mesh_.nodes[k];
+            means[k] = (power_before[node.first_patch + node.patch_count] - power_before[node.first_patch]) / node.area;
+        }
+        return means;
+    }
+
     void visit(std::uint32_t index, bool emits, const dvec3& x, const dvec3& n, std::uint32_t patch, dvec3& e) const {
         const PatchTreeNode& node = mesh_.nodes[index];
         const ShooterTriangle shooter = shooter_of(node, emits);
         if (shooter.patches.contains(patch)) return;  // x's own plane
-        const double f = unoccluded_form_factor(x, n, shooter);
+        const double f = form_factor(x, n, shooter);
         if (f <= 0.0) return;
         const int split = visibility_split(x, shooter);
         if (!node.leaf() && split >= 2) {
@@ -103,11 +142,12 @@ private:
             return;
         }
         const RefinedElements* refined = elements_.refined;
-        if (node.leaf() && split >= 2 && refined && refined->patch_element[node.first_patch] != RefinedElements::none) {
-            visit_element(refined->patch_element[node.first_patch], node.first_patch, x, n, patch, e);
-            return;
-        }
-        e += node_radiosity_[index] * (f * visible_share(scene_, x, n, {patch, patch + 1}, shooter, split));
+        const bool by_elements =
+            node.leaf() && split >= 2 && refined && refined->patch_element[node.first_patch] != RefinedElements::none;
+        if (by_elements) visit_element(refined->patch_element[node.first_patch], node.first_patch, x, n, patch, e);
+        const dvec3 light = (by_elements ? dvec3(0.0) : node_radiosity_[index]) - (delta_ ? node_base_[index] : dvec3(0.0));
+        if (light == dvec3(0.0)) return;
+        e += light * (f * visible_share(scene_, x, n, {patch, patch + 1}, shooter, split));
     }
 
     void visit_element(std::uint32_t index, std::uint32_t source, const dvec3& x, const dvec3& n, std::uint32_t patch,
@@ -125,7 +165,7 @@ private:
         }
         shooter.centroid = (shooter.corners[0] + shooter.corners[1] + shooter.corners[2]) / 3.0;
         shooter.area = 0.5 * glm::length(glm::cross(shooter.corners[1] - shooter.corners[0], shooter.corners[2] - shooter.corners[0]));
-        const double f = unoccluded_form_factor(x, n, shooter);
+        const double f = form_factor(x, n, shooter);
         if (f <= 0.0) return;
         const int split = visibility_split(x, shooter);
         if (element.first_child != RefinedElements::none && split >= 2) {
@@ -138,7 +178,8 @@ private:
     const PatchMesh& mesh_;
     FormFactorScene scene_;
     ElementLight elements_;
-    std::vector<dvec3> node_radiosity_;
+    bool delta_;
+    std::vector<dvec3> node_radiosity_, node_base_;
     std::vector<Root> roots_;
 };
 
@@ -243,13 +284,16 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     auto batch_done = [&] {
         if (progress) progress(double(++batches_done) / (batches + 1));
     };
-    auto gather_points = [&](const Gatherer& gather, const std::vector<Point>& points) {
+    // `added`, when given, holds a value for each point that the gather adds to.
+    auto gather_points = [&](const Gatherer& gather, const std::vector<Point>& points,
+                             const std::vector<dvec3>* added = nullptr) {
         parallel_for(
             std::int64_t(points.size()),
             [&](std::int64_t begin, std::int64_t end) {
                 for (std::int64_t k = begin; k < end; ++k) {
                     const RadiosityPatch& p = patches[points[k].patch];
-                    value(points[k].point) = gather(points[k].x + inset * (p.centroid - points[k].x), p.normal, points[k].patch);
+                    value(points[k].point) = (added ? (*added)[k] : dvec3(0.0)) +
+                                             gather(points[k].x + inset * (p.centroid - points[k].x), p.normal, points[k].patch);
                 }
             },
             8);
@@ -307,6 +351,9 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
         }
         to_split = std::move(next);
     }
+
+    std::vector<dvec3> first_gather(points.size());  // each point's value before the seams are closed
+    for (std::size_t k = 0; k < points.size(); ++k) first_gather[k] = value(points[k].point);
 
     // No seams: a midpoint on an edge that the element across leaves whole (an unrefined patch, a
     // coarser leaf) takes the mean of the edge's ends, and so do the midpoints of its halves.
@@ -370,6 +417,11 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     for (std::uint32_t i : near)
         for (std::uint32_t v : patches[i].vertices) remean[v] = 1;
     for (std::size_t k = 0; k < corner_points; ++k) remean[points[k].point] = 0;
+    const std::vector<dvec3> solved_radiosity = radiosity;
+    std::vector<char> changed(patches.size(), 0);
+    for (std::uint32_t i : near) changed[i] = 1;
+    for (std::size_t i = 0; i < patches.size(); ++i)
+        if (refined.patch_element[i] != RefinedElements::none) changed[i] = 1;
     std::vector<dvec3> gathered(near.size());
     for (int round = 0; round < regather_rounds; ++round) {
         const Gatherer from_elements(data, excluded, radiosity, element_light());
@@ -399,7 +451,10 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
         for (std::size_t v = 0; v < vertex_irradiance.size(); ++v)
             if (remean[v] && weight[v] > 0.0)
                 vertex_irradiance[v] = sum_e[v] / weight[v], vertex_radiosity[v] = sum_b[v] / weight[v];
-        gather_points(Gatherer(data, excluded, radiosity, element_light()), points);
+        // The refined corners: their first gather and what changed since, the near patches' light
+        // and the refined patches' own, now element by element.
+        gather_points(Gatherer(data, excluded, radiosity, element_light(), {&solved_radiosity, &changed}), points,
+                      &first_gather);
         close_seams();
     }
     corner_radiosity();
