@@ -6,14 +6,16 @@
 // patch there reads the mean of a contact that is far darker at its core. Here such patches are
 // quartered where the solved values change across them, and the irradiance at each new corner is
 // gathered, E(x) = Σ_j B_j F(x → j) V(x, j), from every shooting patch j with the solved B (a
-// final gather; the elements' own reflected light is already in the B of the coarse solve).
+// final gather; the elements' own reflected light is already in the B of the coarse solve). The
+// surfaces facing refined patches at close range (a part's underside over its contact shadow)
+// then gather again from the refined elements, and the elements from them: a few Jacobi sweeps
+// on the fine level, near where it differs from the coarse one.
 #include "element_refinement.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <numbers>
 #include <unordered_map>
 #include <unordered_set>
