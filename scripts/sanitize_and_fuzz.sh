@@ -17,8 +17,4 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYP
 cmake --build "$BUILD_DIR" --parallel "$(nproc)"
 IBL_DATA_DIR="${IBL_DATA_DIR:-$(cd .. && pwd)/shared/data}"
 export IBL_DATA_DIR
-# A failing test runs once more: LeakSanitizer's exit-time check (clang 14) now and then crashes in
-# its own thread-stopping tracer ("Tracer caught signal 11 ... LeakSanitizer has encountered a
-# fatal error") after a viewer test has passed, with Mesa's and X11's threads about; a real
-# failure fails twice.
-ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$(nproc)" --repeat until-pass:2
+ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$(nproc)"
