@@ -9,14 +9,23 @@ target_link_libraries(ibl_tests PRIVATE ibl::ibl GTest::gtest_main PkgConfig::ep
 target_include_directories(ibl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_definitions(ibl_tests PRIVATE IBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
+# The GLFW window suites (on their own Xvfb): their X11 allocations are outside LeakSanitizer's
+# view already (VirtualDisplayTest), and under clang 14 its exit-time check crashed in its own
+# thread-stopping tracer in those processes ("Tracer caught signal 11", CI at cd7f679, twice in a
+# row, never reproduced outside CI), so the sanitized build runs them without the check.
+set(IBL_WINDOW_SUITES "ViewerTest.*:CalibrationViewerTest.*")
 if(IBL_SANITIZE)
   set(IBL_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_suppressions.txt")
+  set(IBL_WINDOW_TEST_ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 else()
   set(IBL_TEST_ENVIRONMENT "")
+  set(IBL_WINDOW_TEST_ENVIRONMENT "")
 endif()
 # GLContext.ChildWithoutDriver runs only as the child process of GLContext.NoDriverGivesAClearError.
-gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GLContext.ChildWithoutDriver"
+gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GLContext.ChildWithoutDriver:${IBL_WINDOW_SUITES}"
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_TEST_ENVIRONMENT}")
+gtest_discover_tests(ibl_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${IBL_WINDOW_SUITES}"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "${IBL_WINDOW_TEST_ENVIRONMENT}")
 
 # The stage check itself must be able to fail: a tree with an include from core up to render.
 add_test(NAME stage_check_refuses_upward_include
