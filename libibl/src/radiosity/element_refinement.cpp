@@ -26,6 +26,7 @@
 #include "core/parallel_for.hpp"
 #include "form_factors.hpp"
 #include "ibl/color.hpp"
+#include "radiosity_solve.hpp"
 
 namespace ibl::detail {
 
@@ -276,9 +277,6 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     auto value = [&](std::uint32_t p) -> dvec3& {
         return p < refined.vertex_count ? vertex_irradiance[p] : refined.irradiance[p - refined.vertex_count];
     };
-    // Corners are gathered a hundredth of the way into their patch: a corner on the line where a
-    // box meets the floor lies in the floor's plane, which then subtends nothing from it, though
-    // it fills a quarter of the view of every point just above.
     // Progress by batches of gathers: one for the patches' corners, one a level, two a round (the
     // caller sends the end itself).
     const int batches = 1 + options.refine_levels + 2 * regather_rounds;
@@ -286,7 +284,10 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
     auto batch_done = [&] {
         if (progress) progress(double(++batches_done) / (batches + 1));
     };
-    // `added`, when given, holds a value for each point that the gather adds to.
+    // Corners are gathered a hundredth of the way into their patch: a corner on the line where a
+    // box meets the floor lies in the floor's plane, which then subtends nothing from it, though
+    // it fills a quarter of the view of every point just above. `added`, when given, holds a value
+    // for each point that the gather adds to.
     auto gather_points = [&](const Gatherer& gather, const std::vector<Point>& points,
                              const std::vector<dvec3>* added = nullptr) {
         parallel_for(
@@ -441,18 +442,7 @@ RefinedElements refine_elements(const RadiosityModelData& data, const RadiosityS
             irradiance[near[k]] = gathered[k];
             radiosity[near[k]] = patches[near[k]].emission + patches[near[k]].albedo * gathered[k];
         }
-        std::vector<dvec3> sum_e(vertex_irradiance.size(), dvec3(0.0)), sum_b(vertex_irradiance.size(), dvec3(0.0));
-        std::vector<double> weight(vertex_irradiance.size(), 0.0);
-        for (std::size_t i = 0; i < patches.size(); ++i) {
-            if (excluded & (1u << unsigned(patches[i].group))) continue;
-            for (std::uint32_t v : patches[i].vertices)
-                if (remean[v])
-                    sum_e[v] += irradiance[i] * patches[i].area, sum_b[v] += radiosity[i] * patches[i].area,
-                        weight[v] += patches[i].area;
-        }
-        for (std::size_t v = 0; v < vertex_irradiance.size(); ++v)
-            if (remean[v] && weight[v] > 0.0)
-                vertex_irradiance[v] = sum_e[v] / weight[v], vertex_radiosity[v] = sum_b[v] / weight[v];
+        vertex_means(mesh, excluded, radiosity, irradiance, &remean, vertex_radiosity, vertex_irradiance);
         // The refined corners: their first gather and what changed since, the near patches' light
         // and the refined patches' own, now element by element.
         gather_points(Gatherer(data, excluded, radiosity, element_light(), {&solved_radiosity, &changed}), points,

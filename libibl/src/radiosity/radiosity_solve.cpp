@@ -38,6 +38,24 @@ void push_down(const PatchMesh& mesh, std::uint32_t index, const CornerIrradianc
     }
 }
 
+void vertex_means(const PatchMesh& mesh, std::uint32_t excluded, const std::vector<dvec3>& radiosity,
+                  const std::vector<dvec3>& irradiance, const std::vector<char>* which, std::vector<dvec3>& vertex_radiosity,
+                  std::vector<dvec3>& vertex_irradiance) {
+    const std::size_t n = mesh.vertices.size();
+    auto counts = [which](std::uint32_t v) { return !which || (*which)[v]; };
+    if (!which) vertex_radiosity.assign(n, dvec3(0.0)), vertex_irradiance.assign(n, dvec3(0.0));
+    std::vector<dvec3> sum_b(n, dvec3(0.0)), sum_e(n, dvec3(0.0));
+    std::vector<double> weight(n, 0.0);
+    for (std::size_t i = 0; i < mesh.patches.size(); ++i) {
+        const RadiosityPatch& p = mesh.patches[i];
+        if (excluded & (1u << unsigned(p.group))) continue;
+        for (std::uint32_t v : p.vertices)
+            if (counts(v)) sum_b[v] += radiosity[i] * p.area, sum_e[v] += irradiance[i] * p.area, weight[v] += p.area;
+    }
+    for (std::uint32_t v = 0; v < n; ++v)
+        if (counts(v) && weight[v] > 0.0) vertex_radiosity[v] = sum_b[v] / weight[v], vertex_irradiance[v] = sum_e[v] / weight[v];
+}
+
 void SolveProgress::update(int steps, double advance) {
     if (!options_.progress) return;
     const double f = std::clamp(std::max(advance, double(steps) / options_.max_steps), 0.0, 1.0);
@@ -83,23 +101,8 @@ RadiositySolution RadiosityModel::solve(const RadiositySolveOptions& options) co
     solution.ambient_ = solved.ambient;
     solution.report_ = solved.report;
 
-    // Vertex values: area-weighted means of the patches that share the corner.
-    const std::vector<RadiosityPatch>& patches = data_->mesh.patches;
-    const std::uint32_t mask = detail::group_mask(options.exclude);
-    const std::size_t vertex_count = data_->mesh.vertices.size();
-    std::vector<double> weight(vertex_count, 0.0);
-    solution.vertex_radiosity_.assign(vertex_count, dvec3(0.0));
-    solution.vertex_irradiance_.assign(vertex_count, dvec3(0.0));
-    for (std::size_t i = 0; i < patches.size(); ++i) {
-        if (mask & (1u << unsigned(patches[i].group))) continue;
-        for (std::uint32_t v : patches[i].vertices) {
-            solution.vertex_radiosity_[v] += solution.radiosity_[i] * patches[i].area;
-            solution.vertex_irradiance_[v] += solution.irradiance_[i] * patches[i].area;
-            weight[v] += patches[i].area;
-        }
-    }
-    for (std::size_t v = 0; v < vertex_count; ++v)
-        if (weight[v] > 0.0) solution.vertex_radiosity_[v] /= weight[v], solution.vertex_irradiance_[v] /= weight[v];
+    detail::vertex_means(data_->mesh, detail::group_mask(options.exclude), solution.radiosity_, solution.irradiance_,
+                         nullptr, solution.vertex_radiosity_, solution.vertex_irradiance_);
 
     detail::RefinedElements refined =
         detail::refine_elements(*data_, options, solution.radiosity_, solution.irradiance_, solution.vertex_irradiance_,

@@ -31,6 +31,13 @@ struct SolvedPatches {
     RadiosityReport report;
 };
 
+/// Area-weighted means at each vertex of the radiosity and irradiance of the patches sharing it
+/// (the excluded groups' left out): at every vertex, or, given `which`, only at the vertices it
+/// marks, the others keeping their values. A vertex no patch counts for is 0 (or kept).
+void vertex_means(const PatchMesh& mesh, std::uint32_t excluded, const std::vector<glm::dvec3>& radiosity,
+                  const std::vector<glm::dvec3>& irradiance, const std::vector<char>* which,
+                  std::vector<glm::dvec3>& vertex_radiosity, std::vector<glm::dvec3>& vertex_irradiance);
+
 SolvedPatches solve_progressive(const RadiosityModelData& data, const RadiositySolveOptions& options);
 SolvedPatches solve_hierarchical(const RadiosityModelData& data, const RadiositySolveOptions& options);
 
