@@ -1,7 +1,9 @@
-"""libibl's renderer against Mitsuba 3's path tracer (direct lighting, the light libibl computes)
-on a small court of our own: a ground, two walls meeting at a corner, a box and a sphere, grey
-Lambertian, under a real probe. Prints relMSE and HDR-FLIP of libibl's defaults and of other light
-counts and groups against the reference, with the frame times; writes the images into --out.
+"""libibl's renderer against Mitsuba 3's path tracer on a small court of our own: a ground, two
+walls meeting at a corner, a box and a sphere, grey Lambertian, under a real probe. Prints relMSE
+and HDR-FLIP of libibl's lights (defaults and other light counts and groups, the baked indirect
+light off) against Mitsuba's direct lighting, and of libibl's defaults with and without the baked
+indirect light against Mitsuba's full global illumination (with the mean luminance ratio), with
+the frame and bake times; writes the images into --out.
 
 It runs in two interpreters: libibl's module is built for Debian's /usr/bin/python3, Mitsuba and
 flip-evaluator live wherever pip put them (a virtual environment). Run it with the latter:
@@ -84,7 +86,14 @@ LIBIBL = textwrap.dedent("""
         rig = ibl.place_lights(lights, scene.bounds())
         renderer = ibl.Renderer(ibl.RenderOptions(width=spec["width"], height=spec["height"],
                                                   light_groups=run["groups"], shadowed_lights=run["shadowed"]))
-        renderer.set_scene(scene)
+        bake = 0.0
+        if run.get("indirect"):
+            start = time.time()
+            shown, _ = ibl.bake_indirect_light(scene, rig)
+            bake = time.time() - start
+        else:
+            shown = scene
+        renderer.set_scene(shown)
         renderer.set_lights(rig)
         start = time.time()
         image = renderer.render(camera)
@@ -92,7 +101,7 @@ LIBIBL = textwrap.dedent("""
         start = time.time()
         image = renderer.render(camera)
         ibl.write_image(image, run["out"])
-        print(json.dumps({"name": run["name"], "first": first, "next": time.time() - start,
+        print(json.dumps({"name": run["name"], "first": first, "next": time.time() - start, "bake": bake,
                           "groups": renderer.report.light_groups}), flush=True)
 """)
 
@@ -106,13 +115,13 @@ def render_libibl(build, model, runs):
     return {r["name"]: r for r in map(json.loads, out.split("\n")[:-1])}
 
 
-def render_mitsuba(model, spp, out):
+def render_mitsuba(model, spp, out, integrator):
     import mitsuba as mi
     mi.set_variant("llvm_ad_rgb")
     T = mi.ScalarTransform4f
     scene = mi.load_dict({
         "type": "scene",
-        "integrator": {"type": "direct", "hide_emitters": True},
+        "integrator": integrator,
         "sensor": {"type": "perspective", "fov": FOV, "fov_axis": "y",
                    "to_world": T().look_at(origin=CAMERA["position"], target=CAMERA["target"], up=CAMERA["up"]),
                    "film": {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "rfilter": {"type": "box"}},
@@ -163,15 +172,28 @@ def main():
             {"name": "49 brightest, each alone (first paper)", "method": "brightest", "count": 49, "groups": 0, "shadowed": -1}]
     for k, run in enumerate(runs):
         run["out"] = str(out / f"libibl_{k}.exr")
-    timings = render_libibl(args.build, model, runs)
-    reference = render_mitsuba(model, args.spp, out / "mitsuba.exr")
+    global_runs = [{"name": "defaults, indirect light baked", "method": "median-cut", "count": 0, "groups": 32,
+                    "shadowed": -1, "indirect": True, "out": str(out / "libibl_indirect.exr")}]
+    timings = render_libibl(args.build, model, runs + global_runs)
+    direct = render_mitsuba(model, args.spp, out / "mitsuba.exr", {"type": "direct", "hide_emitters": True})
     print(f"court, {WIDTH}x{HEIGHT}, {PROBE.split('/')[-1]}; reference: Mitsuba 3 direct lighting, {args.spp} spp\n")
-    print(f"{'libibl':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'first s':>8s} {'next s':>8s}")
+    print(f"{'libibl, indirect light off':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'first s':>8s} {'next s':>8s}")
     for run in runs:
         test = read_exr(run["out"])
         t = timings[run["name"]]
-        print(f"{run['name']:56s} {rel_mse(test, reference):9.5f} {hdr_flip(test, reference):9.4f} "
+        print(f"{run['name']:56s} {rel_mse(test, direct):9.5f} {hdr_flip(test, direct):9.4f} "
               f"{t['first']:8.2f} {t['next']:8.2f}")
+
+    full = render_mitsuba(model, args.spp, out / "mitsuba_path.exr", {"type": "path", "max_depth": 16, "hide_emitters": True})
+    print(f"\nreference: Mitsuba 3 path tracing (global illumination, 16 bounces), {args.spp} spp\n")
+    print(f"{'libibl defaults':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'mean/ref':>9s} {'bake s':>8s}")
+    luminance = lambda x: float(np.mean(x @ np.array([0.2126, 0.7152, 0.0722])))
+    for name, out_file in (("indirect light baked (the default)", global_runs[0]["out"]),
+                           ("indirect light off", runs[0]["out"])):
+        test = read_exr(out_file)
+        bake = timings[global_runs[0]["name"]]["bake"] if out_file == global_runs[0]["out"] else 0.0
+        print(f"{name:56s} {rel_mse(test, full):9.5f} {hdr_flip(test, full):9.4f} "
+              f"{luminance(test) / luminance(full):9.4f} {bake:8.2f}")
     return 0
 
 

@@ -10,6 +10,7 @@ pybind11_add_module(_ibl MODULE
   src/bind_probe.cpp
   src/bind_lights.cpp
   src/bind_scene.cpp
+  src/bind_indirect.cpp
   src/bind_gl.cpp
   src/bind_render.cpp
   src/bind_tonemap.cpp

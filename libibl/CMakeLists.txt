@@ -55,7 +55,7 @@ if(IBL_WITH_VTK)
 endif()
 
 add_custom_target(ibl_stage_check)
-foreach(stage core probe scene radiosity lights gl demo tonemap render composite viewers)
+foreach(stage core probe scene radiosity lights indirect gl demo tonemap render composite viewers)
   add_subdirectory(src/${stage})
 endforeach()
 get_property(IBL_STAGE_FILES GLOBAL PROPERTY IBL_STAGE_FILES)

@@ -83,6 +83,7 @@ void bind_core(py::module_& m);
 void bind_probe(py::module_& m);
 void bind_lights(py::module_& m);
 void bind_scene(py::module_& m);
+void bind_indirect(py::module_& m);
 void bind_gl(py::module_& m);
 void bind_render(py::module_& m);
 void bind_tonemap(py::module_& m);

@@ -165,6 +165,9 @@ probe_options) are changed in place: job.render.width = 640.)doc")
         .def_readwrite("render", &ibl::RenderJob::render, "RenderOptions (its background is replaced by `background`).")
         .def_readwrite("background", &ibl::RenderJob::background,
                        "Draw the probe behind the model; None: on for the built-in sky, off for a probe file.")
+        .def_readwrite("indirect", &ibl::RenderJob::indirect,
+                       "Bake the light the scene's surfaces reflect onto each other and add it (default on).")
+        .def_readwrite("indirect_light", &ibl::RenderJob::indirect_light, "IndirectLightOptions of that bake.")
         .def_readwrite("view", &ibl::RenderJob::view, "A Camera to render from, or None.")
         .def_readwrite("camera", &ibl::RenderJob::camera,
                        "Without `view`: one of the model's cameras by name, or "

@@ -147,6 +147,13 @@ to change one.)doc")
             "Vertex colours, linear RGB multiplying the material's diffuse colour, an (n, 3) float32 array, or (0, 3) "
             "when the mesh has none (a copy).")
         .def_property(
+            "indirect_irradiance", [](const ibl::Mesh& mesh) { return vectors_array(mesh.indirect_irradiance); },
+            [](ibl::Mesh& mesh, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+                mesh.indirect_irradiance = array_vectors<glm::vec3>(a, "indirect_irradiance");
+            },
+            "Irradiance (W/m2, linear RGB) the scene's own surfaces reflect onto each vertex, which the renderer adds "
+            "to its lights' (bake_indirect_light writes it), an (n, 3) float32 array, or (0, 3) (a copy).")
+        .def_property(
             "indices", [](const ibl::Mesh& mesh) { return triangles_array(mesh.indices); },
             [](ibl::Mesh& mesh, const IndexArray& a) { mesh.indices = array_triangles(a); },
             "Vertex indices, three a triangle, as a (triangles, 3) uint32 array (a copy).")

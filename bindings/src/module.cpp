@@ -13,6 +13,7 @@ PYBIND11_MODULE(_ibl, m) {
     bind_probe(m);
     bind_lights(m);
     bind_scene(m);
+    bind_indirect(m);
     bind_gl(m);
     bind_tonemap(m);
     bind_render(m);

@@ -448,9 +448,9 @@ def test_render_job_from_python_reports_every_stage(tmp_path):
     assert job.image is None and job.model is None
     steps = []
     result = ibl.run_render_job(job, progress=steps.append)
-    assert [s.done for s in steps] == [False, True] * 8
+    assert [s.done for s in steps] == [False, True] * 9  # the indirect light's bake among them
     assert result.report.shadow_map_size == 256 and result.report.shadow_map_updates == 1
-    assert [s.fraction for s in steps[::2]] == [i / 8 for i in range(8)]
+    assert [s.fraction for s in steps[::2]] == [i / 9 for i in range(9)]
     assert result.model == "the demo scene" and len(result.lights) == 8
     assert np.array_equal(read(tmp_path / "render.exr"), np.asarray(result.hdr))
     job.lights.count = 6
@@ -478,7 +478,7 @@ def test_render_job_renders_a_scene_the_caller_holds(tmp_path):
     steps = []
     result = ibl.run_render_job(job, progress=steps.append, scene=scene)
     assert steps[0].stage == "taking the scene 'held floor'" and result.model == "held floor"
-    assert len(steps) == 16
+    assert len(steps) == 18
     hdr = np.asarray(result.hdr)
     assert hdr.min() > 0.2 * hdr.max() > 0  # the floor fills the frame, lit
     empty = ibl.Scene()

@@ -393,6 +393,7 @@ class Mesh:
     uvs: FloatArray
     tangents: FloatArray
     colors: FloatArray
+    indirect_irradiance: FloatArray
     indices: npt.NDArray[np.uint32]
     material: int
     node: int
@@ -588,6 +589,8 @@ class RenderJob:
     rig: RigOptions
     render: RenderOptions
     background: bool | None
+    indirect: bool
+    indirect_light: IndirectLightOptions
     view: Camera | None
     camera: str
     tone: ToneMapOptions
@@ -640,6 +643,36 @@ def save_render_job(job: RenderJob, path: PathLike) -> None: ...
 def render_job_to_json(job: RenderJob) -> str: ...
 def run_render_job(job: RenderJob, progress: Callable[[RenderStep], object] | None = None,
                    scene: Scene | None = None) -> RenderJobResult: ...
+
+# --- the indirect-light bake (docs/indirect-light.md) ---
+
+class IndirectLightOptions:
+    spacing: float
+    rays: int
+    threshold: float
+    max_rays: int
+    max_triangles: int
+    def __init__(self, *, spacing: float = 0.0, rays: int = 128, threshold: float = 0.005,
+                 max_rays: int = 8000000, max_triangles: int = 1000000) -> None: ...
+
+class IndirectLightReport:
+    @property
+    def vertices(self) -> int: ...
+    @property
+    def triangles(self) -> int: ...
+    @property
+    def rays(self) -> int: ...
+    @property
+    def bounces(self) -> int: ...
+    @property
+    def seconds(self) -> float: ...
+    @property
+    def mean_direct(self) -> float: ...
+    @property
+    def mean_indirect(self) -> float: ...
+
+def bake_indirect_light(scene: Scene, rig: LightRig, options: IndirectLightOptions = ...,
+                        progress: Callable[[float], object] | None = None) -> tuple[Scene, IndirectLightReport]: ...
 
 # --- the GLFW viewer ---
 

@@ -14,6 +14,7 @@
 #include "ibl/gpu_tone_mapper.hpp"
 #include "ibl/image.hpp"
 #include "ibl/image_io.hpp"
+#include "ibl/indirect_light.hpp"
 #include "ibl/irradiance.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/light_preview.hpp"

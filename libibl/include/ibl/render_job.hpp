@@ -11,6 +11,7 @@
 #include "ibl/camera.hpp"
 #include "ibl/export.hpp"
 #include "ibl/image.hpp"
+#include "ibl/indirect_light.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/light_rig.hpp"
 #include "ibl/light_set.hpp"
@@ -44,6 +45,13 @@ struct RenderJob {
     /// Draw the probe behind the model; empty: on for the built-in sky (the scene's own), off for
     /// a probe file (the model is usually not in the place the probe was taken).
     std::optional<bool> background;
+    /// Bake the light the scene's surfaces reflect onto each other before rendering
+    /// (bake_indirect_light with `indirect_light`, its progress ignored) and add it to the lights':
+    /// without it shadowed and enclosed places are too dark. Its cost is bounded by
+    /// indirect_light.max_rays (seconds on the demo). Off: the lights' direct light only, as the
+    /// first paper rendered.
+    bool indirect = true;
+    IndirectLightOptions indirect_light;
     /// The view: `view` if set; else `camera`, one of the model's cameras by name or a view
     /// written "px,py,pz:tx,ty,tz[:fov[:ux,uy,uz]]" (position, target, vertical field of view in
     /// degrees, default 45, up, default +Y); else the model's first camera, else a three-quarter

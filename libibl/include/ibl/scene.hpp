@@ -68,6 +68,10 @@ struct IBL_API Mesh {
     /// Empty, or one a vertex: linear RGB that multiplies the material's diffuse colour (and its
     /// map) across the triangles — a file's vertex colours, VTK's colours mapped from scalars.
     std::vector<glm::vec3> colors;
+    /// Empty, or one a vertex: the irradiance (W/m², linear RGB) that light reflected by the
+    /// scene's own surfaces brings to the side the vertex normal faces, which the renderer adds
+    /// to its lights' (bake_indirect_light, ibl/indirect_light.hpp, writes it).
+    std::vector<glm::vec3> indirect_irradiance;
     std::vector<std::uint32_t> indices;  ///< Three a triangle.
     int material = 0;
     int node = -1;                    ///< Index into Scene::nodes, -1 for none.

@@ -44,6 +44,6 @@ void main() {
     } else {
         vec3 n = normalize(gl_FrontFacing ? vertex.normal : -vertex.normal);
         vec3 diffuse = texelFetch(diffuse_light, pixel, 0).rgb, specular = texelFetch(specular_light, pixel, 0).rgb;
-        colour = vec4(emission + diffuse_colour * vertex.colour / pi * (ambient_irradiance(n) + diffuse) + specular_colour * specular, 1.0);
+        colour = vec4(emission + diffuse_colour * vertex.colour / pi * (ambient_irradiance(n) + diffuse + vertex.indirect) + specular_colour * specular, 1.0);
     }
 }

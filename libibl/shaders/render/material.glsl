@@ -9,6 +9,7 @@ in VertexData {
     vec2 uv;
     vec4 tangent;
     vec3 colour;  // the mesh's vertex colour (white without)
+    vec3 indirect;  // irradiance the scene's surfaces reflect onto this one (0 without a bake)
 } vertex;
 
 uniform vec3 diffuse_colour;

@@ -18,5 +18,5 @@ void main() {
     vec3 p = vertex.position;
     vec3 diffuse, specular, open_diffuse;
     blinn_phong_lights(p, n, ng, normalize(viewer.xyz - p * viewer.w), shininess, true, diffuse, specular, open_diffuse);
-    colour = vec4(emission + albedo / pi * (ambient_irradiance(n) + diffuse) + ks * specular, opacity);
+    colour = vec4(emission + albedo / pi * (ambient_irradiance(n) + diffuse + vertex.indirect) + ks * specular, opacity);
 }

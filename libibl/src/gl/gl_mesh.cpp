@@ -15,6 +15,7 @@ struct Vertex {
     glm::vec2 uv;
     glm::vec4 tangent;
     glm::vec3 colour;
+    glm::vec3 indirect;
 };
 
 void check(const Mesh& mesh) {
@@ -26,6 +27,8 @@ void check(const Mesh& mesh) {
         fail(std::to_string(mesh.tangents.size()) + " tangents for " + std::to_string(n) + " vertices");
     if (!mesh.colors.empty() && mesh.colors.size() != n)
         fail(std::to_string(mesh.colors.size()) + " colours for " + std::to_string(n) + " vertices");
+    if (!mesh.indirect_irradiance.empty() && mesh.indirect_irradiance.size() != n)
+        fail(std::to_string(mesh.indirect_irradiance.size()) + " indirect irradiances for " + std::to_string(n) + " vertices");
     if (mesh.indices.size() % 3 != 0) fail(std::to_string(mesh.indices.size()) + " indices is not a whole number of triangles");
     for (std::uint32_t i : mesh.indices)
         if (i >= n) fail("index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
@@ -50,7 +53,8 @@ GLMesh upload_mesh(const Mesh& mesh, const Material& material) {
     for (std::size_t i = 0; i < vertices.size(); ++i)
         vertices[i] = {mesh.positions[i], mesh.normals[i], mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i],
                        tangents.empty() ? glm::vec4(1, 0, 0, 1) : tangents[i],
-                       mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i]};
+                       mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i],
+                       mesh.indirect_irradiance.empty() ? glm::vec3(0.0f) : mesh.indirect_irradiance[i]};
 
     GLMesh gpu{make_vertex_array(), make_buffer(), make_buffer(), static_cast<GLsizei>(mesh.indices.size()), mesh.material};
     glBindVertexArray(gpu.vertex_array.id());
@@ -68,6 +72,7 @@ GLMesh upload_mesh(const Mesh& mesh, const Material& material) {
     attribute(2, 2, offsetof(Vertex, uv));
     attribute(3, 4, offsetof(Vertex, tangent));
     attribute(4, 3, offsetof(Vertex, colour));
+    attribute(5, 3, offsetof(Vertex, indirect));
     glBindVertexArray(0);
     return gpu;
 }

@@ -1,6 +1,6 @@
 # Rendering: the Blinn-Phong renderer, its shadow maps, and the render job every front end calls.
 ibl_stage(render
-  DEPENDS lights gl demo tonemap
+  DEPENDS lights indirect gl demo tonemap
   PUBLIC_HEADERS renderer.hpp render_job.hpp
   SOURCES
     render_job.cpp

@@ -117,7 +117,8 @@ private:
     Clock::time_point started_;
 };
 
-constexpr int job_stages = 8;  // model, probe, lights, context, upload, render, tone map, write
+// model, probe, lights, [indirect light,] context, upload, render, tone map, write
+int job_stages(const RenderJob& job) { return 8 + (job.indirect ? 1 : 0); }
 
 }  // namespace
 
@@ -126,6 +127,7 @@ void validate(const RenderJob& job) {
     if (r.width < 1 || r.height < 1 || r.width > max_render_size || r.height > max_render_size)
         throw Error("render size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
                     ": width and height must be 1 to " + std::to_string(max_render_size) + " pixels");
+    if (job.indirect) validate(job.indirect_light);
     try {
         validate(job.lights);
     } catch (const Error& e) {
@@ -214,6 +216,18 @@ RenderJobResult run_on(const RenderJob& job, const Scene& scene, std::string mod
     LightRig rig = place_lights(lights, bounds, job.rig);
     stages.done(format("%zu lights placed %s", lights.lights.size(), std::string(placement_name(job.rig.placement)).c_str()));
 
+    Scene baked;
+    if (job.indirect) {
+        stages.start("baking the indirect light");
+        IndirectLightReport bake;
+        IndirectLightOptions bake_options = job.indirect_light;
+        bake_options.progress = {};
+        baked = bake_indirect_light(scene, rig, bake_options, &bake);
+        stages.done(format("%zu vertices, %d rays each, %d bounces; indirect %.1f%% of the direct light", bake.vertices,
+                           bake.rays, bake.bounces, bake.mean_direct > 0.0 ? 100.0 * bake.mean_indirect / bake.mean_direct : 0.0));
+    }
+    const Scene& shown = job.indirect ? baked : scene;
+
     RenderOptions options = job.render;
     options.background = job.background.value_or(job.probe.empty());
     stages.start("creating the OpenGL context");
@@ -223,10 +237,10 @@ RenderJobResult run_on(const RenderJob& job, const Scene& scene, std::string mod
 
     Renderer renderer(options);
     stages.start("uploading the scene");
-    renderer.set_scene(scene);
+    renderer.set_scene(shown);
     renderer.set_lights(rig);
     if (options.background || options.reflections) renderer.set_probe(probe);
-    stages.done(format("%zu vertices, %zu textures", scene.vertex_count(), scene.textures.size()));
+    stages.done(format("%zu vertices, %zu textures", shown.vertex_count(), shown.textures.size()));
 
     stages.start(format("rendering %d x %d (%zu lights%s)", options.width, options.height, rig.lights.size(),
                         options.background ? ", background" : ""));
@@ -258,7 +272,7 @@ RenderJobResult run_on(const RenderJob& job, const Scene& scene, std::string mod
 RenderJobResult run_render_job(const RenderJob& job, const RenderProgress& progress) {
     validate(job);
     const auto started = Clock::now();
-    Stages stages(progress, job_stages);
+    Stages stages(progress, job_stages(job));
     stages.start(job.model.empty() ? "building the demo cloister" : "loading model " + job.model.string());
     const Scene scene = job_scene(job);
     return run_on(job, scene, job.model.empty() ? "the demo scene" : job.model.string(), stages, started);
@@ -272,7 +286,7 @@ RenderJobResult run_render_job(const RenderJob& job, const Scene& scene, const R
         throw Error("render job: the scene " + (scene.name.empty() ? std::string() : "'" + scene.name + "' ") +
                     "has no triangles to render");
     const auto started = Clock::now();
-    Stages stages(progress, job_stages);
+    Stages stages(progress, job_stages(job));
     stages.start("taking the scene " + (scene.name.empty() ? std::string("given") : "'" + scene.name + "'"));
     return run_on(job, scene, scene.name.empty() ? "the given scene" : scene.name, stages, started);
 }

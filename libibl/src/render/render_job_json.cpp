@@ -80,6 +80,16 @@ void read_render(const JsonField& f, RenderOptions& o) {
     if (f.has("reflections")) o.reflections = f["reflections"].boolean();
 }
 
+void read_indirect(const JsonField& f, RenderJob& job) {
+    f.only({"bake", "spacing", "rays"});
+    if (f.has("bake")) job.indirect = f["bake"].boolean();
+    if (f.has("spacing")) {
+        job.indirect_light.spacing = f["spacing"].number();
+        if (!(job.indirect_light.spacing >= 0.0)) f["spacing"].fail("must be 0 (automatic) or a length in metres");
+    }
+    if (f.has("rays")) job.indirect_light.rays = f["rays"].integer(16, 4096);
+}
+
 Camera read_view(const JsonField& f) {
     f.only({"name", "position", "target", "up", "vertical_fov_degrees", "orthographic_height", "near_plane",
              "far_plane"});
@@ -163,6 +173,7 @@ std::string render_job_to_json(const RenderJob& job) {
                    {"shadowed_lights", r.shadowed_lights}, {"shadow_map_size", r.shadow_map_size},
                    {"msaa_samples", r.msaa_samples}, {"reflections", r.reflections}};
     if (job.background) j["background"] = *job.background;
+    j["indirect"] = {{"bake", job.indirect}, {"spacing", job.indirect_light.spacing}, {"rays", job.indirect_light.rays}};
     if (job.view) {
         const Camera& c = *job.view;
         j["camera"] = {{"name", c.name}, {"position", vector_json(c.position)}, {"target", vector_json(c.target)},
@@ -195,7 +206,7 @@ RenderJob load_render_job(const std::filesystem::path& path) {
     const Json doc = detail::read_json_file(path, "job file");
     const JsonField root(file, doc, "");
     root.only({"model", "model_options", "probe", "probe_options", "sky", "lights", "rig", "render", "background",
-                "camera", "tone", "image", "hdr"});
+                "indirect", "camera", "tone", "image", "hdr"});
     const std::filesystem::path folder = path.parent_path();
     const auto file_field = [&](const char* key) {
         const std::filesystem::path named = root[key].string();
@@ -213,6 +224,7 @@ RenderJob load_render_job(const std::filesystem::path& path) {
     if (root.has("rig")) read_rig(root["rig"], job.rig);
     if (root.has("render")) read_render(root["render"], job.render);
     if (root.has("background")) job.background = root["background"].boolean();
+    if (root.has("indirect")) read_indirect(root["indirect"], job);
     if (root.has("camera")) {
         if (root["camera"].is_string()) job.camera = root["camera"].string();
         else job.view = read_view(root["camera"]);

@@ -94,16 +94,18 @@ TEST(RenderJob, RendersTheDemoAndWritesBothFiles) {
     EXPECT_LE(largest_difference(ibl::tone_map(result.hdr, job.tone), result.display), 1.0 / 255.0 + 1e-6);
 
     // Every stage reported its start then its end, in order, with the share done before it.
-    ASSERT_EQ(steps.size(), 16u);
+    ASSERT_EQ(steps.size(), 18u);  // nine stages, the indirect light's bake among them
     for (std::size_t i = 0; i < steps.size(); i += 2) {
         EXPECT_FALSE(steps[i].done) << steps[i].stage;
         EXPECT_TRUE(steps[i + 1].done) << steps[i].stage;
         EXPECT_EQ(steps[i].stage, steps[i + 1].stage);
-        EXPECT_DOUBLE_EQ(steps[i].fraction, double(i / 2) / 8.0);
+        EXPECT_DOUBLE_EQ(steps[i].fraction, double(i / 2) / 9.0);
         EXPECT_GE(steps[i + 1].seconds, 0.0);
     }
     EXPECT_EQ(steps.front().stage, "building the demo cloister");
     EXPECT_NE(steps[1].detail.find("triangles"), std::string::npos);
+    EXPECT_EQ(steps[6].stage, "baking the indirect light");
+    EXPECT_NE(steps[7].detail.find("bounces"), std::string::npos);
     EXPECT_EQ(steps.back().stage, "writing");
 }
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 import ibl
 
@@ -61,6 +62,16 @@ def tone_options(args: argparse.Namespace) -> ibl.ToneMapOptions:
     return tone
 
 
+def spacing_metres(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a length in metres, got {text}") from None
+    if not (value >= 0.0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be 0 (automatic) or a positive length in metres, got {text}")
+    return value
+
+
 def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     """The render job the command line's options describe (the C++ job checks the rest)."""
     job = ibl.RenderJob()
@@ -72,6 +83,9 @@ def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     job.render.msaa_samples = args.msaa
     job.background = args.background
     job.render.reflections = args.reflections
+    job.indirect = args.indirect
+    job.indirect_light.spacing = args.indirect_spacing
+    job.indirect_light.rays = args.indirect_rays
     if args.model is not None:
         job.model = args.model
     job.model_options.up_axis = args.up_axis
@@ -207,6 +221,15 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     render.add_argument("--reflections", action=argparse.BooleanOptionalAction, default=False,
                         help="glossy reflections of the probe on specular materials, in place of the lights' "
                              "highlights (default off)")
+    render.add_argument("--indirect", action=argparse.BooleanOptionalAction, default=True,
+                        help="bake the light the model's surfaces reflect onto each other and add it (default on: "
+                             "without it shadowed and enclosed places are too dark; off: direct light only, as "
+                             "the first paper)")
+    render.add_argument("--indirect-spacing", type=spacing_metres, default=0.0, metavar="M",
+                        help="the finest detail of the indirect light: the model is refined to edges of at most M "
+                             "metres (default 0: its bounding-box diagonal / 64)")
+    render.add_argument("--indirect-rays", type=positive_int, default=128, metavar="N",
+                        help="gather rays a vertex, 16 to 4096 (default 128)")
     render.add_argument("--threads", type=whole_number, metavar="N", help="worker threads of the CPU stages (default: all)")
     tone = parser.add_argument_group("tone mapping")
     tone.add_argument("--tonemap", choices=TONE_OPERATORS, default=DEFAULT_RENDER_TONEMAP, metavar="OP",
