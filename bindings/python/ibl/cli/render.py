@@ -72,6 +72,13 @@ def spacing_metres(text: str) -> float:
     return value
 
 
+def gather_rays(text: str) -> int:
+    value = whole_number(text)
+    if not 16 <= value <= 4096:
+        raise argparse.ArgumentTypeError(f"must be 16 to 4096 rays, got {text}")
+    return value
+
+
 def job_from_arguments(args: argparse.Namespace) -> ibl.RenderJob:
     """The render job the command line's options describe (the C++ job checks the rest)."""
     job = ibl.RenderJob()
@@ -228,7 +235,7 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
     render.add_argument("--indirect-spacing", type=spacing_metres, default=0.0, metavar="M",
                         help="the finest detail of the indirect light: the model is refined to edges of at most M "
                              "metres (default 0: its bounding-box diagonal / 64)")
-    render.add_argument("--indirect-rays", type=positive_int, default=128, metavar="N",
+    render.add_argument("--indirect-rays", type=gather_rays, default=128, metavar="N",
                         help="gather rays a vertex, 16 to 4096 (default 128)")
     render.add_argument("--threads", type=whole_number, metavar="N", help="worker threads of the CPU stages (default: all)")
     tone = parser.add_argument_group("tone mapping")
