@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -93,36 +96,63 @@ void check_lamp_names(const CompositeJob& job, std::size_t i) {
     }
 }
 
-/// The local pixels a light part shows: those its corners and triangle centres project to, in
-/// total, and among them those where the camera sees the light part itself.
+/// The local pixels a light part shows: those it covers in the photograph, in total, and among
+/// them those where the camera sees the light part itself.
 struct LightSamples {
     dvec3 visible_sum{0.0}, projected_sum{0.0};
     std::size_t visible = 0, projected = 0;
+    void add(const dvec3& rgb, bool seen) {
+        projected_sum += rgb;
+        ++projected;
+        if (seen) visible_sum += rgb, ++visible;
+    }
 };
 
 /// The paper gives a light part E1 proportional to the lamp's RGB in the local image. Here that is
-/// the mean of the pixels its corners and triangle centres project to, counting only points the
-/// camera sees: the first thing a ray from the camera to the point meets is the point itself, not
-/// a lamp's shade or stand (`lamps_seen` holds every lamp's meshes). The virtual objects are not in
-/// the photograph, so they hide nothing here.
-void sample_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiosityModel& lamps_seen,
-                      const RadiositySurface& light, LightSamples& samples) {
+/// the mean of the pixels whose centres its triangles cover, counting only those where the camera
+/// sees it: the first surface the pixel's ray meets is one of the lamp's light parts (surfaces
+/// `own.begin` .. `own.end` of `lamps_seen`, which holds every lamp's meshes), not a shade or a
+/// stand. The virtual objects are not in the photograph, so they hide nothing here.
+void cover_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiosityModel& lamps_seen,
+                     const RadiositySurface& light, std::pair<std::uint32_t, std::uint32_t> own, LightSamples& samples) {
+    for (std::size_t t = 0; t + 2 < light.indices.size(); t += 3) {
+        std::optional<glm::dvec2> corner[3];
+        for (int k = 0; k < 3; ++k) corner[k] = camera.project(light.positions[light.indices[t + std::size_t(k)]]);
+        if (!corner[0] || !corner[1] || !corner[2]) continue;  // across the camera's plane: left to the points
+        const glm::dvec2 a = *corner[0], b = *corner[1], c = *corner[2];
+        const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+        if (area == 0.0) continue;
+        const int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x})))), x1 = std::min(job.local.width() - 1, int(std::floor(std::max({a.x, b.x, c.x}))));
+        const int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y})))), y1 = std::min(job.local.height() - 1, int(std::floor(std::max({a.y, b.y, c.y}))));
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+                // The pixel's centre inside the projected triangle: all three edge functions of
+                // the triangle's own sign.
+                const glm::dvec2 p(x + 0.5, y + 0.5);
+                const auto edge = [&](const glm::dvec2& u, const glm::dvec2& v) { return ((v.x - u.x) * (p.y - u.y) - (v.y - u.y) * (p.x - u.x)) / area; };
+                if (edge(a, b) < 0.0 || edge(b, c) < 0.0 || edge(c, a) < 0.0) continue;
+                const auto hit = lamps_seen.trace(camera.origin(), camera.ray(p.x, p.y));
+                const bool seen = hit && lamps_seen.patches()[hit->patch].surface >= own.first && lamps_seen.patches()[hit->patch].surface < own.second;
+                samples.add(pixel_rgb(job.local, x, y), seen);
+            }
+    }
+}
+
+/// For a light part smaller than a pixel (no pixel centre inside it): the pixels its corners and
+/// triangle centres project to, seen where the first thing a ray from the camera to the point
+/// meets is the point itself.
+void point_light_rgb(const CompositeJob& job, const PixelCamera& camera, const RadiosityModel& lamps_seen,
+                     const RadiositySurface& light, LightSamples& samples) {
     auto add = [&](const dvec3& p) {
         const auto pixel = camera.project(p);
         if (!pixel) return;
         const int x = int(std::floor(pixel->x)), y = int(std::floor(pixel->y));
         if (x < 0 || y < 0 || x >= job.local.width() || y >= job.local.height()) return;
-        const dvec3 rgb = pixel_rgb(job.local, x, y);
-        samples.projected_sum += rgb;
-        ++samples.projected;
         const dvec3 to_point = p - camera.origin();
         const double distance = glm::length(to_point);
         const auto hit = lamps_seen.trace(camera.origin(), to_point);
         // The point's own triangle is met at its distance, to the single-precision BVH's rounding.
-        if (!hit || hit->distance >= distance * (1.0 - 1e-4)) {
-            samples.visible_sum += rgb;
-            ++samples.visible;
-        }
+        samples.add(pixel_rgb(job.local, x, y), !hit || hit->distance >= distance * (1.0 - 1e-4));
     };
     for (const auto& p : light.positions) add(p);
     for (std::size_t t = 0; t + 2 < light.indices.size(); t += 3)
@@ -150,13 +180,19 @@ void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene
     if (job.lamps.empty()) return;
 
     std::vector<RadiositySurface> seen = scene.lamp_bodies;
-    for (const auto& parts : lights) seen.insert(seen.end(), parts.begin(), parts.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> own;  // each lamp's light parts among `seen`
+    for (const auto& parts : lights) {
+        own.emplace_back(std::uint32_t(seen.size()), std::uint32_t(seen.size() + parts.size()));
+        seen.insert(seen.end(), parts.begin(), parts.end());
+    }
     for (auto& s : seen) s.subdivide = false;  // Visibility only: the triangles as they are.
     const RadiosityModel lamps_seen(std::move(seen), 1.0);
     for (std::size_t i = 0; i < job.lamps.size(); ++i) {
         const CompositeLamp& lamp = job.lamps[i];
         LightSamples samples;
-        for (const auto& light : lights[i]) sample_light_rgb(job, camera, lamps_seen, light, samples);
+        for (const auto& light : lights[i]) cover_light_rgb(job, camera, lamps_seen, light, own[i], samples);
+        if (samples.projected == 0)
+            for (const auto& light : lights[i]) point_light_rgb(job, camera, lamps_seen, light, samples);
         if (samples.projected == 0)
             fail(job, indexed("lamps", i) + ".translation", "the light part of " + lamp.source + " projects outside the local image");
         // Hidden everywhere, the light part's pixels show what hides it (often a shade lit from

@@ -440,47 +440,89 @@ TEST(CompositorSpecular, ZeroSpecularAddsExactlyNothing) {
     EXPECT_GT(added, 0.0);
 }
 
-TEST(CompositorLampColour, ComesOnlyFromWhereTheCameraSeesTheLightPart) {
-    // The base lamp's shade hides part of its bulb from the camera. A local image whose every
-    // pixel differs tells which pixels the colour came from.
+/// Where the camera ray through the centre of pixel (x, y) meets the horizontal plane at `height`.
+dvec3 plane_point(const ibl::CompositeJob& job, int x, int y, double height) {
+    const glm::dmat4 inverse =
+        glm::inverse(job.camera.projection_matrix(double(kWidth) / kHeight, 0.1, 100.0) * job.camera.view_matrix());
+    const double nx = 2.0 * (x + 0.5) / kWidth - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / kHeight;
+    const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1.0, 1.0), b = inverse * glm::dvec4(nx, ny, 1.0, 1.0);
+    const dvec3 from = dvec3(a) / a.w, to = dvec3(b) / b.w;
+    return from + (to - from) * ((from.y - height) / (from.y - to.y));
+}
+
+/// A horizontal square of the lamp (placed at x = -1.2): its mesh, and whether the ray through
+/// pixel (x, y)'s centre crosses it.
+struct LampSquare {
+    double x, height, half;
+    std::vector<glm::vec3> corners() const {
+        const float lo = float(x - half), hi = float(x + half), h = float(height), z = float(half);
+        return {glm::vec3(lo, h, -z), glm::vec3(hi, h, -z), glm::vec3(hi, h, z), glm::vec3(lo, h, z)};
+    }
+    bool covers(const ibl::CompositeJob& job, int px, int py) const {
+        const dvec3 q = plane_point(job, px, py, height);
+        return std::abs(q.x - (x - 1.2)) <= half && std::abs(q.z) <= half;
+    }
+};
+
+/// The base lamp with a bulb (y = 1.5) large enough to cover tens of pixels and its shade
+/// (y = 1.55, above it, between it and the camera) where `shade` puts it.
+ibl::CompositeJob large_bulb_job(const LampSquare& bulb, const LampSquare& shade) {
     ibl::CompositeJob job = base_job(true, false, false);
+    job.lamps[0].model.meshes[0].positions = bulb.corners();
+    job.lamps[0].model.meshes[1].positions = shade.corners();
+    return job;
+}
+
+TEST(CompositorLampColour, ComesOnlyFromThePixelsWhereTheCameraSeesTheLightPart) {
+    // The shade hides part of the bulb from the camera (which looks down on both). A local image
+    // whose every pixel differs tells which pixels the colour came from: those whose centres the
+    // bulb covers and the shade does not.
+    const LampSquare bulb{0.0, 1.5, 0.4}, shade{0.3, 1.55, 0.3};
+    ibl::CompositeJob job = large_bulb_job(bulb, shade);
     for (int y = 0; y < kHeight; ++y)
         for (int x = 0; x < kWidth; ++x)
             for (int c = 0; c < 3; ++c) job.local.pixel(x, y)[c] = float(0.1 + 0.01 * x + 0.001 * y);
-    // The samples: the bulb's corners and triangle centres, hidden where the ray from the camera
-    // crosses the shade's square (y = 1.55, half-size 0.15 around (-1.2, 0)).
-    const ibl::Mesh& bulb = job.lamps[0].model.meshes[0];
-    std::vector<dvec3> points;
-    for (const auto& p : bulb.positions) points.push_back(dvec3(p) + dvec3(-1.2, 0, 0));
-    for (std::size_t t = 0; t < bulb.indices.size(); t += 3)
-        points.push_back((dvec3(bulb.positions[bulb.indices[t]]) + dvec3(bulb.positions[bulb.indices[t + 1]]) +
-                          dvec3(bulb.positions[bulb.indices[t + 2]])) / 3.0 + dvec3(-1.2, 0, 0));
-    const dvec3 camera = job.camera.position;
     double visible_sum = 0.0, all_sum = 0.0;
-    int visible = 0;
-    for (const dvec3& p : points) {
-        const auto [x, y] = pixel_of(job, p);
-        const double value = job.local.pixel(x, y)[1];
-        all_sum += value;
-        const dvec3 q = camera + (p - camera) * ((camera.y - 1.55) / (camera.y - p.y));
-        if (std::abs(q.x + 1.2) <= 0.15 && std::abs(q.z) <= 0.15) continue;
-        visible_sum += value;
-        ++visible;
-    }
-    ASSERT_GT(visible, 0);
-    ASSERT_LT(visible, int(points.size()));  // Some hidden: the test tells the two apart.
+    int visible = 0, covered = 0;
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            if (!bulb.covers(job, x, y)) continue;
+            const double value = job.local.pixel(x, y)[1];
+            all_sum += value;
+            ++covered;
+            if (shade.covers(job, x, y)) continue;
+            visible_sum += value;
+            ++visible;
+        }
+    ASSERT_GT(visible, 10);
+    ASSERT_LT(visible, covered - 10);  // Many hidden: the test tells the two apart.
     const ibl::CompositeResult r = composite(job);
-    EXPECT_NEAR(r.lamp_rgb[0].g, visible_sum / visible, 1e-6) << "all samples: " << all_sum / points.size();
+    EXPECT_NEAR(r.lamp_rgb[0].g, visible_sum / visible, 1e-6) << "all covered: " << all_sum / covered;
 
     // A shade that hides the whole bulb: a warning naming the lamp, and the colour of the pixels
-    // the bulb projects to (the shade's, in a photograph).
-    job.lamps[0].model.meshes[1].positions = {glm::vec3(-1, 1.55, -1), glm::vec3(1, 1.55, -1), glm::vec3(1, 1.55, 1),
-                                              glm::vec3(-1, 1.55, 1)};
+    // the bulb covers (the shade's, in a photograph).
+    job.lamps[0].model.meshes[1].positions = LampSquare{0.0, 1.55, 1.0}.corners();
     job.name = "job.json";
     ibl::test::CapturedWarnings warnings;
     const ibl::CompositeResult hidden = composite(job);
     EXPECT_TRUE(warnings.any_containing("job.json: lamps[0]: the camera sees none of the light part of lamp"));
-    EXPECT_NEAR(hidden.lamp_rgb[0].g, all_sum / points.size(), 1e-6);
+    EXPECT_NEAR(hidden.lamp_rgb[0].g, all_sum / covered, 1e-6);
+}
+
+TEST(CompositorLampColour, AUniformlyBrightQuadReadsExactlyItsValue) {
+    // Every pixel the bulb covers is 1.0, the background beside it 0.1: the colour is 1.0, not a
+    // blend with the background at its silhouette (its corners and centres read 0.367 before).
+    const LampSquare bulb{0.0, 1.5, 0.4}, shade{6.0, 1.55, 0.1};  // the shade out of the way
+    ibl::CompositeJob job = large_bulb_job(bulb, shade);
+    int covered = 0;
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            covered += bulb.covers(job, x, y);
+            for (int c = 0; c < 3; ++c) job.local.pixel(x, y)[c] = bulb.covers(job, x, y) ? 1.0f : 0.1f;
+        }
+    ASSERT_GT(covered, 10);
+    const ibl::CompositeResult r = composite(job);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.lamp_rgb[0][c], 1.0, 1e-6);
 }
 
 TEST(CompositorProgress, ReportsEveryStageUpToOneAndCancelsByThrowing) {
