@@ -62,6 +62,8 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
         .def_readonly("frames", &ibl::ViewerSummary::frames, "Frames rendered.")
         .def_readonly("moving_frames", &ibl::ViewerSummary::moving_frames,
                       "Of them, drawn smaller than the window while the view moved (moving_frame_rate).")
+        .def_readonly("indirect_bakes", &ibl::ViewerSummary::indirect_bakes,
+                      "Light sets whose indirect light was baked (each once).")
         .def_readonly("last_frame_ms", &ibl::ViewerSummary::last_frame_ms, "Render and display time of the last one.")
         .def_readonly("title", &ibl::ViewerSummary::title, "The window's last title (the frame-time readout).")
         .def("__repr__", [](const ibl::ViewerSummary& s) {
@@ -72,7 +74,8 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
         "run_viewer",
         [](const ibl::Scene& scene, const std::vector<ibl::Probe>& probes, int width, int height,
            const EnumOrName<ibl::LightMethod>& method, int lights, const EnumOrName<ibl::LightPlacement>& placement,
-           bool shadows, int shadowed_lights, bool background, int msaa_samples, double moving_frame_rate, double exposure, double gamma,
+           bool shadows, int shadowed_lights, bool background, bool indirect, const ibl::IndirectLightOptions& indirect_light,
+           int msaa_samples, double moving_frame_rate, double exposure, double gamma,
            std::optional<ibl::Camera> camera, int frames, std::optional<std::filesystem::path> screenshot,
            std::string keys) {
             ibl::ViewerOptions o;
@@ -84,6 +87,8 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
             o.shadows = shadows;
             o.shadowed_lights = shadowed_lights;
             o.background = background;
+            o.indirect = indirect;
+            o.indirect_light = indirect_light;
             o.msaa_samples = msaa_samples;
             o.moving_frame_rate = moving_frame_rate;
             o.exposure = exposure;
@@ -96,7 +101,8 @@ keys: typed one after each frame ("\n" is Enter). Raises ibl.Error for a bad job
         },
         "scene"_a, "probes"_a, py::kw_only(), "width"_a = vd.width, "height"_a = vd.height, "method"_a = "median-cut",
         "lights"_a = 0, "placement"_a = "directional", "shadows"_a = vd.shadows, "shadowed_lights"_a = vd.shadowed_lights,
-        "background"_a = vd.background, "msaa_samples"_a = vd.msaa_samples,
+        "background"_a = vd.background, "indirect"_a = vd.indirect, "indirect_light"_a = vd.indirect_light,
+        "msaa_samples"_a = vd.msaa_samples,
         "moving_frame_rate"_a = vd.moving_frame_rate, "exposure"_a = vd.exposure,
         "gamma"_a = vd.gamma, "camera"_a = py::none(), "frames"_a = 0, "screenshot"_a = py::none(), "keys"_a = "",
         R"doc(
@@ -107,7 +113,9 @@ Mouse: left drag orbits, middle or shift-left drag pans, the wheel zooms, the ar
 second; 0: off) are drawn at half or a quarter of the size without MSAA, then once in full when it
 rests. Keys: P next probe,
 M next light method, + / - double or halve the light count, S shadows, B background, [ / ] exposure
--/+ half a stop, R reset the camera. The title reads e.g. "libibl — 64 median-cut lights, shadows
+-/+ half a stop, R reset the camera. indirect: bake the light the scene's surfaces reflect onto
+each other for each light set shown (indirect_light: its IndirectLightOptions; seconds on the demo,
+each set once). The title reads e.g. "libibl — 64 median-cut lights, shadows
 on — 1830 ms/frame". Frames are shown with the gamma operator (gamma 1.8, clamp) after auto exposure.
 screenshot: write the last frame as the window showed it (PNG). keys: typed one after each frame,
 to drive the viewer without a person (the arrows as "←→↑↓"). Raises ibl.Error when no window can be opened (no display:

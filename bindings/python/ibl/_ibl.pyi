@@ -682,13 +682,16 @@ class ViewerSummary:
     @property
     def moving_frames(self) -> int: ...
     @property
+    def indirect_bakes(self) -> int: ...
+    @property
     def last_frame_ms(self) -> float: ...
     @property
     def title(self) -> str: ...
 
 def run_viewer(scene: Scene, probes: list[Probe], *, width: int = 1280, height: int = 720,
                method: MethodLike = "median-cut", lights: int = 0, placement: PlacementLike = "directional",
-               shadows: bool = True, shadowed_lights: int = -1, background: bool = True, msaa_samples: int = 4,
+               shadows: bool = True, shadowed_lights: int = -1, background: bool = True, indirect: bool = True,
+               indirect_light: IndirectLightOptions = ..., msaa_samples: int = 4,
                moving_frame_rate: float = 10.0, exposure: float = 0.0, gamma: float = 1.8, camera: Camera | None = None, frames: int = 0,
                screenshot: PathLike | None = None, keys: str = "") -> ViewerSummary: ...
 

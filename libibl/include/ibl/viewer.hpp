@@ -12,6 +12,7 @@
 #include "ibl/export.hpp"
 #include "ibl/light_extraction.hpp"
 #include "ibl/light_rig.hpp"
+#include "ibl/indirect_light.hpp"
 #include "ibl/probe.hpp"
 #include "ibl/scene.hpp"
 
@@ -28,6 +29,12 @@ struct ViewerOptions {
     bool shadows = true;
     int shadowed_lights = -1;    ///< While shadows are on (RenderOptions::shadowed_lights; -1 all).
     bool background = true;      ///< The probe behind the model.
+    /// Bake the light the scene's surfaces reflect onto each other (bake_indirect_light with
+    /// `indirect_light`) for each light set the viewer shows, and add it: seconds on the demo
+    /// before the first frame and after each change of probe, method or count (the title says
+    /// so); each light set's bake is kept, so switching back to one shows it at once.
+    bool indirect = true;
+    IndirectLightOptions indirect_light;
     int msaa_samples = 4;
     /// While the view moves (a drag, the wheel, the arrow keys), frames that could not keep
     /// this rate at the window's size are drawn at half or a quarter of it, without MSAA, and
@@ -57,6 +64,7 @@ struct ViewerOptions {
 struct ViewerSummary {
     int frames = 0;               ///< Frames rendered.
     int moving_frames = 0;        ///< Of them, drawn smaller than the window while the view moved.
+    int indirect_bakes = 0;       ///< Light sets whose indirect light was baked (ViewerOptions::indirect).
     double last_frame_ms = 0.0;   ///< Render and display time of the last one.
     std::string title;            ///< The window's last title (the frame-time readout).
 };

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <epoxy/gl.h>
@@ -145,6 +146,10 @@ private:
     double exposure_;
     std::optional<LightChoice> extracted_;
     std::optional<std::size_t> uploaded_probe_;
+    // With ViewerOptions::indirect: each light set's baked meshes, and the scene the renderer
+    // shows (the model's textures and materials with one set's meshes).
+    std::vector<std::pair<LightChoice, std::vector<Mesh>>> baked_;
+    Scene shown_;
     std::size_t light_total_ = 0;
 
     Renderer renderer_;
@@ -181,7 +186,11 @@ Viewer::Viewer(GLFWwindow* window, const Scene& scene, const std::vector<Probe>&
           return render_options(std::max(width, 1), std::max(height, 1), 0);
       }()),
       script_(script_keys(options.key_script)) {
-    renderer_.set_scene(scene);
+    if (options.indirect) {
+        shown_ = scene;
+    } else {
+        renderer_.set_scene(scene);
+    }
     glfwSetWindowUserPointer(window, this);
     glfwSetCharCallback(window, [](GLFWwindow* w, unsigned c) { viewer_of(w)->on_char(c); });
     glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) { viewer_of(w)->on_key(key, action); });
@@ -301,9 +310,29 @@ void Viewer::update_lights() {
     const LightSet set = extract_lights(probes_[probe_], e);
     RigOptions rig;
     rig.placement = options_.placement;
-    renderer_.set_lights(place_lights(set, bounds_, rig));
+    const LightRig placed = place_lights(set, bounds_, rig);
+    renderer_.set_lights(placed);
     light_total_ = set.lights.size();
     extracted_ = choice;
+    if (!options_.indirect) return;
+    auto kept = std::find_if(baked_.begin(), baked_.end(), [&](const auto& b) { return b.first == choice; });
+    if (kept == baked_.end()) {
+        IndirectLightOptions bake = options_.indirect_light;
+        int shown_percent = -1;
+        bake.progress = [&](double f) {
+            const int percent = int(f * 100.0);
+            if (percent / 10 == shown_percent / 10) return;
+            shown_percent = percent;
+            set_title("baking the indirect light… " + std::to_string(percent) + "%");
+        };
+        set_title("baking the indirect light…");
+        Scene baked = bake_indirect_light(scene_, placed, bake);
+        baked_.emplace_back(choice, std::move(baked.meshes));
+        kept = baked_.end() - 1;
+        ++summary_.indirect_bakes;
+    }
+    shown_.meshes = kept->second;
+    renderer_.set_scene(shown_);
 }
 
 void Viewer::render_frame() {
@@ -419,6 +448,7 @@ ViewerSummary Viewer::run() {
 
 ViewerSummary run_viewer(const Scene& scene, const std::vector<Probe>& probes, const ViewerOptions& options) {
     if (probes.empty()) throw Error("run_viewer: no probe to light the scene with");
+    if (options.indirect) validate(options.indirect_light);
     if (options.max_frames < 0) throw Error("run_viewer: max_frames must be 0 (until closed) or more, not " + std::to_string(options.max_frames));
     if (!(options.moving_frame_rate >= 0.0) || !std::isfinite(options.moving_frame_rate))
         throw Error("run_viewer: moving_frame_rate must be 0 (every frame in full) or a rate in frames a second, not " +

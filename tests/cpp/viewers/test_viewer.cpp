@@ -23,6 +23,7 @@
 #include "ibl/sky.hpp"
 #include "ibl/viewer.hpp"
 #include "test_data.hpp"
+#include "test_shapes.hpp"
 #include "virtual_display.hpp"
 
 namespace {
@@ -62,6 +63,7 @@ ibl::ViewerOptions small_window(const std::filesystem::path& screenshot, int fra
     o.msaa_samples = 1;  // llvmpipe shades every sample: the tests' frames stay quick without it
     o.max_frames = frames;
     o.screenshot = screenshot;
+    o.indirect = false;  // baked in a test of its own: the others look at other things
     return o;
 }
 
@@ -103,6 +105,31 @@ TEST_F(ViewerTest, KeysSwitchMethodCountShadowsBackgroundAndProbe) {
     const ibl::Image shot = read_png(out);
     EXPECT_EQ(shot.pixel(0, 0)[0] + shot.pixel(0, 0)[1] + shot.pixel(0, 0)[2], 0.0f);
     EXPECT_GT(mean_rows(shot, 100, 140), 0.02);
+}
+
+TEST_F(ViewerTest, BakesTheIndirectLightOncePerLightSet) {
+    // A box on a floor under two probes: the first frame bakes for the sky, P bakes for the
+    // overcast probe, P again returns to the sky's bake without baking it again.
+    const auto out = ibl::test::scratch_dir("viewer_indirect") / "viewer.png";
+    ibl::Scene scene = ibl::test::box_model(0.5);
+    ibl::Mesh floor;
+    floor.name = "floor";
+    ibl::test::add_quad(floor, glm::dvec3(0.0), glm::dvec3(3, 0, 0), glm::dvec3(0, 0, 3), glm::dvec3(0, 1, 0));
+    scene.meshes.push_back(floor);
+    ibl::Image grey(64, 32, 3);
+    for (float* v = grey.data(); v != grey.data() + 64 * 32 * 3; ++v) *v = 0.5f;
+    const std::vector<ibl::Probe> probes{sky(), ibl::Probe(grey, ibl::ProbeLayout::LatLong, 0.0, "overcast")};
+    ibl::ViewerOptions o = small_window(out, 3);
+    o.indirect = true;
+    o.indirect_light.spacing = 0.5;
+    o.light_count = 16;
+    o.key_script = "pp";
+    const ibl::ViewerSummary summary = ibl::run_viewer(scene, probes, o);
+    EXPECT_EQ(summary.frames, 3);
+    EXPECT_EQ(summary.indirect_bakes, 2);
+    EXPECT_EQ(summary.title.find("overcast"), std::string::npos) << summary.title;  // back on the sky
+    o.indirect_light.rays = 8;
+    EXPECT_THROW(ibl::run_viewer(scene, probes, o), ibl::Error);
 }
 
 TEST_F(ViewerTest, ExposureKeysChangeTheDisplayedFrame) {

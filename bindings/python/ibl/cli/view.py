@@ -46,7 +46,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     summary = ibl.run_viewer(scene, probes, width=width, height=height, method=args.method, lights=args.lights,
                              placement=args.placement, shadows=args.shadows != 0,
                              shadowed_lights=args.shadows if args.shadows != 0 else -1,
-                             background=args.background, msaa_samples=args.msaa,
+                             background=args.background, indirect=args.indirect, msaa_samples=args.msaa,
                              moving_frame_rate=args.moving_rate, exposure=args.exposure,
                              gamma=args.gamma, camera=camera, frames=args.frames, screenshot=args.screenshot,
                              keys=args.keys)
@@ -76,6 +76,7 @@ def view_job(args: argparse.Namespace) -> int:
                              method=job.lights.method, lights=job.lights.count, placement=job.rig.placement,
                              shadows=shadowed != 0, shadowed_lights=shadowed if shadowed != 0 else -1,
                              background=job.background if job.background is not None else job.probe is None,
+                             indirect=job.indirect, indirect_light=job.indirect_light,
                              msaa_samples=job.render.msaa_samples, moving_frame_rate=args.moving_rate,
                              exposure=job.tone.exposure, gamma=args.gamma,
                              camera=camera, frames=args.frames, screenshot=args.screenshot, keys=args.keys)
@@ -119,6 +120,9 @@ def register(commands) -> None:
                            "else a three-quarter view); R returns to it")
     view.add_argument("--background", action=argparse.BooleanOptionalAction, default=True,
                       help="draw the probe behind the model (default on)")
+    view.add_argument("--indirect", action=argparse.BooleanOptionalAction, default=True,
+                      help="bake the light the model's surfaces reflect onto each other for each light set shown "
+                           "(default on; seconds on the demo before the first frame and after P, M, + or -)")
     view.add_argument("--exposure", type=float, default=0.0, metavar="STOPS",
                       help="exposure compensation after auto exposure (default 0)")
     view.add_argument("--gamma", type=float, default=1.8, metavar="G", help="display gamma (default 1.8)")
