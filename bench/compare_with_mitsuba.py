@@ -1,5 +1,7 @@
-"""libibl's renderer against Mitsuba 3's path tracer on a small court of our own: a ground, two
-walls meeting at a corner, a box and a sphere, grey Lambertian, under a real probe. Prints relMSE
+"""libibl's renderer against Mitsuba 3's path tracer on a scene of our own, grey Lambertian: a small
+court (a ground, two walls meeting at a corner, a box and a sphere, under a real probe) or, with
+--scene cloister, the demo cloister seen from under its south arcade (an enclosed space lit
+through arches, under the built-in sky; materials made grey, textures dropped). Prints relMSE
 and HDR-FLIP of libibl's lights (defaults and other light counts and groups, the baked indirect
 light off) against Mitsuba's direct lighting, and of libibl's defaults with and without the baked
 indirect light against Mitsuba's full global illumination (with the mean luminance ratio), with
@@ -26,9 +28,29 @@ import textwrap
 
 import numpy as np
 
-PROBE = "/usr/share/blender/datafiles/studiolights/world/sunrise.exr"
-WIDTH, HEIGHT, FOV = 320, 240, 50.0
-CAMERA = {"position": [7.0, 4.0, 9.0], "target": [0.0, 0.8, 0.0], "up": [0.0, 1.0, 0.0]}
+# Each scene: its camera, image size and vertical field of view, and whether Mitsuba takes the
+# model's faces flat (the court is boxes and a tessellated sphere with normals from a crease angle).
+SCENES = {
+    "court": {"probe": "/usr/share/blender/datafiles/studiolights/world/sunrise.exr", "width": 320, "height": 240,
+              "fov": 50.0, "camera": {"position": [7.0, 4.0, 9.0], "target": [0.0, 0.8, 0.0], "up": [0.0, 1.0, 0.0]},
+              "face_normals": True},
+    "cloister": {"width": 320, "height": 180, "fov": 60.0,
+                 "camera": {"position": [-12.0, 1.6, 12.0], "target": [-17.0, 2.5, -6.0], "up": [0.0, 1.0, 0.0]},
+                 "face_normals": False},
+}
+
+# The demo cloister made grey and untextured, saved as OBJ, and its built-in sky as EXR, so that
+# both renderers read the same files.
+WRITE_CLOISTER = textwrap.dedent("""
+    import sys, ibl
+    scene = ibl.make_demo_scene()
+    for m in scene.materials:
+        m.diffuse, m.specular = (0.5, 0.5, 0.5), (0.0, 0.0, 0.0)
+        m.diffuse_texture = m.bump_texture = m.normal_texture = m.specular_texture = -1
+    scene.textures = []
+    ibl.save_scene(scene, sys.argv[1])
+    ibl.write_image(ibl.make_sky_probe(ibl.SkyOptions()).radiance, sys.argv[2])
+""")
 
 
 def box(lo, hi):
@@ -106,29 +128,32 @@ LIBIBL = textwrap.dedent("""
 """)
 
 
-def render_libibl(build, model, runs):
-    spec = {"model": str(model), "probe": PROBE, "camera": CAMERA, "fov": FOV, "width": WIDTH, "height": HEIGHT,
-            "runs": runs}
-    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(build).resolve() / "python"))
-    out = subprocess.run(["/usr/bin/python3", "-c", LIBIBL, json.dumps(spec)], env=env, check=True,
+def libibl_environment(build):
+    return dict(os.environ, PYTHONPATH=str(pathlib.Path(build).resolve() / "python"))
+
+
+def render_libibl(build, model, scene, runs):
+    spec = {"model": str(model), "probe": scene["probe"], "camera": scene["camera"], "fov": scene["fov"],
+            "width": scene["width"], "height": scene["height"], "runs": runs}
+    out = subprocess.run(["/usr/bin/python3", "-c", LIBIBL, json.dumps(spec)], env=libibl_environment(build), check=True,
                          capture_output=True, text=True).stdout
     return {r["name"]: r for r in map(json.loads, out.split("\n")[:-1])}
 
 
-def render_mitsuba(model, spp, out, integrator):
+def render_mitsuba(model, scene, spp, out, integrator):
     import mitsuba as mi
     mi.set_variant("llvm_ad_rgb")
     T = mi.ScalarTransform4f
     scene = mi.load_dict({
         "type": "scene",
         "integrator": integrator,
-        "sensor": {"type": "perspective", "fov": FOV, "fov_axis": "y",
-                   "to_world": T().look_at(origin=CAMERA["position"], target=CAMERA["target"], up=CAMERA["up"]),
-                   "film": {"type": "hdrfilm", "width": WIDTH, "height": HEIGHT, "rfilter": {"type": "box"}},
+        "sensor": {"type": "perspective", "fov": scene["fov"], "fov_axis": "y",
+                   "to_world": T().look_at(origin=scene["camera"]["position"], target=scene["camera"]["target"], up=scene["camera"]["up"]),
+                   "film": {"type": "hdrfilm", "width": scene["width"], "height": scene["height"], "rfilter": {"type": "box"}},
                    "sampler": {"type": "independent", "sample_count": 32}},
         # Mitsuba's lat-long puts -Z at u = 0, libibl (Debevec's convention) at u = 0.5.
-        "sky": {"type": "envmap", "filename": PROBE, "to_world": T().rotate([0, 1, 0], 180)},
-        "court": {"type": "obj", "filename": str(model), "face_normals": True,
+        "sky": {"type": "envmap", "filename": scene["probe"], "to_world": T().rotate([0, 1, 0], 180)},
+        "model": {"type": "obj", "filename": str(model), "face_normals": scene["face_normals"],
                   "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": 0.5}}}},
     })
     # In passes of 32 samples: one launch of all of them at once exhausts this machine's memory.
@@ -158,11 +183,18 @@ def main():
     parser.add_argument("--build", default="build", help="libibl's build folder (its python/ holds the module)")
     parser.add_argument("--out", default="/tmp/ibl-vs-mitsuba", help="where the images go")
     parser.add_argument("--spp", type=int, default=1024, help="the reference's samples a pixel")
+    parser.add_argument("--scene", choices=sorted(SCENES), default="court", help="what to render (default court)")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    model = out / "court.obj"
-    write_court(model)
+    scene = dict(SCENES[args.scene])
+    model = out / f"{args.scene}.obj"
+    if args.scene == "court":
+        write_court(model)
+    else:
+        scene["probe"] = str(out / "sky.exr")
+        subprocess.run(["/usr/bin/python3", "-c", WRITE_CLOISTER, str(model), scene["probe"]],
+                       env=libibl_environment(args.build), check=True)
 
     runs = [{"name": "defaults (256 median cut, 32 groups)", "method": "median-cut", "count": 0, "groups": 32, "shadowed": -1},
             {"name": "1024 median cut, 32 groups", "method": "median-cut", "count": 1024, "groups": 32, "shadowed": -1},
@@ -174,9 +206,10 @@ def main():
         run["out"] = str(out / f"libibl_{k}.exr")
     global_runs = [{"name": "defaults, indirect light baked", "method": "median-cut", "count": 0, "groups": 32,
                     "shadowed": -1, "indirect": True, "out": str(out / "libibl_indirect.exr")}]
-    timings = render_libibl(args.build, model, runs + global_runs)
-    direct = render_mitsuba(model, args.spp, out / "mitsuba.exr", {"type": "direct", "hide_emitters": True})
-    print(f"court, {WIDTH}x{HEIGHT}, {PROBE.split('/')[-1]}; reference: Mitsuba 3 direct lighting, {args.spp} spp\n")
+    timings = render_libibl(args.build, model, scene, runs + global_runs)
+    direct = render_mitsuba(model, scene, args.spp, out / "mitsuba.exr", {"type": "direct", "hide_emitters": True})
+    print(f"{args.scene}, {scene['width']}x{scene['height']}, {scene['probe'].split('/')[-1]}; "
+          f"reference: Mitsuba 3 direct lighting, {args.spp} spp\n")
     print(f"{'libibl, indirect light off':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'first s':>8s} {'next s':>8s}")
     for run in runs:
         test = read_exr(run["out"])
@@ -184,7 +217,7 @@ def main():
         print(f"{run['name']:56s} {rel_mse(test, direct):9.5f} {hdr_flip(test, direct):9.4f} "
               f"{t['first']:8.2f} {t['next']:8.2f}")
 
-    full = render_mitsuba(model, args.spp, out / "mitsuba_path.exr", {"type": "path", "max_depth": 16, "hide_emitters": True})
+    full = render_mitsuba(model, scene, args.spp, out / "mitsuba_path.exr", {"type": "path", "max_depth": 16, "hide_emitters": True})
     print(f"\nreference: Mitsuba 3 path tracing (global illumination, 16 bounces), {args.spp} spp\n")
     print(f"{'libibl defaults':56s} {'relMSE':>9s} {'HDR-FLIP':>9s} {'mean/ref':>9s} {'bake s':>8s}")
     luminance = lambda x: float(np.mean(x @ np.array([0.2126, 0.7152, 0.0722])))
