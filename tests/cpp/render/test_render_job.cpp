@@ -41,6 +41,9 @@ ibl::RenderJob small_demo_job() {
     job.lights.count = 16;
     job.render.shadowed_lights = 4;
     job.sky.width = 128;
+    // The bake, coarse: a twelfth of the default's rays (the sanitized build pays for every one).
+    job.indirect_light.spacing = 4.0;
+    job.indirect_light.rays = 16;
     return job;
 }
 
@@ -120,6 +123,7 @@ TEST(RenderJob, JobFileGivesTheSamePictureAsTheSameFieldsInCode) {
         "sky": {"width": 128},
         "camera": "courtyard",
         "tone": {"op": "reinhard", "auto_exposure": true},
+        "indirect": {"bake": true, "spacing": 4, "rays": 16},
         "image": "out.png"
     })");
     const ibl::RenderJob loaded = ibl::load_render_job(file);
