@@ -220,6 +220,15 @@ def test_bad_options_are_refused_by_name(options, message):
         ibl.bake_indirect_light(scene, rig, ibl.IndirectLightOptions(**options))
 
 
+def test_a_mesh_with_an_index_out_of_range_is_refused_by_name():
+    scene, rig = furnace_box()
+    mesh = scene.meshes[0]
+    mesh.indices = [[0, 1, 7], [0, 2, 3]]
+    scene.meshes[0] = mesh
+    with pytest.raises(ibl.Error, match="mesh 'floor': index 7 is out of range \\(4 vertices\\)"):
+        ibl.bake_indirect_light(scene, rig)
+
+
 def test_a_scene_of_glass_alone_is_refused():
     scene = ibl.Scene()
     scene.materials.append(lambertian(0.3, opacity=0.5))

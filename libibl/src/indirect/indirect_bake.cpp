@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -119,6 +120,19 @@ Scene bake_indirect_light(const Scene& scene, const LightRig& rig, const Indirec
         return mesh.material >= 0 && std::size_t(mesh.material) < scene.materials.size() &&
                scene.materials[std::size_t(mesh.material)].opacity >= 1.0f && !mesh.indices.empty();
     };
+
+    // The bake reads every mesh before the renderer would check it.
+    for (const Mesh& mesh : scene.meshes) {
+        if (!opaque(mesh)) continue;
+        const std::size_t n = mesh.positions.size();
+        const auto fail = [&](const std::string& what) { throw Error("indirect light: mesh '" + mesh.name + "': " + what); };
+        if (mesh.indices.size() % 3 != 0) fail(std::to_string(mesh.indices.size()) + " indices is not a whole number of triangles");
+        for (std::uint32_t i : mesh.indices)
+            if (i >= n) fail("index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+        for (const auto& [size, what] : {std::pair{mesh.normals.size(), "normals"}, std::pair{mesh.uvs.size(), "uvs"},
+                                         std::pair{mesh.tangents.size(), "tangents"}, std::pair{mesh.colors.size(), "colours"}})
+            if (size != 0 && size != n) fail(std::to_string(size) + " " + what + " for " + std::to_string(n) + " vertices");
+    }
 
     // The spacing, widened where refining to it would pass the triangle limit: longest-edge
     // bisection leaves about 2.5 triangles a spacing² of area (right triangles of legs ≥ s/√2).
