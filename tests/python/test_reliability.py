@@ -121,6 +121,7 @@ def test_integer_options_past_a_c_int_and_bad_command_lines_are_ibl_errors(run_c
     refused(run_cli("render", "--msaa", "99999999999999"), "render: argument --msaa")
     refused(run_cli("render", "--indirect-rays", "8", "--out", "x.png"), "render: argument --indirect-rays: must be 16 to 4096")
     refused(run_cli("render", "--indirect-spacing", "nan", "--out", "x.png"), "render: argument --indirect-spacing")
+    refused(run_cli("render", "--longitude", "200", "--out", "x.png"), "--longitude 200: must be -180 to 180 degrees")
     refused(run_cli("nosuch"), "argument COMMAND: invalid choice: 'nosuch'")
     refused(run_cli("resample", blender_probe("sunset"), "x.exr"), "resample: the following arguments are required")
 

@@ -35,7 +35,7 @@ def sky_options(args: argparse.Namespace) -> ibl.SkyOptions:
                         "years 1 to 9999") from None
     if not -90.0 <= args.latitude <= 90.0:
         raise ibl.Error(f"--latitude {args.latitude:g}: must be -90 to 90 degrees")
-    if not -180.0 <= args.longitude <= 360.0:
+    if not -180.0 <= args.longitude <= 180.0:
         raise ibl.Error(f"--longitude {args.longitude:g}: must be -180 to 180 degrees (east positive)")
     if not 1.7 <= args.turbidity <= 10.0:
         raise ibl.Error(f"--turbidity {args.turbidity:g}: the sky model holds for 2 (very clear) to 10 (hazy)")
