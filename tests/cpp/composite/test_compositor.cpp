@@ -242,6 +242,16 @@ private:
     void (*previous_handler_)(int) = SIG_DFL;
 };
 
+/// Where the camera ray through the centre of pixel (x, y) meets the horizontal plane at `height`.
+dvec3 plane_point(const ibl::CompositeJob& job, int x, int y, double height) {
+    const glm::dmat4 inverse =
+        glm::inverse(job.camera.projection_matrix(double(kWidth) / kHeight, 0.1, 100.0) * job.camera.view_matrix());
+    const double nx = 2.0 * (x + 0.5) / kWidth - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / kHeight;
+    const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1.0, 1.0), b = inverse * glm::dvec4(nx, ny, 1.0, 1.0);
+    const dvec3 from = dvec3(a) / a.w, to = dvec3(b) / b.w;
+    return from + (to - from) * ((from.y - height) / (from.y - to.y));
+}
+
 namespace shiny {
 
 constexpr double kQuadHeight = 0.01;  // The shiny quad lies 1 cm above the floor.
@@ -320,14 +330,7 @@ std::pair<int, int> brightest(const ibl::Image& image) {
 }
 
 /// Where the camera ray through the centre of pixel (x, y) meets the quad's plane.
-dvec3 quad_point(const ibl::CompositeJob& job, int x, int y) {
-    const glm::dmat4 inverse =
-        glm::inverse(job.camera.projection_matrix(double(kWidth) / kHeight, 0.1, 100.0) * job.camera.view_matrix());
-    const double nx = 2.0 * (x + 0.5) / kWidth - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / kHeight;
-    const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1.0, 1.0), b = inverse * glm::dvec4(nx, ny, 1.0, 1.0);
-    const dvec3 from = dvec3(a) / a.w, to = dvec3(b) / b.w;
-    return from + (to - from) * ((from.y - kQuadHeight) / (from.y - to.y));
-}
+dvec3 quad_point(const ibl::CompositeJob& job, int x, int y) { return plane_point(job, x, y, kQuadHeight); }
 
 /// Blinn-Phong radiance towards the camera at quad point p from the bulb (radiance 400 × 0.2),
 /// integrated over it on a fine grid: Σ k_s (s + 8) / (8π) (n·h)^s (n·l) L cos θ_bulb dA / r².
@@ -440,15 +443,6 @@ TEST(CompositorSpecular, ZeroSpecularAddsExactlyNothing) {
     EXPECT_GT(added, 0.0);
 }
 
-/// Where the camera ray through the centre of pixel (x, y) meets the horizontal plane at `height`.
-dvec3 plane_point(const ibl::CompositeJob& job, int x, int y, double height) {
-    const glm::dmat4 inverse =
-        glm::inverse(job.camera.projection_matrix(double(kWidth) / kHeight, 0.1, 100.0) * job.camera.view_matrix());
-    const double nx = 2.0 * (x + 0.5) / kWidth - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / kHeight;
-    const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1.0, 1.0), b = inverse * glm::dvec4(nx, ny, 1.0, 1.0);
-    const dvec3 from = dvec3(a) / a.w, to = dvec3(b) / b.w;
-    return from + (to - from) * ((from.y - height) / (from.y - to.y));
-}
 
 /// A horizontal square of the lamp (placed at x = -1.2): its mesh, and whether the ray through
 /// pixel (x, y)'s centre crosses it.
