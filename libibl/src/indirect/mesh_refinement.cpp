@@ -49,7 +49,7 @@ public:
         int best = 0;
         float length = -1.0f;
         for (int k = 0; k < 3; ++k) {
-            const float l = glm::distance(out_.positions[t[k]], out_.positions[t[(k + 1) % 3]]);
+            const float l = edge_length(t, k);
             if (l > length) length = l, best = k;
         }
         return best;
@@ -85,24 +85,21 @@ public:
                 next.push_back(t);
                 continue;
             }
-            // (a, b) the longest edge, c opposite: (a, m, c) and (m, b, c), each split again at
-            // its other old edge (c, a) or (b, c) when that is marked.
+            // (a, b) the longest edge, c opposite: the halves (m, c, a) and (m, b, c), each split
+            // again at its old edge, (c, a) or (b, c), when that is marked.
             const std::uint32_t a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
             const std::uint32_t m = midpoint(a, b);
-            if (marked.count(pair_key(position_id_[c], position_id_[a]))) {
-                const std::uint32_t q = midpoint(c, a);
-                next.push_back({m, c, q});
-                next.push_back({m, q, a});
-            } else {
-                next.push_back({a, m, c});
-            }
-            if (marked.count(pair_key(position_id_[b], position_id_[c]))) {
-                const std::uint32_t p = midpoint(b, c);
-                next.push_back({m, b, p});
-                next.push_back({m, p, c});
-            } else {
-                next.push_back({m, b, c});
-            }
+            const auto half = [&](std::uint32_t u, std::uint32_t v) {
+                if (!marked.count(pair_key(position_id_[u], position_id_[v]))) {
+                    next.push_back({m, u, v});
+                    return;
+                }
+                const std::uint32_t q = midpoint(u, v);
+                next.push_back({m, u, q});
+                next.push_back({m, q, v});
+            };
+            half(c, a);
+            half(b, c);
         }
         triangles_ = std::move(next);
         return true;
