@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "ibl/log.hpp"
+#include "scene/diffuse_albedo.hpp"
 #include "job_error.hpp"
 
 namespace ibl::detail {
@@ -20,23 +21,6 @@ namespace ibl::detail {
 using glm::dvec3;
 
 namespace {
-
-/// The material's diffuse colour texture, or null.
-const Texture* diffuse_texture(const Scene& model, const Material& material) {
-    const int t = material.diffuse_texture;
-    if (t < 0 || std::size_t(t) >= model.textures.size()) return nullptr;
-    const Texture& texture = model.textures[std::size_t(t)];
-    return texture.kind == TextureKind::Color && !texture.image.empty() ? &texture : nullptr;
-}
-
-dvec3 mean_rgb(const Image& image) {
-    dvec3 sum(0.0);
-    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
-        const float* p = image.data() + i * std::size_t(image.channels());
-        sum += image.channels() >= 3 ? dvec3(p[0], p[1], p[2]) : dvec3(p[0]);
-    }
-    return sum / double(std::max<std::size_t>(1, image.pixel_count()));
-}
 
 /// A mesh of a model as a radiosity surface, placed in the world. Albedo from the material's
 /// diffuse colour, kept below 1 so enclosures converge.
@@ -48,11 +32,9 @@ RadiositySurface placed_surface(const Scene& model, const Mesh& mesh, const glm:
     for (const auto& p : mesh.positions) s.positions.push_back(dvec3(to_world * glm::dvec4(glm::dvec3(p), 1.0)));
     s.indices = mesh.indices;
     dvec3 diffuse(0.5);
-    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) {
-        diffuse = dvec3(model.materials[mesh.material].diffuse);
-        // A textured surface reflects its texture's mean colour (times the colour) on the whole.
-        if (const Texture* texture = diffuse_texture(model, model.materials[mesh.material])) diffuse *= mean_rgb(texture->image);
-    }
+    // A textured surface reflects its texture's mean colour (times the colour) on the whole.
+    if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size())
+        diffuse = mean_diffuse(model, model.materials[mesh.material]);
     s.albedo = glm::clamp(diffuse, 0.0, 0.95);
     return s;
 }

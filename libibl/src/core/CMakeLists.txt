@@ -20,5 +20,6 @@ ibl_stage(core
     image_file_output.hpp
     json_field.hpp
     parallel_for.hpp
+    sampling.hpp
     temporary_file.hpp
   LINKS PkgConfig::OpenImageIO OpenSSL::Crypto Threads::Threads nlohmann_json::nlohmann_json)

@@ -13,11 +13,13 @@
 #include <glm/geometric.hpp>
 
 #include "core/parallel_for.hpp"
+#include "core/sampling.hpp"
 #include "ibl/color.hpp"
 #include "ibl/error.hpp"
 #include "ibl/log.hpp"
 #include "mesh_refinement.hpp"
 #include "radiosity/ray_caster.hpp"
+#include "scene/diffuse_albedo.hpp"
 
 namespace ibl {
 namespace {
@@ -39,42 +41,6 @@ struct GatherPoint {
     dvec3 albedo, emission;  // ρ and E1 (exitance, W/m²)
     double area = 0.0;       // a third of the adjacent triangles' area: the point's share of its surface
 };
-
-/// The material's diffuse reflectance without the vertex colour: its colour times its map's
-/// mean, each channel kept below 1 so that no closed room reflects forever.
-dvec3 material_albedo(const Scene& scene, const Material& m) {
-    dvec3 albedo(m.diffuse);
-    if (m.diffuse_texture >= 0 && std::size_t(m.diffuse_texture) < scene.textures.size()) {
-        const Image& image = scene.textures[std::size_t(m.diffuse_texture)].image;
-        dvec3 sum(0.0);
-        const int channels = image.channels();
-        for (std::size_t i = 0; i < image.pixel_count(); ++i) {
-            const float* p = image.data() + i * std::size_t(channels);
-            sum += channels >= 3 ? dvec3(p[0], p[1], p[2]) : dvec3(p[0]);
-        }
-        if (image.pixel_count() > 0) albedo *= sum / double(image.pixel_count());
-    }
-    return glm::clamp(albedo, dvec3(0.0), dvec3(0.98));
-}
-
-/// Radical inverse in base 2 (van der Corput): the second coordinate of the Hammersley set.
-double radical_inverse(std::uint32_t i) {
-    i = (i << 16u) | (i >> 16u);
-    i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-    i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-    i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-    i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-    return double(i) * 0x1p-32;
-}
-
-/// A well-mixed 64-bit hash (splitmix64's finaliser), for each point's own rotation of the set.
-std::uint64_t mix(std::uint64_t x) {
-    x ^= x >> 30;
-    x *= 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
 
 /// An orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis,
 /// Revisited", JCGT 6(1)).
@@ -188,7 +154,9 @@ Scene bake_indirect_light(const Scene& scene, const LightRig& rig, const Indirec
         first_point.push_back(std::uint32_t(points.size()));
         if (!opaque(mesh)) continue;
         const Material& m = scene.materials[std::size_t(mesh.material)];
-        const dvec3 albedo = material_albedo(scene, m);
+        // The material's diffuse colour times its map's mean, below 1 so that no closed room
+        // reflects forever; the vertex colour multiplies it below.
+        const dvec3 albedo = glm::clamp(detail::mean_diffuse(scene, m), dvec3(0.0), dvec3(0.98));
         const std::uint32_t base = std::uint32_t(points.size());
         for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
             GatherPoint p;
@@ -267,7 +235,7 @@ Scene bake_indirect_light(const Scene& scene, const LightRig& rig, const Indirec
                         double total = 0.0;
                         for (std::size_t i = 0; i < lights.size(); ++i) total += weights[i] = luminance(unshadowed(lights[i], o, p.normal, to));
                         if (total > 0.0) {
-                            const double offset = double(mix(std::uint64_t(k) * 2 + 1) >> 11) * 0x1p-53;
+                            const double offset = double(detail::splitmix64_mix(std::uint64_t(k) * 2 + 1) >> 11) * 0x1p-53;
                             double below = 0.0;
                             std::size_t i = 0;
                             for (std::size_t s = 0; s < shadow_rays; ++s) {
@@ -282,11 +250,11 @@ Scene bake_indirect_light(const Scene& scene, const LightRig& rig, const Indirec
                     // (Cranley-Patterson): those that leave bring the ambient's radiance, E = π/N Σ L.
                     dvec3 t, b;
                     basis(p.normal, t, b);
-                    const std::uint64_t h = mix(std::uint64_t(k));
+                    const std::uint64_t h = detail::splitmix64_mix(std::uint64_t(k));
                     const double ru = double(h >> 40) * 0x1p-24, rv = double((h >> 16) & 0xFFFFFF) * 0x1p-24;
                     std::vector<RayHit>& mine = hits[std::size_t(k)];
                     for (int r = 0; r < rays; ++r) {
-                        double u = (double(r) + 0.5) / double(rays) + ru, v = radical_inverse(std::uint32_t(r)) + rv;
+                        double u = (double(r) + 0.5) / double(rays) + ru, v = detail::radical_inverse_2(std::uint32_t(r)) + rv;
                         u -= std::floor(u);
                         v -= std::floor(v);
                         const double s = std::sqrt(u), phi = 2.0 * pi * v;

@@ -18,6 +18,7 @@
 #include "light_methods.hpp"
 #include "nearest_site.hpp"
 #include "core/parallel_for.hpp"
+#include "core/sampling.hpp"
 
 namespace ibl::detail {
 
@@ -127,16 +128,6 @@ EnergyBins bin_any_layout(const Probe& probe, int w, int h) {
         },
         1);
     return bins;
-}
-
-/// Radical inverse in base 2 (van der Corput): the second coordinate of a Hammersley set.
-double radical_inverse_2(std::uint32_t k) noexcept {
-    k = (k << 16) | (k >> 16);
-    k = ((k & 0x00ff00ffu) << 8) | ((k & 0xff00ff00u) >> 8);
-    k = ((k & 0x0f0f0f0fu) << 4) | ((k & 0xf0f0f0f0u) >> 4);
-    k = ((k & 0x33333333u) << 2) | ((k & 0xccccccccu) >> 2);
-    k = ((k & 0x55555555u) << 1) | ((k & 0xaaaaaaaau) >> 1);
-    return double(k) * 0x1p-32;
 }
 
 /// Sites by stratified importance sampling of the bins' energy: a Hammersley set ((k + ½)/N,

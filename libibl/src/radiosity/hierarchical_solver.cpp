@@ -54,6 +54,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/parallel_for.hpp"
+#include "core/sampling.hpp"
 #include "form_factors.hpp"
 #include "ibl/color.hpp"
 #include "radiosity_solve.hpp"
@@ -143,12 +144,7 @@ constexpr double dim_share = 0.1;
 class Random {
 public:
     explicit Random(std::uint64_t seed) : state_(seed) {}
-    double uniform() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    }
+    double uniform() { return double(splitmix64_mix(state_ += 0x9e3779b97f4a7c15ull) >> 11) * 0x1.0p-53; }
 
 private:
     std::uint64_t state_;

@@ -4,6 +4,7 @@ ibl_stage(scene
   PUBLIC_HEADERS camera.hpp scene.hpp
   SOURCES
     camera.cpp
+    diffuse_albedo.cpp
     mesh_tangents.cpp
     ply_header.cpp
     scene.cpp
@@ -11,6 +12,7 @@ ibl_stage(scene
     scene_import.cpp
     texture_loading.cpp
     three_ds_cameras.cpp
+    diffuse_albedo.hpp
     mesh_tangents.hpp
     ply_header.hpp
     texture_loading.hpp
