@@ -1,6 +1,6 @@
 """libibl's renderer against Mitsuba 3's path tracer on a scene of our own, grey Lambertian: a small
 court (a ground, two walls meeting at a corner, a box and a sphere, under a real probe) or, with
---scene cloister, the demo cloister seen from under its south arcade (an enclosed space lit
+--scene cloister, the demo cloister seen from under its west arcade (an enclosed space lit
 through arches, under the built-in sky; materials made grey, textures dropped). Prints relMSE
 and HDR-FLIP of libibl's lights (defaults and other light counts and groups, the baked indirect
 light off) against Mitsuba's direct lighting, and of libibl's defaults with and without the baked

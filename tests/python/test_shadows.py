@@ -1,7 +1,8 @@
 """Shadows of the renderer's default configuration against closed forms: a sphere resting on a
 plane under a uniform probe darkens the ground by the sphere's view factor, a sun adds a shadow
 whose darkness is the sky's share, and a thousand lights cost no more shadow maps than the
-default; a first frame's coarse shadows match every pixel's own. Images are written under
+default; a first frame's coarse shadows match every pixel's own; the demo's arcades are as dark
+as a path tracer's direct lighting makes them. Images are written under
 pytest's tmp_path; a person can look at them there."""
 
 import math
@@ -218,8 +219,10 @@ def test_a_first_frames_coarse_shadows_are_every_pixels_own(gl, blender_probe):
     # The demo cloister under a low sun and its sky (arcades, piers and a well: soft shadows at
     # every scale), the same view at half and at full size, compared in blocks of 8x8 full-size
     # pixels: the soft shadows' grain differs, their light must not. (Measured on llvmpipe: mean
-    # 0.74 %, 90th percentile 1.8 %; coarse points taken half a pixel off give 0.84 % and 2.3 %,
-    # four soft groups left out of the coarse pass 13 % and 23 %.)
+    # 0.81 %, 90th percentile 2.2 %, since the filter leaves out taps below the receiver's
+    # horizon: its shadows change faster at contacts; before, 0.74 % and 1.8 %, when coarse
+    # points taken half a pixel off gave 0.84 % and 2.3 % and four soft groups left out of the
+    # coarse pass 13 % and 23 %.)
     probe = ibl.Probe.load(blender_probe("sunrise"))
     scene = ibl.make_demo_scene()
     rig = ibl.place_lights(ibl.extract_lights(probe), scene.bounds())
@@ -245,4 +248,31 @@ def test_a_first_frames_coarse_shadows_are_every_pixels_own(gl, blender_probe):
     print(f"{blocks * blocks} blocks: mean difference {difference.mean():.2%}, 90th percentile "
           f"{np.percentile(difference, 90):.2%}")
     assert difference.mean() < 0.01
-    assert np.percentile(difference, 90) < 0.02
+    assert np.percentile(difference, 90) < 0.024
+
+
+def test_the_arcades_are_as_dark_as_a_path_tracer_finds_them(gl, tmp_path):
+    # The demo cloister, grey and untextured, under its built-in sky (sun in the west, 37° up),
+    # seen from under the west arcade: the outer wall lit only through the arches and the ceiling
+    # above it lit by nothing. Mitsuba 3's direct lighting of the same scene and view (256 spp,
+    # bench/compare_with_mitsuba.py --scene cloister): wall 0.092, ceiling 0.000. The groups'
+    # soft shadows once let light through the roof and the wall it meets: wall 0.177, ceiling 0.079.
+    scene = ibl.make_demo_scene()
+    for m in scene.materials:
+        m.diffuse, m.specular = (0.5, 0.5, 0.5), (0.0, 0.0, 0.0)
+        m.diffuse_texture = m.bump_texture = m.normal_texture = m.specular_texture = -1
+    scene.textures = []
+    rig = ibl.place_lights(ibl.extract_lights(ibl.make_sky_probe(ibl.SkyOptions())), scene.bounds())
+    camera = ibl.Camera(position=(-12.0, 1.6, 12.0), target=(-17.0, 2.5, -6.0))
+    camera.vertical_fov_degrees = 60.0
+    gl.make_current()
+    renderer = ibl.Renderer(ibl.RenderOptions(width=320, height=180))
+    renderer.set_scene(scene)
+    renderer.set_lights(rig)
+    image = renderer.render(camera)
+    ibl.write_image(ibl.tonemap(image, "reinhard"), tmp_path / "arcade.png")
+    luminance = np.asarray(image)[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+    wall, ceiling = luminance[40:100, 10:80].mean(), luminance[0:30, 180:240].mean()
+    print(f"wall {wall:.3f} (path traced 0.092), ceiling {ceiling:.3f} (0.000)")
+    assert abs(wall / 0.092 - 1) < 0.25
+    assert ceiling < 0.04

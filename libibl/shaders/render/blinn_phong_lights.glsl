@@ -71,6 +71,15 @@ float distance_from_light(ShadowView view, float depth) {
 // turned per pixel and group by interleaved gradient noise (Jimenez, "Next Generation Post
 // Processing in Call of Duty: Advanced Warfare", SIGGRAPH 2014), so soft shadows are grain, not
 // bands.
+//
+// A cluster's tap at offset o stands for the ray from p that passes o at the blockers' depth.
+// Where the receiver's plane at o is nearer the light than the occluders found in front of p,
+// that ray runs below p's own horizon: the surface itself hides that part of the cone, which the
+// diffuse term's smooth cut-off has already taken away, and the plane there is extrapolated past
+// where the surface really ends (a ceiling into the wall it meets, a wall into the floor). Such
+// taps are left out rather than read as lit; counted, they leaked a grazing cluster's light into
+// enclosed spaces (the demo's arcades: their walls 1.9 times and ceilings many times a path
+// tracer's direct light, bench/compare_with_mitsuba.py --scene cloister).
 float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     int layer = light.shadow.x;
     if (light.shadow.y == 6) {
@@ -115,7 +124,7 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     mat2 rotation = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
     float receiver = distance_from_light(view, q.z);
     float reach = clamp(tan_alpha * (receiver - view.depth.x) / texel, 1.0, 32.0);
-    float blocker_depths = 0.0, found = 0.0;
+    float blocker_depths = 0.0, found = 0.0, front_depths = 0.0, front_found = 0.0;
     int gathers = light.shadow.w;
     for (int k = 0; k < gathers; ++k) {
         vec2 o = k == 4 ? vec2(0.0) : rotation * (vec2(k & 1, k >> 1) - 0.5) * reach * step;
@@ -123,21 +132,29 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
         vec4 blocked = vec4(lessThan(d, vec4(q.z + dot(gradient, o))));
         found += dot(blocked, vec4(1.0));
         blocker_depths += dot(blocked, d);
+        vec4 front = blocked * vec4(lessThan(d, vec4(q.z)));
+        front_found += dot(front, vec4(1.0));
+        front_depths += dot(front, d);
     }
     if (!single && found == 0.0) return 1.0;
     if (!single && found == float(4 * gathers)) return 0.0;
 
-    // The filter: a single light's 3x3 grid, a cluster's penumbra on the turned Vogel spiral.
+    // The filter: a single light's 3x3 grid, a cluster's penumbra on the turned Vogel spiral;
+    // `horizon`, the mean depth of the blockers in front of p (none: -1, every tap counts).
     float penumbra = single ? 1.0 : clamp(tan_alpha * (receiver - distance_from_light(view, blocker_depths / found)) / texel, 1.0, 32.0);
+    float horizon = front_found > 0.0 ? front_depths / front_found : -1.0;
     int taps = light.shadow.z;
-    float lit = 0.0;
+    float lit = 0.0, counted = 0.0;
     for (int k = 0; k < taps; ++k) {
         float angle = float(k) * golden_angle + turn;
         vec2 o = single ? vec2(k % 3 - 1, k / 3 - 1) * step
                         : sqrt((float(k) + 0.5) / float(taps)) * penumbra * vec2(cos(angle), sin(angle)) * step;
-        lit += texture(shadow_maps, vec4(q.xy + o, float(layer), q.z + dot(gradient, o)));
+        float plane = q.z + dot(gradient, o);
+        if (plane < horizon) continue;
+        lit += texture(shadow_maps, vec4(q.xy + o, float(layer), plane));
+        counted += 1.0;
     }
-    return lit / float(max(taps, 1));
+    return counted > 0.0 ? lit / counted : 0.0;
 }
 
 // The visibility of every shadowed group at the pixel, 8 bits a group, for at most 32 groups: words[0]
