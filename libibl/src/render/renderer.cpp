@@ -373,9 +373,14 @@ void Renderer::Impl::update_lights() {
     glDepthMask(GL_TRUE);
     // Slope-scaled depth bias (the factor) plus a few units of depth resolution, so surfaces
     // facing the light at a slant do not shadow themselves (acne). The normal offset in
-    // blinn_phong_lights.glsl covers the PCF kernel's reach.
+    // blinn_phong_lights.glsl covers the PCF kernel's reach. Half a slope, not more: the bias
+    // grows as the cotangent of the angle a surface is seen at, and a factor of 2 pushed a
+    // floor seen from 15° below its plane 7.5 texels of depth back, so that a light from below
+    // the horizon passed under it onto the columns' feet (the demo's west arcade against Mitsuba
+    // 3's direct lighting: relMSE 0.69 -> 0.57; the sphere on a plane leaked 6.4% -> 5.6% of the
+    // light it should take from the ground, bench_sphere_occlusion).
     glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(2.0f, 4.0f);
+    glPolygonOffset(0.5f, 4.0f);
     glUseProgram(depth.id());
     const GLint world_to_clip = depth.uniform("world_to_clip");
     for (std::size_t layer = 0; layer < plan.views.size(); ++layer) {
