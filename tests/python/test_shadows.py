@@ -255,8 +255,10 @@ def test_the_arcades_are_as_dark_as_a_path_tracer_finds_them(gl, tmp_path):
     # The demo cloister, grey and untextured, under its built-in sky (sun in the west, 37° up),
     # seen from under the west arcade: the outer wall lit only through the arches and the ceiling
     # above it lit by nothing. Mitsuba 3's direct lighting of the same scene and view (256 spp,
-    # bench/compare_with_mitsuba.py --scene cloister): wall 0.092, ceiling 0.000. The groups'
-    # soft shadows once let light through the roof and the wall it meets: wall 0.177, ceiling 0.079.
+    # bench/compare_with_mitsuba.py --scene cloister): wall 0.092, ceiling 0.000, the feet of the
+    # nearest column 0.007. The groups' soft shadows once let light through the roof and the wall
+    # it meets, and under the floor onto the columns' feet: wall 0.177, ceiling 0.079, feet 0.30
+    # (0.17 now: not all of that leak is mended).
     scene = ibl.make_demo_scene()
     for m in scene.materials:
         m.diffuse, m.specular = (0.5, 0.5, 0.5), (0.0, 0.0, 0.0)
@@ -273,6 +275,8 @@ def test_the_arcades_are_as_dark_as_a_path_tracer_finds_them(gl, tmp_path):
     ibl.write_image(ibl.tonemap(image, "reinhard"), tmp_path / "arcade.png")
     luminance = np.asarray(image)[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
     wall, ceiling = luminance[40:100, 10:80].mean(), luminance[0:30, 180:240].mean()
-    print(f"wall {wall:.3f} (path traced 0.092), ceiling {ceiling:.3f} (0.000)")
+    feet = luminance[120:140, 282:294].mean()
+    print(f"wall {wall:.3f} (path traced 0.092), ceiling {ceiling:.3f} (0.000), feet {feet:.3f} (0.007)")
     assert abs(wall / 0.092 - 1) < 0.25
     assert ceiling < 0.04
+    assert feet < 0.22

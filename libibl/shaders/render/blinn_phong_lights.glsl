@@ -66,7 +66,8 @@ float distance_from_light(ShadowView view, float depth) {
 // A single light gets 3x3 bilinear percentage-closer taps (Reeves, Salesin & Cook, "Rendering
 // Antialiased Shadows with Depth Maps", SIGGRAPH 1987), a tent about four texels wide. A cluster
 // of angular radius α casts a penumbra (Fernando, "Percentage-Closer Soft Shadows", SIGGRAPH 2005
-// sketch): the mean depth of the occluders found within the cone towards the group gives the
+// sketch): the depth of the occluders on p's own ray towards the group (the search's central
+// gather), or where that ray is free the mean depth of those found within the cone, gives the
 // penumbra's radius tan α (d_receiver - d_blocker), filtered with 16 taps on a Vogel spiral
 // turned per pixel and group by interleaved gradient noise (Jimenez, "Next Generation Post
 // Processing in Call of Duty: Advanced Warfare", SIGGRAPH 2014), so soft shadows are grain, not
@@ -115,7 +116,11 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     // between them is found by the neighbours. Where none of the depths found is a blocker the
     // point is lit, where all are it is in the umbra, and the filter is skipped (Fernando's own
     // shortcut). The blockers' distance is that of their mean depth: exact for the orthographic
-    // maps of directional groups, close enough for a penumbra's width in perspective ones.
+    // maps of directional groups, close enough for a penumbra's width in perspective ones. The
+    // central gather's own blockers come first: the whole search's mean mixes in blockers of
+    // other rays, and a receiver standing on a floor seen at a grazing angle (a column's foot)
+    // took the far parts of the floor's depth and a penumbra of 32 texels, and was lit (0.28
+    // of radiance where a path tracer finds 0.007: bench/compare_with_mitsuba.py --scene cloister).
     float tan_alpha = light.shape.y;
     bool single = tan_alpha <= 0.0;
     const float golden_angle = 2.39996323;
@@ -124,7 +129,7 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
     mat2 rotation = mat2(cos(turn), sin(turn), -sin(turn), cos(turn));
     float receiver = distance_from_light(view, q.z);
     float reach = clamp(tan_alpha * (receiver - view.depth.x) / texel, 1.0, 32.0);
-    float blocker_depths = 0.0, found = 0.0, front_depths = 0.0, front_found = 0.0;
+    float blocker_depths = 0.0, found = 0.0, front_depths = 0.0, front_found = 0.0, centre_depth = -1.0;
     int gathers = light.shadow.w;
     for (int k = 0; k < gathers; ++k) {
         vec2 o = k == 4 ? vec2(0.0) : rotation * (vec2(k & 1, k >> 1) - 0.5) * reach * step;
@@ -135,13 +140,15 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
         vec4 front = blocked * vec4(lessThan(d, vec4(q.z)));
         front_found += dot(front, vec4(1.0));
         front_depths += dot(front, d);
+        if (k == 4 && dot(blocked, vec4(1.0)) > 0.0) centre_depth = dot(blocked, d) / dot(blocked, vec4(1.0));
     }
     if (!single && found == 0.0) return 1.0;
     if (!single && found == float(4 * gathers)) return 0.0;
 
     // The filter: a single light's 3x3 grid, a cluster's penumbra on the turned Vogel spiral;
     // `horizon`, the mean depth of the blockers in front of p (none: -1, every tap counts).
-    float penumbra = single ? 1.0 : clamp(tan_alpha * (receiver - distance_from_light(view, blocker_depths / found)) / texel, 1.0, 32.0);
+    float blocker = centre_depth >= 0.0 ? centre_depth : blocker_depths / found;
+    float penumbra = single ? 1.0 : clamp(tan_alpha * (receiver - distance_from_light(view, blocker)) / texel, 1.0, 32.0);
     float horizon = front_found > 0.0 ? front_depths / front_found : -1.0;
     int taps = light.shadow.z;
     float lit = 0.0, counted = 0.0;
