@@ -58,8 +58,8 @@ float distance_from_light(ShadowView view, float depth) {
 // Fraction of a light group's light that reaches p (1: lit), from its shadow map.
 //
 // The receiver moves along its geometric normal by a texel-sized step (Holbert, "Normal Offset
-// Shadows", GDC 2011), more the more it slants away from the light; the slope-scaled depth bias
-// is applied when the map is drawn. Taps away from the lookup compare against the receiver's
+// Shadows", GDC 2011), more the more it slants away from the light; the maps are drawn with a
+// constant depth bias only (src/render/renderer.cpp says why). Taps away from the lookup compare against the receiver's
 // plane rather than its one depth (receiver plane depth bias: Isidoro, "Shadow Mapping: GPU-based
 // Tips and Techniques", GDC 2006), so a wide kernel does not shadow the surface with itself.
 //

@@ -371,16 +371,17 @@ void Renderer::Impl::update_lights() {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
-    // Slope-scaled depth bias (the factor) plus a few units of depth resolution, so surfaces
-    // facing the light at a slant do not shadow themselves (acne). The normal offset in
-    // blinn_phong_lights.glsl covers the PCF kernel's reach. Half a slope, not more: the bias
-    // grows as the cotangent of the angle a surface is seen at, and a factor of 2 pushed a
-    // floor seen from 15° below its plane 7.5 texels of depth back, so that a light from below
-    // the horizon passed under it onto the columns' feet (the demo's west arcade against Mitsuba
-    // 3's direct lighting: relMSE 0.69 -> 0.57; the sphere on a plane leaked 6.4% -> 5.6% of the
-    // light it should take from the ground, bench_sphere_occlusion).
+    // A few units of depth resolution of bias, and no slope-scaled bias: that grows as the
+    // cotangent of the angle a surface is seen at, and pushed a floor seen at a grazing angle
+    // back under the walls and columns standing on it, so light from below the horizon passed
+    // under it onto their feet (the demo's west arcade against Mitsuba 3's direct lighting:
+    // relMSE 0.69 with a factor of 2, 0.32 with 0.5, 0.27 with none; the bright line at its outer
+    // wall's foot 0.075 -> 0.032 for the cluster that makes it). A lit surface does
+    // not shadow itself without it: blinn_phong_lights.glsl moves the receiver along its normal
+    // by (0.5 + 2 sin θ) texels, δ / cos θ of depth from its own surface, more than the surface's
+    // depth changes across the texel it is read from, and filters against its plane.
     glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(0.5f, 4.0f);
+    glPolygonOffset(0.0f, 4.0f);
     glUseProgram(depth.id());
     const GLint world_to_clip = depth.uniform("world_to_clip");
     for (std::size_t layer = 0; layer < plan.views.size(); ++layer) {
