@@ -59,9 +59,10 @@ float distance_from_light(ShadowView view, float depth) {
 //
 // The receiver moves along its geometric normal by a texel-sized step (Holbert, "Normal Offset
 // Shadows", GDC 2011), more the more it slants away from the light; the maps are drawn with a
-// constant depth bias only (src/render/renderer.cpp says why). Taps away from the lookup compare against the receiver's
-// plane rather than its one depth (receiver plane depth bias: Isidoro, "Shadow Mapping: GPU-based
-// Tips and Techniques", GDC 2006), so a wide kernel does not shadow the surface with itself.
+// constant depth bias only (src/render/renderer.cpp says why). Taps away from the lookup compare
+// against the receiver's plane rather than its one depth (receiver plane depth bias: Isidoro,
+// "Shadow Mapping: GPU-based Tips and Techniques", GDC 2006), so a wide kernel does not shadow
+// the surface with itself.
 //
 // A single light gets 3x3 bilinear percentage-closer taps (Reeves, Salesin & Cook, "Rendering
 // Antialiased Shadows with Depth Maps", SIGGRAPH 1987), a tent about four texels wide. A cluster
@@ -135,12 +136,13 @@ float visibility(Light light, int index, vec3 p, vec3 ng, vec3 l) {
         vec2 o = k == 4 ? vec2(0.0) : rotation * (vec2(k & 1, k >> 1) - 0.5) * reach * step;
         vec4 d = textureGather(shadow_depths, vec3(q.xy + o, float(layer)));
         vec4 blocked = vec4(lessThan(d, vec4(q.z + dot(gradient, o))));
-        found += dot(blocked, vec4(1.0));
+        float here = dot(blocked, vec4(1.0));
+        found += here;
         blocker_depths += dot(blocked, d);
+        if (k == 4 && here > 0.0) centre_depth = dot(blocked, d) / here;
         vec4 front = blocked * vec4(lessThan(d, vec4(q.z)));
         front_found += dot(front, vec4(1.0));
         front_depths += dot(front, d);
-        if (k == 4 && dot(blocked, vec4(1.0)) > 0.0) centre_depth = dot(blocked, d) / dot(blocked, vec4(1.0));
     }
     if (!single && found == 0.0) return 1.0;
     if (!single && found == float(4 * gathers)) return 0.0;
