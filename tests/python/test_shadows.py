@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import ibl
+from test_render import luminance
 
 ALBEDO = 0.5
 SIZE = 160
@@ -273,9 +274,8 @@ def test_the_arcades_are_as_dark_as_a_path_tracer_finds_them(gl, tmp_path):
     renderer.set_lights(rig)
     image = renderer.render(camera)
     ibl.write_image(ibl.tonemap(image, "reinhard"), tmp_path / "arcade.png")
-    luminance = np.asarray(image)[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
-    wall, ceiling = luminance[40:100, 10:80].mean(), luminance[0:30, 180:240].mean()
-    feet = luminance[120:140, 282:294].mean()
+    y = luminance(np.asarray(image)[..., :3])
+    wall, ceiling, feet = y[40:100, 10:80].mean(), y[0:30, 180:240].mean(), y[120:140, 282:294].mean()
     print(f"wall {wall:.3f} (path traced 0.092), ceiling {ceiling:.3f} (0.000), feet {feet:.3f} (0.007)")
     assert abs(wall / 0.092 - 1) < 0.25
     assert ceiling < 0.04
