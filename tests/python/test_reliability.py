@@ -65,11 +65,33 @@ def test_vrml_that_is_not_vrml_or_is_cut_short_says_so(tmp_path):
 REGRESSIONS = pathlib.Path(__file__).resolve().parents[2] / "fuzz" / "regressions"
 
 
-@pytest.mark.parametrize("model", sorted(REGRESSIONS.iterdir()), ids=lambda p: p.name)
+MODEL_FORMATS = {".obj", ".3ds", ".gltf", ".glb", ".ply", ".stl", ".wrl"}
+
+
+@pytest.mark.parametrize("model", sorted(p for p in REGRESSIONS.iterdir() if p.suffix in MODEL_FORMATS),
+                         ids=lambda p: p.name)
 def test_what_fuzzing_found_in_the_importers_is_an_error(tmp_path, run_cli, model):
     # fuzz_scene's finds (their names say what they did): Assimp and VTK's VRML parser crashed on
     # these, or read them for minutes.
     refused(run_cli("render", model, "--out", tmp_path / "a.png", "--size", "16x16"), model.name)
+
+
+@pytest.mark.parametrize("image", sorted(p for p in REGRESSIONS.iterdir() if p.suffix not in MODEL_FORMATS),
+                         ids=lambda p: p.name)
+def test_what_fuzzing_found_in_the_image_readers_is_an_error_without_gigabytes(run_cli, image):
+    # fuzz_probe's find: 2 kB named .jpg with an Apple QuickTake signature, which OpenImageIO's
+    # ImageInput::open handed on to LibRaw when the JPEG decoder refused it; LibRaw filled 5 GB
+    # and took 7 s before it failed. The fresh interpreter's own peak memory says what reading it cost.
+    measured = subprocess.run(
+        [sys.executable, "-c", "import resource, sys, ibl\n"
+         "try:\n    ibl.Probe.load(sys.argv[1])\nexcept ibl.Error as e:\n    print(e)\n"
+         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)", image],
+        capture_output=True, text=True, timeout=120)
+    assert measured.returncode == 0, measured.stderr
+    message, peak_kib = measured.stdout.strip().splitlines()
+    assert message.startswith(f"{image}: cannot read image: "), message
+    assert int(peak_kib) < 512 * 1024, f"reading {image.name} peaked at {int(peak_kib) // 1024} MiB"
+    refused(run_cli("info", image), image.name, "cannot read image")
 
 
 def test_a_ply_header_without_its_end_or_with_absurd_counts_is_refused_at_once(tmp_path):

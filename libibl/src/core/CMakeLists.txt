@@ -7,6 +7,7 @@ ibl_stage(core
     error.cpp
     file_hash.cpp
     image.cpp
+    image_input.cpp
     image_io.cpp
     json_field.cpp
     log.cpp
@@ -18,6 +19,7 @@ ibl_stage(core
     child_trial.hpp
     file_extension.hpp
     image_file_output.hpp
+    image_input.hpp
     json_field.hpp
     parallel_for.hpp
     sampling.hpp

@@ -11,6 +11,7 @@
 #include "ibl/log.hpp"
 #include "file_extension.hpp"
 #include "image_file_output.hpp"
+#include "image_input.hpp"
 #include "temporary_file.hpp"
 
 namespace ibl {
@@ -18,12 +19,6 @@ namespace ibl {
 namespace {
 
 std::string quoted(const std::filesystem::path& path) { return path.string(); }
-
-std::string oiio_message(const std::string& message) {
-    std::string m = message.empty() ? std::string("unknown OpenImageIO error") : message;
-    while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
-    return m;
-}
 
 bool is_integer_format(OIIO::TypeDesc type) {
     return type.basetype != OIIO::TypeDesc::FLOAT && type.basetype != OIIO::TypeDesc::HALF &&
@@ -44,28 +39,20 @@ ImageFile read_image(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path, ec)) throw Error(quoted(path) + ": no such file");
     if (std::filesystem::is_directory(path, ec)) throw Error(quoted(path) + ": is a directory, not an image");
 
-    auto input = OIIO::ImageInput::open(path.string());
-    if (!input) throw Error(quoted(path) + ": cannot read image: " + oiio_message(OIIO::geterror()));
+    const auto input = detail::open_image_input(path.string(), quoted(path), "image", 3);
     const OIIO::ImageSpec spec = input->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw Error(quoted(path) + ": image has no pixels (" + std::to_string(spec.width) + "x" +
-                    std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) + " channels)");
     if (spec.depth > 1) throw Error(quoted(path) + ": volume images are not supported");
 
     // Colour is RGB; grey stays one channel; alpha is dropped (a probe's alpha carries no light).
     const int channels = spec.nchannels >= 3 ? 3 : 1;
     ImageFile file;
-    try {
-        file.image = Image(spec.width, spec.height, channels);  // refuses an absurd header's size
-    } catch (const Error& e) {
-        throw Error(quoted(path) + ": " + e.what());
-    }
+    file.image = Image(spec.width, spec.height, channels);
     if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()))
         throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
-                    oiio_message(input->geterror()));
+                    detail::oiio_message(input->geterror()));
     if (input->has_error())
         throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
-                    oiio_message(input->geterror()));
+                    detail::oiio_message(input->geterror()));
     file.texture_format = spec.get_string_attribute("textureformat");
 
     const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
@@ -84,14 +71,14 @@ void detail::write_image_file(const std::filesystem::path& path, const OIIO::Ima
                               const std::string& what) {
     auto output = OIIO::ImageOutput::create(path.string());
     if (!output)
-        throw Error(quoted(path) + ": no image writer for this file type: " + oiio_message(OIIO::geterror()));
+        throw Error(quoted(path) + ": no image writer for this file type: " + detail::oiio_message(OIIO::geterror()));
     // Write beside the target and rename over it: readers never see a partial file. The writer was
     // chosen by the target's extension, so the temporary's name does not matter to it.
     const std::filesystem::path temp = temporary_beside(path);
     const bool ok = output->open(temp.string(), spec) && output->write_image(OIIO::TypeDesc::FLOAT, pixels) &&
                     output->close();
     if (!ok) {
-        const std::string why = oiio_message(output->geterror());
+        const std::string why = detail::oiio_message(output->geterror());
         output.reset();  // Closes the file before it is removed.
         std::error_code ec;
         std::filesystem::remove(temp, ec);

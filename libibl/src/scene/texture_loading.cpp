@@ -10,6 +10,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "ibl/color.hpp"
+#include "core/image_input.hpp"
 #include "ibl/error.hpp"
 
 namespace ibl::detail {
@@ -54,11 +55,6 @@ std::optional<fs::path> path_ignoring_case(const fs::path& folder, const fs::pat
     return is_file(current) ? std::optional<fs::path>(current) : std::nullopt;
 }
 
-std::string oiio_message(std::string message) {
-    while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
-    return message.empty() ? std::string("unknown OpenImageIO error") : message;
-}
-
 bool is_integer(OIIO::TypeDesc type) {
     return type.basetype != OIIO::TypeDesc::FLOAT && type.basetype != OIIO::TypeDesc::HALF &&
            type.basetype != OIIO::TypeDesc::DOUBLE;
@@ -101,10 +97,7 @@ Image texture_from_pixels(const std::vector<float>& raw, int width, int height, 
 namespace {
 
 Image decode(std::unique_ptr<OIIO::ImageInput> input, const std::string& label, TextureKind kind) {
-    if (!input) throw Error(label + ": cannot read texture: " + oiio_message(OIIO::geterror()));
     const OIIO::ImageSpec spec = input->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw Error(label + ": texture has no pixels");
     const int channels = std::min(spec.nchannels, 4);
     std::vector<float> raw(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
     if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, raw.data()) || input->has_error())
@@ -135,14 +128,14 @@ std::optional<fs::path> find_texture_file(const fs::path& model_folder, const st
 }
 
 Image decode_texture_file(const fs::path& path, TextureKind kind) {
-    return decode(OIIO::ImageInput::open(path.string()), path.string(), kind);
+    return decode(open_image_input(path.string(), path.string(), "texture", 4), path.string(), kind);
 }
 
 Image decode_texture_memory(const void* data, std::size_t size, const std::string& format_hint,
                             TextureKind kind, const std::string& label) {
     // OpenImageIO picks the decoder by the name's extension; the bytes come from the proxy.
     OIIO::Filesystem::IOMemReader reader(data, size);
-    return decode(OIIO::ImageInput::open("embedded." + format_hint, nullptr, &reader), label, kind);
+    return decode(open_image_input("embedded." + format_hint, label, "texture", 4, &reader), label, kind);
 }
 
 }  // namespace ibl::detail
