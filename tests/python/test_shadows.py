@@ -214,6 +214,28 @@ def test_a_moved_camera_takes_the_last_frames_shadows(gl, tmp_path):
     assert 0.24 * covered < orbiting.report.shadow_lookup_pixels < 0.4 * covered
 
 
+def test_a_frame_without_shadowed_groups_keeps_no_shadows(gl):
+    # Nothing to keep or reproject when no group has a shadow map: every frame is lit directly,
+    # the orbit's as a fresh renderer's.
+    scene = sphere_on_ground()
+    rig = ibl.place_lights(ibl.extract_lights(uniform_probe(1.0)), scene.bounds())
+    gl.make_current()
+    options = ibl.RenderOptions(width=SIZE, height=SIZE, shadowed_lights=0)
+    orbiting = ibl.Renderer(options)
+    orbiting.set_scene(scene)
+    orbiting.set_lights(rig)
+    orbiting.render(ibl.Camera(position=(9, 5, 0), target=(0, 0.5, 0)))
+    assert orbiting.report.shadowed_lights == 0 and orbiting.report.shadow_lookup_pixels == 0
+    moved = np.asarray(orbiting.render(ibl.Camera(position=(8.9, 5, 1.2), target=(0, 0.5, 0))))
+    assert orbiting.report.shadow_lookup_pixels == 0
+    fresh_renderer = ibl.Renderer(options)
+    fresh_renderer.set_scene(scene)
+    fresh_renderer.set_lights(rig)
+    fresh = np.asarray(fresh_renderer.render(ibl.Camera(position=(8.9, 5, 1.2), target=(0, 0.5, 0))))
+    assert fresh.mean() > 0.1
+    np.testing.assert_allclose(moved, fresh, rtol=0, atol=1e-6)
+
+
 def test_a_first_frames_coarse_shadows_are_every_pixels_own(gl, blender_probe):
     # A first frame looks the soft groups' shadows up at one pixel in four and hands them on; a
     # frame too large for the shadow cache (more than 1920x1080 pixels) looks every pixel's up.

@@ -52,7 +52,7 @@ struct RenderReport {
     /// the newly seen ones and those the old frame saw too far off look them up. In a first
     /// frame: a quarter of the pixels the scene covers (one in four, the others take theirs; a
     /// sun's sharp shadow is looked up at every pixel besides) and the pixels near none of them;
-    /// without the cache (more groups, a larger frame): every pixel.
+    /// without the cache (more groups, a larger frame): every pixel; with no shadowed group: 0.
     int shadow_lookup_pixels = 0;
 };
 

@@ -558,9 +558,11 @@ void Renderer::Impl::light_pixels(const Camera& camera, const glm::mat4& world_t
     // Every frame keeps its shadows, the first of new lights too: a render job's only frame
     // pays nothing for it (the stencil leaves out the pixels the scene does not cover), and an
     // orbit's second frame reprojects them.
-    if (!visibility || shadowed_count > detail::VisibilityCache::max_groups) {
+    // Without shadow maps there is nothing to keep (the reprojection alone cost a fifth of a
+    // plain frame: docs/renderer.md, "Limits").
+    if (shadowed_count == 0 || !visibility || shadowed_count > detail::VisibilityCache::max_groups) {
         draw_lighting(lighting_program(0), camera, world_to_clip);
-        report.shadow_lookup_pixels = options.width * options.height;
+        report.shadow_lookup_pixels = shadowed_count == 0 ? 0 : options.width * options.height;
         return;
     }
     detail::VisibilityCache& cache = *visibility;
