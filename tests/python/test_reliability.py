@@ -81,11 +81,13 @@ def test_what_fuzzing_found_in_the_importers_is_an_error(tmp_path, run_cli, mode
 def test_what_fuzzing_found_in_the_image_readers_is_an_error_without_gigabytes(run_cli, image):
     # fuzz_probe's find: 2 kB named .jpg with an Apple QuickTake signature, which OpenImageIO's
     # ImageInput::open handed on to LibRaw when the JPEG decoder refused it; LibRaw filled 5 GB
-    # and took 7 s before it failed. The fresh interpreter's own peak memory says what reading it cost.
+    # and took 7 s before it failed. A fresh interpreter's peak resident memory (VmHWM: its own
+    # since exec, where getrusage's maxrss carries the parent's from before the fork) says what
+    # reading it cost.
     measured = subprocess.run(
-        [sys.executable, "-c", "import resource, sys, ibl\n"
+        [sys.executable, "-c", "import re, sys, ibl\n"
          "try:\n    ibl.Probe.load(sys.argv[1])\nexcept ibl.Error as e:\n    print(e)\n"
-         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)", image],
+         "print(re.search(r'VmHWM:\\s*(\\d+) kB', open('/proc/self/status').read())[1])", image],
         capture_output=True, text=True, timeout=120)
     assert measured.returncode == 0, measured.stderr
     message, peak_kib = measured.stdout.strip().splitlines()
