@@ -13,7 +13,7 @@ Image::Image(int width, int height, int channels) : width_(width), height_(heigh
     if (channels < 1 || channels > 4)
         throw Error("image channel count must be 1 to 4, got " + std::to_string(channels));
     detail::check_image_size(width, height, channels);
-    pixels_.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), 0.0f);
+    pixels_.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
 }
 
 }  // namespace ibl

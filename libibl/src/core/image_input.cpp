@@ -12,9 +12,9 @@
 
 namespace ibl::detail {
 
-std::string oiio_message(std::string message) {
+std::string oiio_message(std::string message, const std::string& otherwise) {
     while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
-    return message.empty() ? std::string("unknown OpenImageIO error") : message;
+    return message.empty() ? otherwise : message;
 }
 
 void check_image_size(long long width, long long height, int channels) {

@@ -9,8 +9,8 @@
 
 namespace ibl::detail {
 
-/// OpenImageIO's message without its trailing newlines ("unknown OpenImageIO error" for none).
-std::string oiio_message(std::string message);
+/// OpenImageIO's message without its trailing newlines; `otherwise` where it gave none.
+std::string oiio_message(std::string message, const std::string& otherwise = "unknown OpenImageIO error");
 
 /// Throws ibl::Error "image of WxHxC floats is too large" where an image of that size would
 /// exceed what an ibl::Image holds (2^31 - 1 floats).

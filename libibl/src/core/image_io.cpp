@@ -47,12 +47,11 @@ ImageFile read_image(const std::filesystem::path& path) {
     const int channels = spec.nchannels >= 3 ? 3 : 1;
     ImageFile file;
     file.image = Image(spec.width, spec.height, channels);
-    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()))
+    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()) || input->has_error())
         throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
-                    detail::oiio_message(input->geterror()));
-    if (input->has_error())
-        throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
-                    detail::oiio_message(input->geterror()));
+                    detail::oiio_message(input->geterror(), "the " + std::string(input->format_name()) +
+                                                                " decoder stopped before the " + std::to_string(spec.width) +
+                                                                "x" + std::to_string(spec.height) + " pixels its header gives"));
     file.texture_format = spec.get_string_attribute("textureformat");
 
     const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
