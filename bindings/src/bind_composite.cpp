@@ -89,7 +89,7 @@ void bind_composite(py::module_& m) {
 Runs a compositing job file (docs/compositing.md): solves the near-light radiosity with and without
 the virtual objects, composes, and writes the tone-mapped composite (png, Reinhard) and the layered
 EXR (exr: composite, mask, e2_with, e2_without, object). Returns a dict: the weights and floor
-albedo used, the lamps' colours taken from the photograph ("lamp_rgb"), the CameraFit when the
+albedo used, each lamp's radiance, from the photograph or as the job gives it ("lamp_rgb"), the CameraFit when the
 camera was solved from camera.points ("camera_fit"), both solves' reports
 ("with", "without") and the layers as ibl.Image ("layers"). progress, when given, is called as
 progress(stage, fraction) while it runs: the stage's name and the share of the whole done, never

@@ -2,7 +2,9 @@
 the progress a composite reports (to a Python callable and on the command's stderr)."""
 
 import json
+import math
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -100,3 +102,46 @@ def test_the_command_shows_progress_unless_quiet(tmp_path, run_cli):
     assert quiet.returncode == 0, quiet.stderr
     assert quiet.stderr == ""
     assert "weights: near" in quiet.stdout
+
+
+def test_a_lamp_whose_radiance_or_power_the_job_gives_emits_it(tmp_path):
+    # A 0.2 m square bulb facing down 1.5 m above the floor beside the box, its radiance given
+    # (the photograph's pixels there are the floor's 0.2): the result says what it emitted, and
+    # the same power (Φ = π L A) is the same lamp.
+    job = small_job(tmp_path)
+    (tmp_path / "bulb.obj").write_text("o bulb\nv -0.1 0 -0.1\nv 0.1 0 -0.1\nv 0.1 0 0.1\nv -0.1 0 0.1\nf 1 2 3 4\n")
+    spec = json.loads(job.read_text())
+    lamp = {"model": "bulb.obj", "translation": [-0.8, 1.5, 0], "light_objects": ["bulb"]}
+    results = []
+    for emission in ({"radiance": [30, 20, 10]}, {"power": [30 * math.pi * 0.04, 20 * math.pi * 0.04, 10 * math.pi * 0.04]}):
+        job.write_text(json.dumps({**spec, "lamps": [{**lamp, **emission}]}))
+        results.append(ibl.composite_job(job))
+    for facts in results:
+        np.testing.assert_allclose(facts["lamp_rgb"][0], (30, 20, 10), rtol=1e-6)
+    np.testing.assert_allclose(np.asarray(results[0]["layers"]["composite"]),
+                               np.asarray(results[1]["layers"]["composite"]), rtol=1e-5, atol=1e-7)
+    # The bulb lights the box: its layer is brighter than without the lamp, reddest where lit.
+    job.write_text(json.dumps(spec))
+    unlit = np.asarray(ibl.composite_job(job)["layers"]["object"])
+    lit = np.asarray(results[0]["layers"]["object"])
+    assert lit.mean() > 1.2 * unlit.mean()
+    added = (lit - unlit).reshape(-1, 3).sum(axis=0)
+    assert added[0] > added[1] > added[2] > 0
+
+
+@pytest.mark.parametrize("emission, message", [
+    ({"radiance": 1, "power": 1}, "lamps[0].power: give the lamp's radiance or its power, not both"),
+    ({"radiance": [1, -1, 1]}, "lamps[0].radiance: must not be negative"),
+    ({"power": 1e10}, "lamps[0].power: must be at most 1e9"),
+    ({"radiance": [1, 2]}, "lamps[0].radiance: expected 3 numbers")])
+def test_a_lamps_given_emission_is_checked(tmp_path, emission, message):
+    job = small_job(tmp_path)
+    (tmp_path / "bulb.obj").write_text("o bulb\nv -0.1 0 -0.1\nv 0.1 0 -0.1\nv 0.1 0 0.1\nv -0.1 0 0.1\nf 1 2 3 4\n")
+    spec = json.loads(job.read_text())
+    job.write_text(json.dumps({**spec, "lamps": [{"model": "bulb.obj", "light_objects": ["bulb"], **emission}]}))
+    with pytest.raises(ibl.Error, match=re.escape(message)):
+        ibl.composite_job(job)
+    job.write_text(json.dumps({**spec, "weights": {"near": "auto"},
+                               "lamps": [{"model": "bulb.obj", "light_objects": ["bulb"], "radiance": 1}]}))
+    with pytest.raises(ibl.Error, match=re.escape('weights.near: "auto" would rescale the emission lamps[0] gives')):
+        ibl.composite_job(job)

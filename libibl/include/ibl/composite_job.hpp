@@ -48,6 +48,12 @@ struct CompositeLamp {
     Placement placement;
     std::vector<std::string> light_materials;
     std::vector<std::string> light_objects;
+    /// The light parts' emission when the job gives it, instead of the photograph's pixels (at
+    /// most one of the two): `radiance`, Lambertian from their front sides, in the local image's
+    /// units (W/(m² sr) for a calibrated HDR photograph); or `power` Φ (W there), which becomes
+    /// the radiance Φ / (π A) over the light parts' area A as placed. `weights.near` still scales it.
+    std::optional<glm::dvec3> radiance;
+    std::optional<glm::dvec3> power;
 
     /// Is the mesh (one of model.meshes) a light part: its material is named in light_materials,
     /// or it or a node above it in light_objects?

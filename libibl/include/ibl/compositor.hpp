@@ -29,8 +29,9 @@ struct CompositeResult {
     double distant_weight = 0.0;
     glm::dvec3 floor_albedo{0.0}; ///< The floor albedo used.
     bool floor_albedo_estimated = false;
-    /// Per lamp: the local image's mean RGB where the camera sees its light part (its E1 is
-    /// near_weight × π × this).
+    /// Per lamp: its light parts' radiance, the local image's mean RGB where the camera sees
+    /// them, or as the job gives it (CompositeLamp::radiance, ::power); E1 is near_weight × π ×
+    /// this.
     std::vector<glm::dvec3> lamp_rgb;
     RadiosityReport with, without;
 };

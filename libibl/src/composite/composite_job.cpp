@@ -183,11 +183,21 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         const JsonField lamps = root["lamps"];
         for (std::size_t i = 0; i < lamps.size(); ++i) {
             CompositeLamp lamp;
-            lamps[i].only({"model", "translation", "rotation_y_degrees", "scale", "light_materials", "light_objects"});
+            lamps[i].only({"model", "translation", "rotation_y_degrees", "scale", "light_materials", "light_objects",
+                           "radiance", "power"});
             lamp.model = read_model(lamps[i]["model"], folder, lamp.source, job.files);
             lamp.placement = read_placement(lamps[i]);
             if (lamps[i].has("light_materials")) lamp.light_materials = lamps[i]["light_materials"].strings();
             if (lamps[i].has("light_objects")) lamp.light_objects = lamps[i]["light_objects"].strings();
+            if (lamps[i].has("radiance") && lamps[i].has("power"))
+                lamps[i]["power"].fail("give the lamp's radiance or its power, not both");
+            // Past 10⁹ (a photograph's units) the composite's floats overflow before long.
+            for (const char* emission : {"radiance", "power"}) {
+                if (!lamps[i].has(emission)) continue;
+                const glm::dvec3 e = lamps[i][emission].rgb();
+                if (std::max({e.x, e.y, e.z}) > 1e9) lamps[i][emission].fail("must be at most 1e9");
+                (std::string(emission) == "radiance" ? lamp.radiance : lamp.power) = e;
+            }
             job.lamps.push_back(std::move(lamp));
         }
     }
@@ -214,6 +224,10 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
         if (weights.has("distant")) job.distant_weight = weights["distant"].weight();
         // "auto" weighs a light against the photograph: without it there is nothing to weigh.
         if (!job.near_weight && job.lamps.empty()) weights["near"].fail("\"auto\" needs lamps to weigh: the job has none");
+        for (std::size_t i = 0; i < job.lamps.size() && !job.near_weight; ++i)
+            if (job.lamps[i].radiance || job.lamps[i].power)
+                weights["near"].fail("\"auto\" would rescale the emission lamps[" + std::to_string(i) +
+                                     "] gives; give a number (1 keeps it as given)");
         if (!job.distant_weight && !job.distant)
             weights["distant"].fail("\"auto\" needs the distant image to weigh: the job has none");
     }

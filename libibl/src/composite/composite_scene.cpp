@@ -142,7 +142,39 @@ void point_light_rgb(const CompositeJob& job, const PixelCamera& camera, const R
              light.positions[light.indices[t + 2]]) / 3.0);
 }
 
-/// The lamps' light and body surfaces, each light part's E1 from the local image.
+/// A lamp's light parts into the scene, sending radiance L from their fronts (exitance πL) and
+/// reflecting nothing: what glows is taken whole, from the photograph or the job.
+void emit(std::vector<RadiositySurface>& lights, const dvec3& radiance, PreparedScene& scene) {
+    scene.lamp_rgb.push_back(radiance);
+    for (auto& light : lights) {
+        light.emission = std::numbers::pi * radiance;
+        light.albedo = dvec3(0.0);
+        scene.lamp_lights.push_back(std::move(light));
+    }
+}
+
+/// Lamp i's light parts emitting what the job gives: its radiance L, or its power Φ as
+/// L = Φ / (π A) over their area A (a Lambertian emitter's exitance πL over A).
+void add_given_lamp(const CompositeJob& job, std::size_t i, std::vector<RadiositySurface>& lights, PreparedScene& scene) {
+    const CompositeLamp& lamp = job.lamps[i];
+    dvec3 radiance(0.0);
+    if (lamp.radiance) {
+        radiance = *lamp.radiance;
+    } else {
+        double area = 0.0;
+        for (const auto& light : lights)
+            for (std::size_t t = 0; t + 2 < light.indices.size(); t += 3) {
+                const dvec3 a = light.positions[light.indices[t]], b = light.positions[light.indices[t + 1]],
+                            c = light.positions[light.indices[t + 2]];
+                area += 0.5 * glm::length(glm::cross(b - a, c - a));
+            }
+        if (!(area > 0.0)) fail(job, indexed("lamps", i) + ".power", "the light parts of " + lamp.source + " have no area to emit it from");
+        radiance = *lamp.power / (std::numbers::pi * area);
+    }
+    emit(lights, radiance, scene);
+}
+
+/// The lamps' light and body surfaces, each light part's E1 from the local image or the job.
 void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene& scene) {
     // Every lamp's light parts first, then their colours: any lamp's meshes may hide another's.
     std::vector<std::vector<RadiositySurface>> lights(job.lamps.size());
@@ -171,6 +203,10 @@ void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene
     const RadiosityModel lamps_seen(std::move(seen), 1.0);
     for (std::size_t i = 0; i < job.lamps.size(); ++i) {
         const CompositeLamp& lamp = job.lamps[i];
+        if (lamp.radiance || lamp.power) {
+            add_given_lamp(job, i, lights[i], scene);
+            continue;
+        }
         LightSamples samples;
         for (const auto& light : lights[i]) cover_light_rgb(job, camera, lamps_seen, light, own[i], samples);
         if (samples.projected == 0)
@@ -185,12 +221,7 @@ void add_lamps(const CompositeJob& job, const PixelCamera& camera, PreparedScene
                  "what hides it: name the parts the camera sees glow in light_materials or light_objects");
         const dvec3 rgb = samples.visible > 0 ? samples.visible_sum / double(samples.visible)
                                               : samples.projected_sum / double(samples.projected);
-        scene.lamp_rgb.push_back(rgb);
-        for (auto& light : lights[i]) {
-            light.emission = std::numbers::pi * rgb;
-            light.albedo = dvec3(0.0);  // What glows is taken from the photograph whole.
-            scene.lamp_lights.push_back(std::move(light));
-        }
+        emit(lights[i], rgb, scene);
     }
 }
 

@@ -99,6 +99,12 @@ public:
         for (int k = 0; k < N; ++k) v[k] = (*this)[std::size_t(k)].number();
         return v;
     }
+    /// A colour or a light: one number (grey) or three, none negative.
+    glm::dvec3 rgb() const {
+        const glm::dvec3 c = value_.is_number() ? glm::dvec3(number()) : vec<3>();
+        if (c.x < 0.0 || c.y < 0.0 || c.z < 0.0) fail("must not be negative, got " + value_.dump());
+        return c;
+    }
     std::vector<std::string> strings() const {
         std::vector<std::string> out;
         for (std::size_t i = 0; i < size(); ++i) out.push_back((*this)[i].string());

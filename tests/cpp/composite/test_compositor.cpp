@@ -519,6 +519,35 @@ TEST(CompositorLampColour, AUniformlyBrightQuadReadsExactlyItsValue) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.lamp_rgb[0][c], 1.0, 1e-6);
 }
 
+TEST(CompositorLampEmission, AGivenRadianceOrPowerLightsAsThePhotographedBulbDoes) {
+    // The shiny quad's bulb photographed at 0.2 with near weight 400 emits radiance 80; given as
+    // radiance 80, or as its power Φ = π L A over its 4 cm square, at weight 1, over a photograph
+    // whose pixels no longer matter (the bulb's now read 0.05), it lights the quad the same.
+    const ibl::CompositeResult photographed = composite(shiny::job(false));
+    const double area = std::pow(2.0 * shiny::kBulbHalf, 2.0);
+    for (const bool as_power : {false, true}) {
+        ibl::CompositeJob given = shiny::job(false);
+        given.near_weight = 1.0;
+        given.local = uniform_image(kWidth, kHeight, 0.05f);
+        (as_power ? given.lamps[0].power : given.lamps[0].radiance) = dvec3(as_power ? 80.0 * M_PI * area : 80.0);
+        const ibl::CompositeResult r = composite(given);
+        ASSERT_EQ(r.lamp_rgb.size(), 1u);
+        // The area from the mesh's float corners: 80 within float rounding.
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.lamp_rgb[0][c], 80.0, 80.0 * 1e-6) << as_power;
+        const auto [px, py] = shiny::brightest(photographed.object);
+        const double peak = photographed.object.pixel(px, py)[1];
+        ASSERT_GT(peak, 0.0);
+        EXPECT_NEAR(r.object.pixel(px, py)[1], peak, 1e-5 * peak) << as_power;
+    }
+    // Given, the lamp may stand outside the picture; photographed, it may not.
+    ibl::CompositeJob outside = shiny::job(false);
+    outside.lamps[0].placement.translation = dvec3(40.0, 0.0, 0.0);
+    EXPECT_THROW(composite(outside), ibl::Error);
+    outside.lamps[0].radiance = dvec3(80.0);
+    outside.near_weight = 1.0;
+    EXPECT_NO_THROW(composite(outside));
+}
+
 TEST(CompositorProgress, ReportsEveryStageUpToOneAndCancelsByThrowing) {
     ibl::CompositeJob job = base_job(true, true, true);
     job.near_weight.reset();  // "auto": two calibration solves as well.

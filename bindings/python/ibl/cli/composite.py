@@ -71,7 +71,7 @@ def cmd_composite(args: argparse.Namespace) -> int:
     if "camera_fit" in facts:
         print_camera_fit(facts["camera_fit"])
     for i, rgb in enumerate(facts["lamp_rgb"]):
-        print(f"lamps[{i}] colour in the photograph: {format_rgb(rgb)}")
+        print(f"lamps[{i}] radiance: {format_rgb(rgb)}")
     for name in ("with", "without"):
         r = facts[name]
         state = "converged" if r["converged"] else "NOT converged"
