@@ -145,3 +145,39 @@ def test_a_lamps_given_emission_is_checked(tmp_path, emission, message):
                                "lamps": [{"model": "bulb.obj", "light_objects": ["bulb"], "radiance": 1}]}))
     with pytest.raises(ibl.Error, match=re.escape('weights.near: "auto" would rescale the emission lamps[0] gives')):
         ibl.composite_job(job)
+
+
+def test_a_lamp_the_distant_image_shows_is_counted_once(tmp_path):
+    # The distant image is taken beside the objects, where the job's lamp stands: its pixels there
+    # are the lamp, which emits and hides light in the model itself. The floor's light without the
+    # objects is the same whether the distant image shows the lamp (here at its own radiance,
+    # 30, against a sky of 0.05) or not (measured: within 2e-4 of what the lamp adds). Counted,
+    # as they were, the lamp's pixels added a quarter of what the lamp itself adds; left out
+    # without a margin round its outline (the look-ups are bilinear), 6 %.
+    job = small_job(tmp_path)
+    (tmp_path / "bulb.obj").write_text("o bulb\nv -0.1 0 -0.1\nv 0.1 0 -0.1\nv 0.1 0 0.1\nv -0.1 0 0.1\nf 1 2 3 4\n")
+    spec = json.loads(job.read_text())
+    bulb_at = np.array([-0.8, 1.5, 0.0])
+    ibl.write_image(ibl.Image.from_array(np.full((128, 256, 3), 0.05, np.float32)), tmp_path / "clear.exr")
+    clear = ibl.Probe.load(tmp_path / "clear.exr", layout="latlong")
+    showing = np.full((128, 256, 3), 0.05, np.float32)
+    for y in range(128):
+        for x in range(256):
+            d = np.array(clear.pixel_direction(x, y))
+            if d[1] > 0:  # where the ray from the probe's place (the floor's centre) meets the bulb's plane
+                hit = d * (bulb_at[1] / d[1])
+                if abs(hit[0] - bulb_at[0]) < 0.1 and abs(hit[2]) < 0.1:
+                    showing[y, x] = 30.0
+    assert (showing > 1).sum() >= 4
+    ibl.write_image(ibl.Image.from_array(showing), tmp_path / "showing.exr")
+    lamp = {"model": "bulb.obj", "translation": bulb_at.tolist(), "light_objects": ["bulb"], "radiance": 30}
+
+    def floor_light(image, lamps):
+        job.write_text(json.dumps({**spec, "distant": {"image": image, "layout": "latlong"}, "lamps": lamps}))
+        return np.asarray(ibl.composite_job(job)["layers"]["e2_without"])
+
+    with_lamp_shown, with_lamp = floor_light("showing.exr", [lamp]), floor_light("clear.exr", [lamp])
+    dark_lamp = floor_light("clear.exr", [{**lamp, "radiance": 0}])
+    lamp_adds = (with_lamp - dark_lamp).mean()
+    assert lamp_adds > 0.1 * dark_lamp.mean()
+    assert abs((with_lamp_shown - with_lamp).mean()) < 0.01 * lamp_adds

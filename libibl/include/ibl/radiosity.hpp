@@ -62,13 +62,20 @@ struct DistantHemisphereOptions {
     int subdivision = 3;
     /// Each triangle's mean radiance averages samples x samples probe look-ups.
     int samples = 8;
+    /// Directions (unit, world) in which the probe shows something the model holds itself, not
+    /// the distant light: a lamp standing near where the probe was taken, which would otherwise
+    /// be counted twice (its own emitter, and its pixels in the probe). Their look-ups are left
+    /// out of each triangle's mean, which its other look-ups fill; a triangle hidden in all of
+    /// them takes the solid-angle-weighted mean of the nearest triangles that are not.
+    std::function<bool(const glm::dvec3& direction)> hidden;
 };
 
 /// Builds the distant hemisphere from a probe. Triangle k's E1 is π times the solid-angle-weighted
 /// mean radiance of the probe over the directions the triangle covers seen from the centre, so a
 /// point at the centre receives from it exactly the probe's irradiance over those directions
 /// (a Lambertian emitter of exitance πL̄ has radiance L̄, and by Nusselt's analogue the irradiance
-/// it gives is ∫ L̄ cos θ dω over the directions it covers). Triangles face the centre; albedo 0 (the distant light is not bounced back);
+/// it gives is ∫ L̄ cos θ dω over the directions it covers), without the `hidden` directions.
+/// Triangles face the centre; albedo 0 (the distant light is not bounced back);
 /// group Hemisphere; not subdivided. Throws ibl::Error for a radius ≤ 0, subdivision outside 0..7
 /// or samples outside 1..64.
 IBL_API RadiositySurface distant_hemisphere(const Probe& probe, const DistantHemisphereOptions& options = {});

@@ -272,6 +272,25 @@ PreparedScene prepare(const CompositeJob& job, const PixelCamera& camera, const 
         DistantHemisphereOptions options;
         options.center = probe_center;
         options.subdivision = job.hemisphere_subdivision;
+        // A lamp near where the distant image was taken shows in it: those pixels are the job's
+        // lamp, which emits and hides light itself, and are left out so its light counts once.
+        std::vector<RadiositySurface> lamps = scene.lamp_bodies;
+        lamps.insert(lamps.end(), scene.lamp_lights.begin(), scene.lamp_lights.end());
+        for (auto& s : lamps) s.subdivide = false;  // visibility only
+        std::optional<RadiosityModel> lamps_seen;
+        // The lamp's pixels reach past its outline by the probe's look-ups (bilinear): a margin
+        // of two pixels' angle round it is hidden too, and filled from the sky beyond.
+        const double margin = 2.0 * std::sqrt(4.0 * std::numbers::pi / double(job.distant->width() * job.distant->height()));
+        if (!lamps.empty()) {
+            lamps_seen.emplace(std::move(lamps), 1.0);
+            options.hidden = [&](const dvec3& d) {
+                const dvec3 t = glm::normalize(glm::cross(d, std::abs(d.y) < 0.9 ? dvec3(0, 1, 0) : dvec3(1, 0, 0)));
+                const dvec3 b = glm::cross(d, t);
+                for (const dvec3& o : {dvec3(0.0), t, -t, b, -b, (t + b) * 0.7071, (t - b) * 0.7071, (b - t) * 0.7071, -(t + b) * 0.7071})
+                    if (lamps_seen->trace(probe_center, glm::normalize(d + margin * o))) return true;
+                return false;
+            };
+        }
         scene.hemisphere = distant_hemisphere(*job.distant, options);
     }
     return scene;

@@ -544,6 +544,37 @@ TEST_P(RadiositySolvers, FloorUnderSkyAndLampMatchesMonteCarlo) {
                                       11);
 }
 
+TEST(RadiosityDistantHemisphere, HiddenDirectionsAreLeftOutAndFilledFromAround) {
+    // A uniform sky of 0.7 with a lamp of radiance 500 in it, 15° round a direction up and to the
+    // side. Hidden where the lamp is (and 2° more, past the bilinear look-ups' reach), every
+    // triangle carries the sky alone: those the lamp covers in part by their other look-ups,
+    // those it covers whole by the triangles round them.
+    const dvec3 lamp = glm::normalize(dvec3(0.6, 0.7, -0.3));
+    const auto within = [&](const dvec3& d, double degrees) { return glm::dot(d, lamp) >= std::cos(degrees * pi / 180.0); };
+    ibl::Image radiance(512, 256, 3);
+    for (std::size_t i = 0; i < radiance.pixel_count() * 3; ++i) radiance.data()[i] = 0.7f;
+    const ibl::Probe frame(radiance, ibl::ProbeLayout::LatLong);
+    for (int y = 0; y < 256; ++y)
+        for (int x = 0; x < 512; ++x)
+            for (int c = 0; c < 3; ++c) radiance.pixel(x, y)[c] = within(*frame.pixel_direction(x, y), 15.0) ? 500.0f : 0.7f;
+    const ibl::Probe probe(std::move(radiance), ibl::ProbeLayout::LatLong);
+    ibl::DistantHemisphereOptions h;
+    const RadiositySurface counted = ibl::distant_hemisphere(probe, h);
+    h.hidden = [&](const dvec3& d) { return within(d, 17.0); };
+    const RadiositySurface sky = ibl::distant_hemisphere(probe, h);
+    ASSERT_EQ(sky.triangle_emission.size(), counted.triangle_emission.size());
+    int lit = 0, whole = 0;
+    for (std::size_t k = 0; k < sky.triangle_emission.size(); ++k) {
+        EXPECT_NEAR(sky.triangle_emission[k].g, pi * double(0.7f), 1e-9) << k;
+        lit += counted.triangle_emission[k].g > pi;
+        bool all = true;
+        for (int c = 0; c < 3; ++c) all = all && within(glm::normalize(sky.positions[3 * k + c]), 17.0);
+        whole += all;
+    }
+    EXPECT_GE(lit, 4);    // counted, the lamp brightens the triangles it covers
+    EXPECT_GE(whole, 1);  // and at least one is hidden whole (256 triangles, edges of about 14°)
+}
+
 TEST_P(RadiositySolvers, UniformProbeGivesPiLOnTheOpenFloor) {
     const float l = 0.7f;
     ibl::DistantHemisphereOptions h;
