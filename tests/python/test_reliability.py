@@ -82,7 +82,9 @@ def test_what_fuzzing_found_in_the_image_readers_is_an_error_without_gigabytes(r
     # fuzz_probe's finds: 2 kB named .jpg with an Apple QuickTake signature, which OpenImageIO's
     # ImageInput::open handed on to LibRaw when the JPEG decoder refused it; LibRaw filled 5 GB
     # and took 7 s before it failed. 40 bytes of PFM header claiming 888x488248 pixels, for which
-    # the image was filled with 5 GB of zeros before the decoder found the file ends. A fresh interpreter's peak resident memory (VmHWM: its own
+    # the image was filled with 5 GB of zeros before the decoder found the file ends; a PFM of
+    # 8888888x24 pixels, for which OpenImageIO's own buffer threw std::bad_alloc through libibl
+    # (a traceback from the command line, the end of a C++ caller). A fresh interpreter's peak resident memory (VmHWM: its own
     # since exec, where getrusage's maxrss carries the parent's from before the fork) says what
     # reading it cost.
     measured = subprocess.run(

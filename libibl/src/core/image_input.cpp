@@ -4,6 +4,7 @@
 #include <array>
 #include <filesystem>
 #include <limits>
+#include <new>
 
 #include <OpenImageIO/filesystem.h>
 
@@ -86,6 +87,21 @@ std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& name, cons
         throw Error(label + ": " + e.what());
     }
     return input;
+}
+
+void decode_pixels(OIIO::ImageInput& input, int channels, float* pixels, const std::string& label, const std::string& what) {
+    const OIIO::ImageSpec& spec = input.spec();
+    const std::string size = std::to_string(spec.width) + "x" + std::to_string(spec.height);
+    bool decoded = false;
+    try {
+        decoded = input.read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels);
+    } catch (const std::bad_alloc&) {
+        throw Error(label + ": cannot decode " + what + ": out of memory for the " + size + " pixels its header gives");
+    }
+    if (!decoded || input.has_error())
+        throw Error(label + ": cannot decode " + what + " (truncated or corrupt?): " +
+                    oiio_message(input.geterror(), "the " + std::string(input.format_name()) + " decoder stopped before the " +
+                                                       size + " pixels its header gives"));
 }
 
 }  // namespace ibl::detail

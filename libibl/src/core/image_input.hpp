@@ -29,4 +29,11 @@ std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& name, cons
                                                    const std::string& what, int max_channels,
                                                    OIIO::Filesystem::IOProxy* proxy = nullptr);
 
+/// Decodes the first `channels` channels of `input`'s image as floats into `pixels` (width x
+/// height x channels, rows from the top). Throws ibl::Error "<label>: cannot decode <what>
+/// (truncated or corrupt?): <why>", or "<label>: cannot decode <what>: out of memory for the WxH
+/// pixels its header gives" where the decoder's own buffers, sized by the header, cannot be had
+/// (std::bad_alloc from inside OpenImageIO: fuzz_probe's PFM of width 8888888).
+void decode_pixels(OIIO::ImageInput& input, int channels, float* pixels, const std::string& label, const std::string& what);
+
 }  // namespace ibl::detail

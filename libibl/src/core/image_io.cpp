@@ -47,11 +47,7 @@ ImageFile read_image(const std::filesystem::path& path) {
     const int channels = spec.nchannels >= 3 ? 3 : 1;
     ImageFile file;
     file.image = Image(spec.width, spec.height, channels);
-    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, file.image.data()) || input->has_error())
-        throw Error(quoted(path) + ": cannot decode image (truncated or corrupt?): " +
-                    detail::oiio_message(input->geterror(), "the " + std::string(input->format_name()) +
-                                                                " decoder stopped before the " + std::to_string(spec.width) +
-                                                                "x" + std::to_string(spec.height) + " pixels its header gives"));
+    detail::decode_pixels(*input, channels, file.image.data(), quoted(path), "image");
     file.texture_format = spec.get_string_attribute("textureformat");
 
     const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");

@@ -246,7 +246,7 @@ private:
             rgba[i * 4 + 0] = texel.r / 255.0f, rgba[i * 4 + 1] = texel.g / 255.0f;
             rgba[i * 4 + 2] = texel.b / 255.0f, rgba[i * 4 + 3] = texel.a / 255.0f;
         }
-        return detail::texture_from_pixels(rgba, int(t.mWidth), int(t.mHeight), 4, true, kind);
+        return detail::texture_from_pixels(rgba.data(), int(t.mWidth), int(t.mHeight), 4, true, kind);
     }
 
     void add_node(const aiNode& node, int parent) {

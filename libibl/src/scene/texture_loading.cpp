@@ -62,7 +62,7 @@ bool is_integer(OIIO::TypeDesc type) {
 
 }  // namespace
 
-Image texture_from_pixels(const std::vector<float>& raw, int width, int height, int file_channels,
+Image texture_from_pixels(const float* raw, int width, int height, int file_channels,
                        bool srgb_encoded, TextureKind kind) {
     const bool has_colour = file_channels >= 3;
     const bool has_alpha = file_channels == 2 || file_channels >= 4;
@@ -73,7 +73,7 @@ Image texture_from_pixels(const std::vector<float>& raw, int width, int height, 
     float* out = image.data();
     const std::size_t n = std::size_t(width) * std::size_t(height);
     for (std::size_t i = 0; i < n; ++i, out += out_channels) {
-        const float* in = raw.data() + i * std::size_t(file_channels);
+        const float* in = raw + i * std::size_t(file_channels);
         const float r = in[0], g = has_colour ? in[1] : in[0], b = has_colour ? in[2] : in[0];
         switch (kind) {
         case TextureKind::Height:
@@ -99,12 +99,11 @@ namespace {
 Image decode(std::unique_ptr<OIIO::ImageInput> input, const std::string& label, TextureKind kind) {
     const OIIO::ImageSpec spec = input->spec();
     const int channels = std::min(spec.nchannels, 4);
-    std::vector<float> raw(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
-    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, raw.data()) || input->has_error())
-        throw Error(label + ": cannot decode texture (truncated or corrupt?): " + oiio_message(input->geterror()));
+    Image raw(spec.width, spec.height, channels);
+    decode_pixels(*input, channels, raw.data(), label, "texture");
     const std::string colorspace = lower(spec.get_string_attribute("oiio:ColorSpace"));
     const bool srgb_encoded = is_integer(spec.format) && colorspace != "linear";
-    return texture_from_pixels(raw, spec.width, spec.height, channels, srgb_encoded, kind);
+    return texture_from_pixels(raw.data(), spec.width, spec.height, channels, srgb_encoded, kind);
 }
 
 }  // namespace

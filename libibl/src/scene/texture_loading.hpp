@@ -28,7 +28,7 @@ Image decode_texture_file(const std::filesystem::path& path, TextureKind kind);
 
 /// Pixels already decoded (`channels` raw values a pixel, 1 to 4, row 0 at the top) turned into
 /// the layout and encoding of `kind` as above; `srgb_encoded` says the colour channels are sRGB.
-Image texture_from_pixels(const std::vector<float>& pixels, int width, int height, int channels,
+Image texture_from_pixels(const float* pixels, int width, int height, int channels,
                           bool srgb_encoded, TextureKind kind);
 
 /// The same for an image held in memory (a texture embedded in a glTF binary); `format_hint`
