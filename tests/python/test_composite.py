@@ -7,6 +7,7 @@ import pathlib
 import re
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -51,7 +52,8 @@ def small_job(folder: pathlib.Path) -> pathlib.Path:
     ibl.write_image(ibl.Image.from_array(np.full((16, 32, 3), 0.05, np.float32)), folder / "sky.exr")
     corners = [(x, y, z) for x in (-0.2, 0.2) for y in (0.0, 0.4) for z in (-0.2, 0.2)]
     faces = ["1 2 4 3", "5 7 8 6", "1 5 6 2", "3 4 8 7", "1 3 7 5", "2 6 8 4"]  # Outwards.
-    (folder / "box.obj").write_text("".join(f"v {x} {y} {z}\n" for x, y, z in corners) +
+    (folder / "box.mtl").write_text("newmtl stone\nKd 0.6 0.6 0.6\n")
+    (folder / "box.obj").write_text("mtllib box.mtl\nusemtl stone\n" + "".join(f"v {x} {y} {z}\n" for x, y, z in corners) +
                                     "".join(f"f {f}\n" for f in faces))
     job = {"local_image": "local.exr",
            "camera": {"position": [0, 2.5, 3.5], "target": [0, 0.3, 0], "vertical_fov_degrees": 45},
@@ -181,3 +183,16 @@ def test_a_lamp_the_distant_image_shows_is_counted_once(tmp_path):
     lamp_adds = (with_lamp - dark_lamp).mean()
     assert lamp_adds > 0.1 * dark_lamp.mean()
     assert abs((with_lamp_shown - with_lamp).mean()) < 0.01 * lamp_adds
+
+
+def test_an_object_without_materials_is_named_in_a_warning(tmp_path):
+    # small_job's box with its MTL composes without a warning; the same OBJ without the MTL's
+    # lines is shaded grey 0.6, which the user should know.
+    job = small_job(tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ibl.composite_job(job)
+    box = tmp_path / "box.obj"
+    box.write_text("".join(line + "\n" for line in box.read_text().splitlines() if not line.startswith(("mtllib", "usemtl"))))
+    with pytest.warns(ibl.IblWarning, match=r"job.json: objects\[0\].model: box.obj gives no material .* grey 0.6 diffuse"):
+        ibl.composite_job(job)

@@ -15,6 +15,20 @@ CORNELL = "models/cornellbox_obj/CornellBox-Original.obj"
 # --- load_scene on real data ---------------------------------------------------------------------
 
 
+def test_an_obj_whose_material_library_is_missing_says_so(data_file, tmp_path, recwarn):
+    # Assimp gives the materials of a missing MTL its default grey without a word: the author's
+    # colours are lost, which the user must hear. With its MTL beside it, no warning.
+    source = pathlib.Path(data_file(CORNELL))
+    (tmp_path / "box.obj").write_bytes(source.read_bytes())
+    with pytest.warns(ibl.IblWarning, match=r"box.obj: its material library 'CornellBox-Original.mtl' is not there "
+                                            r"\(looked for .*CornellBox-Original.mtl\): the materials it would define are grey"):
+        scene = ibl.load_scene(tmp_path / "box.obj")
+    assert all(material.diffuse == pytest.approx((0.6, 0.6, 0.6)) for material in scene.materials)
+    recwarn.clear()
+    scene = ibl.load_scene(source)
+    assert not [w for w in recwarn if "material library" in str(w.message)]
+
+
 def test_cornell_box_loads_with_its_triangles_and_emitter(data_file):
     scene = ibl.load_scene(data_file(CORNELL))
     assert scene.triangle_count() == 36

@@ -13,6 +13,7 @@
 
 #include "core/json_field.hpp"
 #include "ibl/error.hpp"
+#include "ibl/log.hpp"
 #include "ibl/image_io.hpp"
 #include "ibl/probe_layout.hpp"
 #include "ibl/same_file.hpp"
@@ -175,6 +176,12 @@ CompositeJob load_composite_job(const std::filesystem::path& path) {
             CompositeObject object;
             objects[i].only({"model", "translation", "rotation_y_degrees", "scale"});
             object.model = read_model(objects[i]["model"], folder, object.source, job.files);
+            // Assimp's stand-in where a file gives no material (an OBJ without its MTL, a glTF without materials).
+            if (std::all_of(object.model.materials.begin(), object.model.materials.end(),
+                            [](const Material& m) { return m.name.empty() || m.name == "DefaultMaterial"; }))
+                warn(job.name + ": objects[" + std::to_string(i) + "].model: " + object.source +
+                     " gives no material (an OBJ without its MTL?): it is shaded grey 0.6 diffuse; give it its "
+                     "materials if it has other colours");
             object.placement = read_placement(objects[i]);
             job.objects.push_back(std::move(object));
         }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
@@ -123,6 +124,29 @@ glm::mat3 uv_matrix(const aiUVTransform& t) {
 float shininess_from_roughness(float roughness) {
     const float alpha = std::max(roughness * roughness, 1e-3f);
     return std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, 10000.0f);
+}
+
+// Assimp reads an OBJ's material libraries (`mtllib`, the rest of the line one file name, beside
+// the OBJ) and says nothing of one that is missing: every material it names then takes Assimp's
+// default grey, and the author's colours are silently lost.
+void warn_missing_material_libraries(const fs::path& path, const std::string& label) {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        const std::size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos || line.compare(start, 6, "mtllib") != 0 || line.size() <= start + 6 ||
+            (line[start + 6] != ' ' && line[start + 6] != '\t'))
+            continue;
+        std::string name = line.substr(start + 7);
+        name.erase(0, std::min(name.find_first_not_of(" \t"), name.size()));
+        while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+        if (name.empty()) continue;
+        const fs::path library = path.parent_path() / name;
+        std::error_code ec;
+        if (!fs::is_regular_file(library, ec))
+            warn(label + ": its material library '" + name + "' is not there (looked for " + library.string() +
+                 "): the materials it would define are grey 0.6 diffuse");
+    }
 }
 
 class Importer {
@@ -499,6 +523,7 @@ Scene load_scene(const fs::path& path, const SceneLoadOptions& options) {
     }
 
     if (extension == ".ply") detail::check_ply_header(path);
+    if (extension == ".obj") warn_missing_material_libraries(path, label);
 
     FaceCounts before, after;
     std::size_t duplicates = 0;
