@@ -65,6 +65,8 @@ void bind_composite(py::module_& m) {
             py::list lamp_rgb;
             for (const auto& rgb : r.lamp_rgb) lamp_rgb.append(py::make_tuple(rgb.r, rgb.g, rgb.b));
             facts["lamp_rgb"] = lamp_rgb;
+            if (r.distant_position)
+                facts["distant_position"] = py::make_tuple(r.distant_position->x, r.distant_position->y, r.distant_position->z);
             if (camera_fit) facts["camera_fit"] = *camera_fit;
             for (const auto& [name, report] : {std::pair{"with", &r.with}, std::pair{"without", &r.without}}) {
                 py::dict d;
@@ -89,7 +91,8 @@ void bind_composite(py::module_& m) {
 Runs a compositing job file (docs/compositing.md): solves the near-light radiosity with and without
 the virtual objects, composes, and writes the tone-mapped composite (png, Reinhard) and the layered
 EXR (exr: composite, mask, e2_with, e2_without, object). Returns a dict: the weights and floor
-albedo used, each lamp's radiance, from the photograph or as the job gives it ("lamp_rgb"), the CameraFit when the
+albedo used, each lamp's radiance, from the photograph or as the job gives it ("lamp_rgb"), where the
+distant image is taken to have been taken ("distant_position", with a distant image), the CameraFit when the
 camera was solved from camera.points ("camera_fit"), both solves' reports
 ("with", "without") and the layers as ibl.Image ("layers"). progress, when given, is called as
 progress(stage, fraction) while it runs: the stage's name and the share of the whole done, never

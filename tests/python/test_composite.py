@@ -196,3 +196,22 @@ def test_an_object_without_materials_is_named_in_a_warning(tmp_path):
     box.write_text("".join(line + "\n" for line in box.read_text().splitlines() if not line.startswith(("mtllib", "usemtl"))))
     with pytest.warns(ibl.IblWarning, match=r"job.json: objects\[0\].model: box.obj gives no material .* grey 0.6 diffuse"):
         ibl.composite_job(job)
+
+
+def test_a_distant_image_assumed_far_from_the_objects_warns(tmp_path):
+    # distant.position left out is the floor's centre: said in the result, and a warning when the
+    # objects stand well away from it; given, it is what the job says and nothing is said.
+    job = small_job(tmp_path)
+    spec = json.loads(job.read_text())
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert ibl.composite_job(job)["distant_position"] == pytest.approx((0, 0, 0))
+    job.write_text(json.dumps({**spec, "objects": [{"model": "box.obj", "translation": [1.2, 0, 0]}]}))
+    with pytest.warns(ibl.IblWarning, match=r"job.json: distant.position is not given, so the distant image is taken to be "
+                                            r"from the floor's centre \(0, 0, 0\), 1 m from the objects"):
+        ibl.composite_job(job)
+    job.write_text(json.dumps({**spec, "objects": [{"model": "box.obj", "translation": [1.2, 0, 0]}],
+                               "distant": {**spec["distant"], "position": [1.2, 0, 0]}}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert ibl.composite_job(job)["distant_position"] == pytest.approx((1.2, 0, 0))

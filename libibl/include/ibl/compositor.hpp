@@ -6,6 +6,7 @@
 // with and without the object).
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct CompositeResult {
     /// them, or as the job gives it (CompositeLamp::radiance, ::power); E1 is near_weight × π ×
     /// this.
     std::vector<glm::dvec3> lamp_rgb;
+    /// Where the distant image is taken to have been taken (the distant hemisphere's centre):
+    /// distant.position, or when the job leaves it out, the floor's centre on the floor; empty
+    /// without a distant image.
+    std::optional<glm::dvec3> distant_position;
     RadiosityReport with, without;
 };
 

@@ -6,6 +6,8 @@
 #include "ibl/compositor.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -14,6 +16,7 @@
 #include "core/image_file_output.hpp"
 #include "core/parallel_for.hpp"
 #include "floor_fit.hpp"
+#include "ibl/log.hpp"
 #include "job_error.hpp"
 #include "object_shading.hpp"
 #include "pixel_camera.hpp"
@@ -54,6 +57,23 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
 
     CompositeResult result;
     result.lamp_rgb = scene.lamp_rgb;
+    if (job.distant) result.distant_position = probe_center;
+    if (job.distant && !job.probe_position && !scene.objects.empty()) {
+        // The distant image stands for the light where the objects are; taken to be from the
+        // floor's centre when the job does not say, it may be far from them without a word.
+        dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+        for (const auto& object : scene.objects)
+            for (const dvec3& p : object.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        const double dx = std::max({lo.x - probe_center.x, probe_center.x - hi.x, 0.0});
+        const double dz = std::max({lo.z - probe_center.z, probe_center.z - hi.z, 0.0});
+        if (std::hypot(dx, dz) > 0.25) {
+            std::ostringstream message;
+            message << job.name << ": distant.position is not given, so the distant image is taken to be from the floor's centre ("
+                    << probe_center.x << ", " << probe_center.y << ", " << probe_center.z << "), " << std::hypot(dx, dz)
+                    << " m from the objects; give where it was taken";
+            warn(message.str());
+        }
+    }
     const bool calibrating = !job.floor.albedo || !job.near_weight || !job.distant_weight;
     // The stages: fit_floor()'s one or two solves, the with- and without-objects solves, shading.
     const bool near_and_distant = !scene.lamp_lights.empty() && scene.hemisphere;

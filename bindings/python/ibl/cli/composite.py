@@ -70,6 +70,8 @@ def cmd_composite(args: argparse.Namespace) -> int:
     print(f"floor albedo: {albedo}")
     if "camera_fit" in facts:
         print_camera_fit(facts["camera_fit"])
+    if "distant_position" in facts:
+        print(f"distant image taken at: {format_rgb(facts['distant_position'])}")
     for i, rgb in enumerate(facts["lamp_rgb"]):
         print(f"lamps[{i}] radiance: {format_rgb(rgb)}")
     for name in ("with", "without"):
