@@ -62,6 +62,7 @@ void bind_composite(py::module_& m) {
             facts["distant_weight"] = r.distant_weight;
             facts["floor_albedo"] = py::make_tuple(r.floor_albedo.r, r.floor_albedo.g, r.floor_albedo.b);
             facts["floor_albedo_estimated"] = r.floor_albedo_estimated;
+            facts["fit_residual"] = r.fit_residual;
             py::list lamp_rgb;
             for (const auto& rgb : r.lamp_rgb) lamp_rgb.append(py::make_tuple(rgb.r, rgb.g, rgb.b));
             facts["lamp_rgb"] = lamp_rgb;
@@ -91,8 +92,9 @@ void bind_composite(py::module_& m) {
 Runs a compositing job file (docs/compositing.md): solves the near-light radiosity with and without
 the virtual objects, composes, and writes the tone-mapped composite (png, Reinhard) and the layered
 EXR (exr: composite, mask, e2_with, e2_without, object). Returns a dict: the weights and floor
-albedo used, each lamp's radiance, from the photograph or as the job gives it ("lamp_rgb"), where the
-distant image is taken to have been taken ("distant_position", with a distant image), the CameraFit when the
+albedo used, the share of the floor's light an "auto" fit leaves unexplained ("fit_residual"),
+each lamp's radiance, from the photograph or as the job gives it ("lamp_rgb"), where the distant
+image is taken to have been taken ("distant_position", with a distant image), the CameraFit when the
 camera was solved from camera.points ("camera_fit"), both solves' reports
 ("with", "without") and the layers as ibl.Image ("layers"). progress, when given, is called as
 progress(stage, fraction) while it runs: the stage's name and the share of the whole done, never

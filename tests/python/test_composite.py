@@ -215,3 +215,30 @@ def test_a_distant_image_assumed_far_from_the_objects_warns(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert ibl.composite_job(job)["distant_position"] == pytest.approx((1.2, 0, 0))
+
+
+@pytest.mark.parametrize("floor, warning", [
+    ("uniform", None),
+    ("two-toned", r"the \"auto\" fit \(floor.albedo\) leaves [0-9]+ % of the floor's light unexplained"),
+    ("overexposed", r"floor.albedo estimated as \(0.95, 0.95, 0.95\), outside what floors reflect")])
+def test_an_auto_fit_says_how_well_it_explains_the_floor(tmp_path, floor, warning):
+    # small_job's sky (0.05) gives the open floor E = π 0.05: a photographed floor of 0.02 is
+    # albedo 0.4, fitted exactly; one of 0.005 and 0.035 in halves is a textured floor the fit
+    # leaves 60 % unexplained; one of 0.2 would reflect 4 times what reaches it.
+    job = small_job(tmp_path)
+    local = np.full((48, 64, 3), 0.2 if floor == "overexposed" else 0.02, np.float32)
+    if floor == "two-toned":
+        local[:, :32], local[:, 32:] = 0.005, 0.035
+    ibl.write_image(ibl.Image.from_array(local), tmp_path / "local.exr")
+    spec = json.loads(job.read_text())
+    job.write_text(json.dumps({**spec, "floor": {}}))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        facts = ibl.composite_job(job)
+    messages = [str(w.message) for w in caught if issubclass(w.category, ibl.IblWarning)]
+    if warning is None:
+        assert facts["floor_albedo"] == pytest.approx((0.4, 0.4, 0.4), rel=0.05) and facts["fit_residual"] < 0.05
+        assert messages == []
+    else:
+        assert any(re.search(warning, m) for m in messages), messages
+        assert facts["fit_residual"] > (0.5 if floor == "two-toned" else 0.0)

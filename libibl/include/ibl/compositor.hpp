@@ -30,6 +30,9 @@ struct CompositeResult {
     double distant_weight = 0.0;
     glm::dvec3 floor_albedo{0.0}; ///< The floor albedo used.
     bool floor_albedo_estimated = false;
+    /// With a weight or the albedo "auto": the share of the floor pixels' light the fit leaves
+    /// unexplained (FloorFit::residual; a warning above 0.5); 0 when nothing was fitted.
+    double fit_residual = 0.0;
     /// Per lamp: its light parts' radiance, the local image's mean RGB where the camera sees
     /// them, or as the job gives it (CompositeLamp::radiance, ::power); E1 is near_weight × π ×
     /// this.

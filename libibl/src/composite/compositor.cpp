@@ -66,7 +66,7 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
             for (const dvec3& p : object.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
         const double dx = std::max({lo.x - probe_center.x, probe_center.x - hi.x, 0.0});
         const double dz = std::max({lo.z - probe_center.z, probe_center.z - hi.z, 0.0});
-        if (std::hypot(dx, dz) > 0.25) {
+        if (std::hypot(dx, dz) > 0.5) {
             std::ostringstream message;
             message << job.name << ": distant.position is not given, so the distant image is taken to be from the floor's centre ("
                     << probe_center.x << ", " << probe_center.y << ", " << probe_center.z << "), " << std::hypot(dx, dz)
@@ -85,6 +85,7 @@ CompositeResult composite(const CompositeJob& job, const CompositeProgress& prog
     result.distant_weight = chosen.distant_weight;
     result.floor_albedo = chosen.albedo;
     result.floor_albedo_estimated = !job.floor.albedo;
+    result.fit_residual = chosen.residual;
 
     // One model for both solves: the floor's patches are the same, so their ratio has no meshing noise.
     const RadiosityModel model(detail::assemble(job, scene, chosen.albedo, chosen.near_weight, chosen.distant_weight, true),

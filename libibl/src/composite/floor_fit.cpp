@@ -5,9 +5,12 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/parallel_for.hpp"
 #include "ibl/color.hpp"
+#include "ibl/log.hpp"
 #include "job_error.hpp"
 
 namespace ibl::detail {
@@ -106,6 +109,39 @@ FloorFit fit_floor(const CompositeJob& job, const PixelCamera& camera, const Pre
     }
     if (auto_near && !(result.near_weight >= 0.0)) fail(job, "weights.near", "\"auto\" found no non-negative weight");
     if (auto_distant && !(result.distant_weight >= 0.0)) fail(job, "weights.distant", "\"auto\" found no non-negative weight");
+
+    // What "auto" is worth: the floor's own texture, light the job does not model (a window, a
+    // lamp left out) or a floor or camera placed wrong all show as a large residual.
+    double rr = 0.0, ll = 0.0;
+    for (const Sample& s : samples) {
+        const double l = luminance(s.pi_l);
+        const double r = l - luminance(result.albedo * (result.near_weight * s.e_near + result.distant_weight * s.e_distant));
+        rr += r * r, ll += l * l;
+    }
+    result.residual = ll > 0.0 ? std::sqrt(rr / ll) : 0.0;
+    std::vector<std::string> fitted;
+    if (auto_near) fitted.push_back("weights.near");
+    if (auto_distant) fitted.push_back("weights.distant");
+    if (!job.floor.albedo) fitted.push_back("floor.albedo");
+    std::string what;
+    for (const auto& f : fitted) what += (what.empty() ? "" : ", ") + f;
+    if (result.residual > 0.5) {
+        std::ostringstream message;
+        message << job.name << ": the \"auto\" fit (" << what << ") leaves " << std::lround(100.0 * result.residual)
+                << " % of the floor's light unexplained: a textured floor, light the job does not model, or the floor "
+                   "or camera placed wrong; check the fitted values or give them";
+        warn(message.str());
+    }
+    if (!job.floor.albedo)
+        for (int c = 0; c < 3; ++c)
+            if (result.albedo[c] < 0.02 || result.albedo[c] >= 0.95) {
+                std::ostringstream message;
+                message << job.name << ": floor.albedo estimated as (" << result.albedo.r << ", " << result.albedo.g << ", "
+                        << result.albedo.b << "), outside what floors reflect (0.02 to 0.95): the weights or the "
+                           "photograph's exposure are probably off; give the albedo";
+                warn(message.str());
+                break;
+            }
     return result;
 }
 

@@ -31,11 +31,17 @@ std::vector<FloorPixel> floor_pixels(const CompositeJob& job, const PixelCamera&
 struct FloorFit {
     double near_weight, distant_weight;
     glm::dvec3 albedo;
+    /// How far the floor pixels' luminance departs from the fitted light, ρ (w_near E_near +
+    /// w_distant E_distant), as a share: √(Σ r²) / √(Σ (πL)²) over the floor pixels. 0 when
+    /// nothing was fitted.
+    double residual = 0.0;
 };
 
 /// The weights and albedo the job fixes, the others fitted: one or two solves without the
 /// objects (stages "calibration solve" and "calibration (near light) solve"). Throws ibl::Error
-/// naming the weights or floor.albedo when they cannot be told apart or found.
+/// naming the weights or floor.albedo when they cannot be told apart or found; warns when the
+/// fit explains the floor poorly (residual above 0.5) or an estimated albedo is implausible
+/// (below 0.02 or at the 0.95 bound).
 FloorFit fit_floor(const CompositeJob& job, const PixelCamera& camera, const PreparedScene& scene, StageProgress& progress);
 
 }  // namespace ibl::detail

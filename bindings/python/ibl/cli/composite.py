@@ -68,6 +68,8 @@ def cmd_composite(args: argparse.Namespace) -> int:
     albedo = format_rgb(facts["floor_albedo"]) + (" (estimated)" if facts["floor_albedo_estimated"] else "")
     print(f"weights: near {facts['near_weight']:.4g}, distant {facts['distant_weight']:.4g}")
     print(f"floor albedo: {albedo}")
+    if facts["fit_residual"] > 0:
+        print(f"\"auto\" fit: {100 * facts['fit_residual']:.1f}% of the floor's light unexplained")
     if "camera_fit" in facts:
         print_camera_fit(facts["camera_fit"])
     if "distant_position" in facts:
