@@ -1,6 +1,21 @@
 # ctest driver: the consumer project finds libibl twice, configured, built and run each time:
-# installed into a scratch prefix, and in the build tree itself (-Dibl_DIR=<build>/libibl).
+# installed into a scratch prefix, and in the build tree itself (-Dibl_DIR=<build>/libibl). With
+# it, the README's C++ example as printed (its #include lines, then its statements as main's
+# body) builds and runs on the probe it names, and writes the 64 lights it says.
 file(REMOVE_RECURSE ${WORK})
+file(READ ${SOURCE}/../../README.md readme)
+if(NOT readme MATCHES "```cpp\n([^`]*)```")
+  message(FATAL_ERROR "README.md has no C++ example")
+endif()
+set(example "${CMAKE_MATCH_1}")
+string(REGEX MATCHALL "#include[^\n]*\n" includes "${example}")
+string(REGEX REPLACE "#include[^\n]*\n" "" body "${example}")
+string(REPLACE ";" "" includes "${includes}")
+file(WRITE ${WORK}/readme_example.cpp "${includes}\nint main() {\n${body}}\n")
+set(DATA_DIR $ENV{IBL_DATA_DIR})
+if(NOT DATA_DIR)
+  set(DATA_DIR ${SOURCE}/../../../shared/data)
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix
                 RESULT_VARIABLE rc)
 if(rc)
@@ -8,7 +23,8 @@ if(rc)
 endif()
 
 function(build_and_run name)
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/${name} -G Ninja ${ARGN} RESULT_VARIABLE rc)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/${name} -G Ninja -DREADME_EXAMPLE=${WORK}/readme_example.cpp
+                          ${ARGN} RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "find_package(ibl) from the ${name} failed")
   endif()
@@ -20,6 +36,20 @@ function(build_and_run name)
                   RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "consumer built against the ${name} failed to run")
+  endif()
+  set(run ${WORK}/${name}/readme_run)
+  file(MAKE_DIRECTORY ${run})
+  file(CREATE_LINK ${DATA_DIR}/probes/grace_cross.hdr ${run}/grace_cross.hdr SYMBOLIC)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${LIBRARY_PATH} ${WORK}/${name}/readme_example
+                  WORKING_DIRECTORY ${run} RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "the README's C++ example built against the ${name} failed to run")
+  endif()
+  file(READ ${run}/lights.json lights)
+  string(REGEX MATCHALL "\"direction\"" directions "${lights}")
+  list(LENGTH directions count)
+  if(NOT count EQUAL 64)
+    message(FATAL_ERROR "the README's C++ example wrote ${count} lights, not 64")
   endif()
 endfunction()
 
