@@ -62,17 +62,15 @@ std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& name, cons
     std::string why;
     std::string named;  // the extension's decoder, tried first
     std::unique_ptr<OIIO::ImageInput> input;
-    if (!extension.empty()) {
+    if (!extension.empty())
         if (auto reader = OIIO::ImageInput::create(extension)) named = reader->format_name();
-        if (!named.empty()) {
-            input = opened(named, name, proxy, why);
-        }
-    }
+    if (!named.empty()) input = opened(named, name, proxy, why);
     for (const char* format : common) {
         if (input) break;
         std::string refusal;  // not the reason given: the file is not meant to be one of these
         if (format != named) input = opened(format, name, proxy, refusal);
     }
+    OIIO::geterror();  // what the decoders tried left behind must not reach a later message
     if (!input)
         throw Error(label + ": cannot read " + what + ": " +
                     (why.empty() ? "not a file of a format libibl reads (OpenEXR, Radiance HDR, PNG, JPEG, TIFF, PFM, ...)"
